@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.20)
+project(quadpatch VERSION 0.1.0 LANGUAGES CXX)
+
+option(QP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(QP_BUILD_BENCHMARKS "Build the Google Benchmark programs (when the package is found)" ON)
+option(QP_BUILD_SERVER "Build the HTTP server" ON)
+option(QP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(QP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)
+find_package(GLPK REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warning and sanitizer flags, applied per target.
+add_library(qp_flags INTERFACE)
+target_compile_options(qp_flags INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${QP_WARNINGS_AS_ERRORS}>:-Werror>)
+if(QP_SANITIZE)
+  target_compile_options(qp_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(qp_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(api)
+add_subdirectory(cli)
+if(QP_BUILD_SERVER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/server/CMakeLists.txt)
+  find_package(spdlog REQUIRED)
+  add_subdirectory(server)
+endif()
+
+if(QP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(QP_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: benchmarks are not built")
+  endif()
+endif()

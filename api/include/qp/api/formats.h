@@ -1,0 +1,31 @@
+#pragma once
+// Result encodings: JSON body, Wavefront OBJ and an SVG picture.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "qp/core/explore.h"
+#include "qp/core/quadrangulate.h"
+
+namespace qp::api {
+
+/// `{"id", "key", "permutation", "variables": {name: value}, "irregular_vertices"}`.
+nlohmann::ordered_json choice_json(int num_sides, const PatternChoice& choice);
+/// The result body: sides, pattern, mesh, singularities.
+nlohmann::ordered_json result_json(const Quadrangulation& q);
+/// One alternatives entry.
+nlohmann::ordered_json alternative_json(int num_sides, const Alternative& a);
+/// `{"variables": {name: {"increase", "decrease"}}, "transfers": [{"from","to"}]}`.
+nlohmann::ordered_json controls_json(int num_sides, const PatternChoice& choice, const Controls& c);
+
+/// Wavefront OBJ text (1-based indices, faces CCW).
+std::string to_obj(const QuadMesh& mesh);
+/// An SVG picture of the mesh (x, y of the positions): faces, edges, corners, and the
+/// irregular vertices coloured by valence (3 blue, 5 yellow, others distinct).
+std::string to_svg(const Quadrangulation& q);
+
+/// Serialises with invalid UTF-8 replaced (never throws on user-supplied strings).
+std::string dump(const nlohmann::ordered_json& j);
+
+}  // namespace qp::api

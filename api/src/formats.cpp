@@ -1,0 +1,137 @@
+#include "qp/api/formats.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "qp/core/catalogue.h"
+
+namespace qp::api {
+
+std::string dump(const nlohmann::ordered_json& j) {
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
+nlohmann::ordered_json choice_json(int num_sides, const PatternChoice& choice) {
+  const Pattern* p = find_pattern(num_sides, choice.id);
+  nlohmann::ordered_json vars = nlohmann::ordered_json::object();
+  for (int j = 0; j < p->num_params; ++j) vars[p->data.parameters[j]] = choice.variables[j];
+  return {{"id", choice.id},
+          {"key", p->key()},
+          {"permutation", choice.permutation},
+          {"variables", vars},
+          {"irregular_vertices", p->irregular_count()}};
+}
+
+nlohmann::ordered_json result_json(const Quadrangulation& q) {
+  const int n = static_cast<int>(q.sides.size());
+  nlohmann::ordered_json verts = nlohmann::ordered_json::array();
+  for (const auto& v : q.mesh.vertices) verts.push_back({v[0], v[1], v[2]});
+  nlohmann::ordered_json faces = nlohmann::ordered_json::array();
+  for (const auto& f : q.mesh.faces) faces.push_back({f[0], f[1], f[2], f[3]});
+  nlohmann::ordered_json sing = nlohmann::ordered_json::array();
+  for (const auto& s : q.singularities) sing.push_back({{"vertex", s.vertex}, {"valence", s.valence}});
+  return {{"sides", q.sides},
+          {"pattern", choice_json(n, q.choice)},
+          {"mesh", {{"vertices", verts}, {"faces", faces}, {"corners", q.mesh.corners}, {"sides", q.mesh.sides}}},
+          {"singularities", sing}};
+}
+
+nlohmann::ordered_json alternative_json(int num_sides, const Alternative& a) {
+  nlohmann::ordered_json j = choice_json(num_sides, a.choice);
+  j["faces"] = a.face_count;
+  j["vertices"] = a.vertex_count;
+  j["relaxed"] = a.relaxed;
+  return j;
+}
+
+nlohmann::ordered_json controls_json(int num_sides, const PatternChoice& choice, const Controls& c) {
+  const Pattern* p = find_pattern(num_sides, choice.id);
+  nlohmann::ordered_json vars = nlohmann::ordered_json::object();
+  for (int j = 0; j < p->num_params; ++j) {
+    vars[p->data.parameters[j]] = {{"increase", static_cast<bool>(c.can_increase[j])},
+                                   {"decrease", static_cast<bool>(c.can_decrease[j])}};
+  }
+  nlohmann::ordered_json transfers = nlohmann::ordered_json::array();
+  for (const auto& t : c.transfers) {
+    transfers.push_back({{"from", p->data.parameters[t.from]}, {"to", p->data.parameters[t.to]}});
+  }
+  return {{"variables", vars}, {"transfers", transfers}};
+}
+
+std::string to_obj(const QuadMesh& mesh) {
+  std::string out = "# quadpatch quad mesh\n";
+  out.reserve(mesh.vertices.size() * 40 + mesh.faces.size() * 30);
+  char buf[128];
+  for (const auto& v : mesh.vertices) {
+    std::snprintf(buf, sizeof buf, "v %.9g %.9g %.9g\n", v[0], v[1], v[2]);
+    out += buf;
+  }
+  for (const auto& f : mesh.faces) {
+    std::snprintf(buf, sizeof buf, "f %d %d %d %d\n", f[0] + 1, f[1] + 1, f[2] + 1, f[3] + 1);
+    out += buf;
+  }
+  return out;
+}
+
+namespace {
+
+const char* valence_colour(int valence) {
+  switch (valence) {
+    case 3: return "#2f6fdf";  // blue, as in the paper
+    case 5: return "#f2c400";  // yellow, as in the paper
+    case 2: return "#1faa59";
+    case 6: return "#e0441b";
+    default: return "#9b30d9";
+  }
+}
+
+}  // namespace
+
+std::string to_svg(const Quadrangulation& q) {
+  const auto& verts = q.mesh.vertices;
+  double lo_x = std::numeric_limits<double>::max(), lo_y = lo_x;
+  double hi_x = std::numeric_limits<double>::lowest(), hi_y = hi_x;
+  for (const auto& v : verts) {
+    lo_x = std::min(lo_x, v[0]);
+    hi_x = std::max(hi_x, v[0]);
+    lo_y = std::min(lo_y, v[1]);
+    hi_y = std::max(hi_y, v[1]);
+  }
+  const double extent = std::max({hi_x - lo_x, hi_y - lo_y, 1e-9});
+  const double size = 512, margin = 24, scale = (size - 2 * margin) / extent;
+  auto px = [&](const Vec3& v) { return margin + (v[0] - lo_x) * scale; };
+  auto py = [&](const Vec3& v) { return size - margin - (v[1] - lo_y) * scale; };  // y up
+  const double dot = std::clamp(160.0 / std::sqrt(static_cast<double>(verts.size()) + 1.0), 2.0, 7.0);
+  std::string out;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" viewBox=\"0 0 %g %g\">\n",
+                size, size, size, size);
+  out += buf;
+  out += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n<g class=\"faces\" fill=\"#dfe8f5\" stroke=\"#33415c\" "
+         "stroke-width=\"1\" stroke-linejoin=\"round\">\n";
+  for (const auto& f : q.mesh.faces) {
+    std::snprintf(buf, sizeof buf, "<polygon points=\"%.2f,%.2f %.2f,%.2f %.2f,%.2f %.2f,%.2f\"/>\n", px(verts[f[0]]),
+                  py(verts[f[0]]), px(verts[f[1]]), py(verts[f[1]]), px(verts[f[2]]), py(verts[f[2]]),
+                  px(verts[f[3]]), py(verts[f[3]]));
+    out += buf;
+  }
+  out += "</g>\n<g class=\"corners\" fill=\"none\" stroke=\"#d7263d\" stroke-width=\"2\">\n";
+  for (int c : q.mesh.corners) {
+    std::snprintf(buf, sizeof buf, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\"/>\n", px(verts[c]), py(verts[c]),
+                  dot + 2);
+    out += buf;
+  }
+  out += "</g>\n<g class=\"singularities\" stroke=\"#000000\" stroke-width=\"0.8\">\n";
+  for (const auto& s : q.singularities) {
+    std::snprintf(buf, sizeof buf, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\" fill=\"%s\" data-valence=\"%d\"/>\n",
+                  px(verts[s.vertex]), py(verts[s.vertex]), dot, valence_colour(s.valence), s.valence);
+    out += buf;
+  }
+  out += "</g>\n</svg>\n";
+  return out;
+}
+
+}  // namespace qp::api

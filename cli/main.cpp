@@ -1,0 +1,148 @@
+// quadpatch command-line front end.
+//   quadpatch 3 5 2 4 [--obj FILE] [--svg FILE]   result JSON on stdout
+//   quadpatch batch                                side lists on stdin, one JSON line each
+//   quadpatch alternatives 3 5 2 4                 feasible layouts
+//   quadpatch quadrangulate|adjust|transfer        JSON request on stdin
+// Invalid input: the JSON error on stderr and exit status 2.
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "qp/api/errors.h"
+#include "qp/api/handlers.h"
+
+namespace {
+
+using qp::api::Response;
+
+constexpr const char* kUsage = R"(usage:
+  quadpatch L0 L1 ... [--obj FILE] [--svg FILE]   fill a patch with these side counts
+  quadpatch batch                                 side lists on stdin (one per line)
+  quadpatch alternatives L0 L1 ...                list the feasible layouts
+  quadpatch quadrangulate                         JSON request on stdin (see README)
+  quadpatch adjust                                JSON request on stdin
+  quadpatch transfer                              JSON request on stdin
+options:
+  --max-total N   cap on the sum of the sides (default 2000)
+)";
+
+int emit(const Response& r) {
+  if (r.status >= 400) {
+    std::cerr << r.body << "\n";
+    return 2;
+  }
+  std::cout << r.body << "\n";
+  return 0;
+}
+
+int usage_error(const std::string& message) {
+  std::cerr << qp::api::error_body(qp::make_error(qp::ErrorCode::kInvalidField, message, "arguments")) << "\n";
+  return 2;
+}
+
+// Turns "3 5 2 4" (spaces or commas) into a sides array; nullopt when a token is not an integer.
+std::optional<nlohmann::json> parse_side_tokens(const std::vector<std::string>& tokens) {
+  nlohmann::json sides = nlohmann::json::array();
+  for (const auto& t : tokens) {
+    auto parsed = nlohmann::json::parse(t, nullptr, false);
+    if (parsed.is_discarded() || !parsed.is_number_integer()) return std::nullopt;
+    sides.push_back(parsed);
+  }
+  return sides;
+}
+
+std::vector<std::string> split_line(const std::string& line) {
+  std::string cleaned = line;
+  for (char& c : cleaned) {
+    if (c == ',' || c == '\t' || c == '[' || c == ']' || c == '(' || c == ')') c = ' ';
+  }
+  std::istringstream in(cleaned);
+  return {std::istream_iterator<std::string>(in), std::istream_iterator<std::string>()};
+}
+
+std::string read_stdin() { return {std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()}; }
+
+bool write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  return static_cast<bool>(out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  qp::api::ApiConfig config;
+  std::string obj_path, svg_path;
+  std::vector<std::string> positional;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if ((a == "--obj" || a == "--svg" || a == "--max-total") && i + 1 < args.size()) {
+      const std::string value = args[++i];
+      if (a == "--obj") obj_path = value;
+      if (a == "--svg") svg_path = value;
+      if (a == "--max-total") {
+        try {
+          config.limits.max_total = std::stoll(value);
+        } catch (const std::exception&) {
+          return usage_error("--max-total needs an integer");
+        }
+      }
+    } else if (a.rfind("--", 0) == 0) {
+      return usage_error("unknown option " + a + " (see --help)");
+    } else {
+      positional.push_back(a);
+    }
+  }
+  if (positional.empty()) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string command = positional[0];
+  if (command == "quadrangulate") return emit(qp::api::handle_quadrangulate(read_stdin(), config));
+  if (command == "adjust") return emit(qp::api::handle_adjust(read_stdin(), config));
+  if (command == "transfer") return emit(qp::api::handle_transfer(read_stdin(), config));
+  if (command == "batch") {
+    std::string line;
+    int status = 0;
+    while (std::getline(std::cin, line)) {
+      const auto tokens = split_line(line);
+      if (tokens.empty()) continue;
+      auto sides = parse_side_tokens(tokens);
+      Response r = sides ? qp::api::handle_quadrangulate(nlohmann::json{{"sides", *sides}}.dump(), config)
+                         : qp::api::error_response(qp::ErrorCode::kInvalidField,
+                                                   "a line must hold integers (the side counts)", "sides");
+      if (r.status >= 400) status = 2;
+      std::cout << r.body << "\n";
+    }
+    return status;
+  }
+  if (command == "alternatives") {
+    auto sides = parse_side_tokens({positional.begin() + 1, positional.end()});
+    if (!sides) return usage_error("side counts must be integers");
+    return emit(qp::api::handle_alternatives(nlohmann::json{{"sides", *sides}}.dump(), config));
+  }
+  auto sides = parse_side_tokens(positional);
+  if (!sides) return usage_error("unknown command " + command + " (see --help)");
+  const std::string body = nlohmann::json{{"sides", *sides}}.dump();
+  Response r = qp::api::handle_quadrangulate(body, config);
+  if (r.status < 400 && !obj_path.empty()) {
+    if (!write_file(obj_path, qp::api::handle_quadrangulate(body, config, qp::api::Format::kObj).body)) {
+      return usage_error("cannot write " + obj_path);
+    }
+  }
+  if (r.status < 400 && !svg_path.empty()) {
+    if (!write_file(svg_path, qp::api::handle_quadrangulate(body, config, qp::api::Format::kSvg).body)) {
+      return usage_error("cannot write " + svg_path);
+    }
+  }
+  return emit(r);
+}

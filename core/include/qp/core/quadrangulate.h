@@ -1,0 +1,47 @@
+#pragma once
+// The whole pipeline: validate -> select (or check an explicit choice) -> build topology ->
+// place vertices.
+
+#include <optional>
+#include <vector>
+
+#include "qp/core/catalogue.h"
+#include "qp/core/place_vertices.h"
+#include "qp/core/result.h"
+#include "qp/core/types.h"
+
+namespace qp {
+
+struct QuadrangulateOptions {
+  Limits limits;
+  BoundarySpec boundary;
+  bool positions = true;  ///< false leaves every vertex at the origin (topology only)
+};
+
+/// A filled patch.
+struct Quadrangulation {
+  std::vector<int> sides;
+  PatternChoice choice;
+  const Pattern* pattern = nullptr;
+  int irregular_count = 0;
+  QuadMesh mesh;
+  std::vector<Singularity> singularities;
+};
+
+/// Checks an explicit choice for the input. Errors: kInvalidField (unknown pattern id for N,
+/// permutation out of 0..2N-1, wrong number of values; field "pattern.id" etc.),
+/// kInfeasibleChoice (negative values, or the pattern's equations fail for these sides).
+std::optional<Error> check_choice(const std::vector<int>& sides, const PatternChoice& choice);
+
+/// Builds the mesh of an already valid choice (no checks beyond the boundary spec).
+Result<Quadrangulation> realise(const std::vector<int>& sides, const PatternChoice& choice,
+                                const QuadrangulateOptions& options = {});
+
+/// Default selection then mesh. Errors: those of validate_sides and boundary_positions.
+Result<Quadrangulation> quadrangulate(const std::vector<int>& sides, const QuadrangulateOptions& options = {});
+
+/// Explicit choice then mesh. Errors: those of validate_sides, check_choice, boundary_positions.
+Result<Quadrangulation> quadrangulate(const std::vector<int>& sides, const PatternChoice& choice,
+                                      const QuadrangulateOptions& options = {});
+
+}  // namespace qp

@@ -1,0 +1,38 @@
+#pragma once
+// Selection stage: which (pattern, permutation, parameters) fills the input. Each pattern's
+// default recipe runs as integer programs (paper section 2.3, catalogue README section 6).
+
+#include <optional>
+#include <vector>
+
+#include "qp/core/catalogue.h"
+#include "qp/core/result.h"
+#include "qp/core/types.h"
+
+namespace qp {
+
+/// How a recipe treats its extra constraints.
+enum class RecipeMode {
+  kStrict,               ///< centring, extra constraints, objective: the default selection
+  kFallbackToEqualities  ///< as kStrict; if that fails but A.v = b alone is feasible, optimise
+                         ///< the same objective under A.v = b only (used to list alternatives)
+};
+
+/// Runs the pattern's default recipe for the input as the pattern sees it (`permuted` =
+/// l o pi). Returns the parameter vector, or nullopt when the pattern does not fit.
+std::optional<std::vector<long long>> run_recipe(const Pattern& pattern, const std::vector<int>& permuted,
+                                                 RecipeMode mode = RecipeMode::kStrict);
+
+/// Checks the input against the limits. Errors: kUnsupportedSides, kSideTooSmall,
+/// kOddTotal, kTooFewEdges, kTooLarge (field "sides").
+std::optional<Error> validate_sides(const std::vector<int>& sides, const Limits& limits);
+
+/// The paper's default choice: patterns in the default order, permutations 0..2N-1, first
+/// success wins. Errors: those of validate_sides, and kNoPattern (never for valid N <= 6).
+Result<PatternChoice> select_default(const std::vector<int>& sides, const Limits& limits = {});
+
+/// True when the pattern's equations A.v + constant = l' hold exactly (l' = permuted input).
+bool satisfies_equations(const Pattern& pattern, const std::vector<int>& permuted,
+                         const std::vector<long long>& values);
+
+}  // namespace qp

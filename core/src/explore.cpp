@@ -1,0 +1,190 @@
+#include "qp/core/explore.h"
+
+#include <algorithm>
+#include <deque>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+#include <unordered_map>
+
+#include "qp/core/build_topology.h"
+#include "qp/core/catalogue.h"
+#include "qp/core/ilp.h"
+#include "qp/core/select_pattern.h"
+
+namespace qp {
+namespace {
+
+bool same_column(const Pattern& p, int a, int b) { return p.columns[a] == p.columns[b]; }
+
+}  // namespace
+
+std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces, const std::vector<int>& corners,
+                               const std::vector<std::vector<int>>& sides) {
+  std::unordered_map<long long, std::pair<int, int>> halfedge;  // (from, to) -> (face, slot)
+  halfedge.reserve(faces.size() * 4);
+  auto key = [](int a, int b) { return (static_cast<long long>(a) << 32) | static_cast<unsigned>(b); };
+  for (size_t f = 0; f < faces.size(); ++f) {
+    for (int k = 0; k < 4; ++k) halfedge[key(faces[f][k], faces[f][(k + 1) % 4])] = {static_cast<int>(f), k};
+  }
+  std::vector<int> label(num_vertices, -1);
+  std::vector<char> seen(faces.size(), 0);
+  std::vector<int> out;
+  out.reserve(faces.size() * 4 + corners.size());
+  int next = 0;
+  std::deque<std::pair<int, int>> queue;
+  auto start = halfedge.find(key(sides[0][0], sides[0][1]));
+  if (start != halfedge.end()) queue.push_back(start->second);
+  while (!queue.empty()) {
+    auto [f, k] = queue.front();
+    queue.pop_front();
+    if (seen[f]) continue;
+    seen[f] = 1;
+    for (int t = 0; t < 4; ++t) {
+      int v = faces[f][(k + t) % 4];
+      if (label[v] < 0) label[v] = next++;
+      out.push_back(label[v]);
+    }
+    for (int t = 0; t < 4; ++t) {
+      const int a = faces[f][(k + t) % 4], b = faces[f][(k + t + 1) % 4];
+      auto it = halfedge.find(key(b, a));
+      if (it != halfedge.end() && !seen[it->second.first]) queue.push_back(it->second);
+    }
+  }
+  for (int c : corners) out.push_back(c >= 0 && c < num_vertices ? label[c] : -1);
+  return out;
+}
+
+Result<std::vector<Alternative>> list_alternatives(const std::vector<int>& sides, const Limits& limits) {
+  if (auto err = validate_sides(sides, limits)) return *err;
+  const int n = static_cast<int>(sides.size());
+  std::vector<Alternative> found;
+  for (const Pattern* p : patterns_for(n)) {
+    for (int r = 0; r < 2 * n; ++r) {
+      const auto permuted = permute_sides(sides, r);
+      bool relaxed = false;
+      auto v = run_recipe(*p, permuted, RecipeMode::kStrict);
+      if (!v) {
+        v = run_recipe(*p, permuted, RecipeMode::kFallbackToEqualities);
+        relaxed = v.has_value();
+      }
+      if (!v) continue;
+      Alternative a;
+      a.choice = {p->id(), r, std::move(*v)};
+      a.irregular_count = p->irregular_count();
+      a.relaxed = relaxed;
+      found.push_back(std::move(a));
+    }
+  }
+  std::stable_sort(found.begin(), found.end(), [](const Alternative& a, const Alternative& b) {
+    return std::tie(a.irregular_count, a.choice.id, a.choice.permutation) <
+           std::tie(b.irregular_count, b.choice.id, b.choice.permutation);
+  });
+  std::set<std::vector<int>> keys;
+  std::vector<Alternative> out;
+  for (auto& a : found) {
+    const Pattern* p = find_pattern(n, a.choice.id);
+    Topology t = build_topology(*p, a.choice.variables, a.choice.permutation);
+    if (!keys.insert(canonical_key(t.num_vertices, t.faces, t.corners, t.sides)).second) continue;
+    a.face_count = static_cast<int>(t.faces.size());
+    a.vertex_count = t.num_vertices;
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
+Result<PatternChoice> adjust(const std::vector<int>& sides, const PatternChoice& choice, int k, Direction direction) {
+  const int n = static_cast<int>(sides.size());
+  const Pattern* p = find_pattern(n, choice.id);
+  const int m = p->num_params;
+  const auto permuted = permute_sides(sides, choice.permutation);
+  const auto& cur = choice.variables;
+  if (direction == Direction::kDecrease && cur[k] == 0) {
+    return make_error(ErrorCode::kAdjustmentInfeasible,
+                      "variable " + p->data.parameters[k] + " is already 0 and cannot decrease", "variable");
+  }
+  // Variables: v_0..v_{m-1}, then w_0..w_{m-1} with w_j >= |v_j - cur_j|.
+  IntegerProgram ip = IntegerProgram::with_vars(2 * m);
+  ip.maximize = false;
+  for (int j = 0; j < m; ++j) ip.objective[m + j] = 1.0;
+  for (int s = 0; s < n; ++s) {
+    LinearConstraint row;
+    row.relation = LinearConstraint::Relation::kEqual;
+    row.rhs = permuted[s] - p->constant[s];
+    row.coeffs.assign(2 * m, 0);
+    for (int j = 0; j < m; ++j) row.coeffs[j] = p->columns[j][s];
+    ip.rows.push_back(std::move(row));
+  }
+  for (int j = 0; j < m; ++j) {
+    LinearConstraint up, down;
+    up.coeffs.assign(2 * m, 0);
+    up.coeffs[j] = 1;
+    up.coeffs[m + j] = -1;
+    up.rhs = static_cast<int>(cur[j]);
+    down.coeffs.assign(2 * m, 0);
+    down.coeffs[j] = -1;
+    down.coeffs[m + j] = -1;
+    down.rhs = -static_cast<int>(cur[j]);
+    ip.rows.push_back(std::move(up));
+    ip.rows.push_back(std::move(down));
+  }
+  if (direction == Direction::kIncrease) {
+    ip.lower[k] = cur[k] + 1;
+  } else {
+    ip.upper[k] = cur[k] - 1;
+  }
+  auto sol = solve_integer_program(ip);
+  if (!sol) {
+    return make_error(ErrorCode::kAdjustmentInfeasible,
+                      "no parameter values for these sides let " + p->data.parameters[k] +
+                          (direction == Direction::kIncrease ? " increase" : " decrease"),
+                      "variable");
+  }
+  PatternChoice next = choice;
+  next.variables.assign(sol->begin(), sol->begin() + m);
+  if (!satisfies_equations(*p, permuted, next.variables)) {
+    throw std::logic_error("adjust produced values that violate the equations");
+  }
+  return next;
+}
+
+Result<PatternChoice> transfer(const std::vector<int>& sides, const PatternChoice& choice, int from, int to) {
+  const Pattern* p = find_pattern(static_cast<int>(sides.size()), choice.id);
+  const auto& names = p->data.parameters;
+  if (from == to) {
+    return make_error(ErrorCode::kTransferInfeasible, "a transfer needs two different variables", "to");
+  }
+  if (!same_column(*p, from, to)) {
+    return make_error(ErrorCode::kTransferInfeasible,
+                      names[from] + " and " + names[to] +
+                          " change the sides differently (their constraint columns differ), so a unit "
+                          "cannot move between them",
+                      "to");
+  }
+  if (choice.variables[from] <= 0) {
+    return make_error(ErrorCode::kTransferInfeasible, names[from] + " is 0: there is no unit to move", "from");
+  }
+  PatternChoice next = choice;
+  --next.variables[from];
+  ++next.variables[to];
+  return next;
+}
+
+Controls controls(const std::vector<int>& sides, const PatternChoice& choice) {
+  const Pattern* p = find_pattern(static_cast<int>(sides.size()), choice.id);
+  Controls c;
+  const int m = p->num_params;
+  c.can_increase.assign(m, false);
+  c.can_decrease.assign(m, false);
+  for (int j = 0; j < m; ++j) {
+    c.can_increase[j] = adjust(sides, choice, j, Direction::kIncrease).ok();
+    c.can_decrease[j] = choice.variables[j] > 0 && adjust(sides, choice, j, Direction::kDecrease).ok();
+    for (int t = 0; t < m; ++t) {
+      if (t != j && choice.variables[j] > 0 && same_column(*p, j, t)) c.transfers.push_back({j, t});
+    }
+  }
+  return c;
+}
+
+}  // namespace qp

@@ -1,0 +1,80 @@
+#include "qp/core/quadrangulate.h"
+
+#include <stdexcept>
+#include <string>
+
+#include "qp/core/build_topology.h"
+#include "qp/core/select_pattern.h"
+
+namespace qp {
+
+std::optional<Error> check_choice(const std::vector<int>& sides, const PatternChoice& choice) {
+  const int n = static_cast<int>(sides.size());
+  const Pattern* p = find_pattern(n, choice.id);
+  if (!p) {
+    return make_error(ErrorCode::kInvalidField,
+                      "there is no pattern " + std::to_string(choice.id) + " for " + std::to_string(n) + " sides",
+                      "pattern.id");
+  }
+  if (choice.permutation < 0 || choice.permutation >= 2 * n) {
+    return make_error(ErrorCode::kInvalidField,
+                      "permutation must be between 0 and " + std::to_string(2 * n - 1), "pattern.permutation");
+  }
+  if (static_cast<int>(choice.variables.size()) != p->num_params) {
+    return make_error(ErrorCode::kInvalidField,
+                      "pattern " + p->key() + " has " + std::to_string(p->num_params) + " variables",
+                      "pattern.variables");
+  }
+  for (int j = 0; j < p->num_params; ++j) {
+    if (choice.variables[j] < 0) {
+      return make_error(ErrorCode::kInfeasibleChoice,
+                        "variable " + p->data.parameters[j] + " is negative; variables are non-negative integers",
+                        "pattern.variables." + p->data.parameters[j]);
+    }
+  }
+  if (!satisfies_equations(*p, permute_sides(sides, choice.permutation), choice.variables)) {
+    return make_error(ErrorCode::kInfeasibleChoice,
+                      "these variables do not give the requested sides with pattern " + p->key() +
+                          " and permutation " + std::to_string(choice.permutation),
+                      "pattern.variables");
+  }
+  return std::nullopt;
+}
+
+Result<Quadrangulation> realise(const std::vector<int>& sides, const PatternChoice& choice,
+                                const QuadrangulateOptions& options) {
+  const int n = static_cast<int>(sides.size());
+  Quadrangulation out;
+  out.sides = sides;
+  out.choice = choice;
+  out.pattern = find_pattern(n, choice.id);
+  out.irregular_count = out.pattern->irregular_count();
+  Topology topo = build_topology(*out.pattern, choice.variables, choice.permutation);
+  if (options.positions) {
+    auto boundary = boundary_positions(sides, options.boundary);
+    if (!boundary) return boundary.error();
+    out.mesh.vertices = place_vertices(topo, *boundary);
+  } else {
+    out.mesh.vertices.assign(topo.num_vertices, Vec3{0, 0, 0});
+  }
+  out.mesh.faces = std::move(topo.faces);
+  out.mesh.corners = std::move(topo.corners);
+  out.mesh.sides = std::move(topo.sides);
+  out.singularities = std::move(topo.singularities);
+  return out;
+}
+
+Result<Quadrangulation> quadrangulate(const std::vector<int>& sides, const QuadrangulateOptions& options) {
+  auto choice = select_default(sides, options.limits);
+  if (!choice) return choice.error();
+  return realise(sides, *choice, options);
+}
+
+Result<Quadrangulation> quadrangulate(const std::vector<int>& sides, const PatternChoice& choice,
+                                      const QuadrangulateOptions& options) {
+  if (auto err = validate_sides(sides, options.limits)) return *err;
+  if (auto err = check_choice(sides, choice)) return *err;
+  return realise(sides, choice, options);
+}
+
+}  // namespace qp

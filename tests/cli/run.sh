@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Command-line contract of `quadpatch`: output shapes, exit codes, files written.
+# Usage: tests/cli/run.sh BIN_DIR
+set -uo pipefail
+bin="${1:-build/bin}/quadpatch"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+check() {  # check NAME COMMAND...: passes when the command succeeds
+  local name=$1
+  shift
+  if "$@"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $name"
+  fi
+}
+
+"$bin" 3 5 2 4 --obj "$tmp/a.obj" --svg "$tmp/a.svg" >"$tmp/out.json" 2>"$tmp/err"
+check "exit 0 on valid input" test $? -eq 0
+check "sides echoed" test "$(jq -c .sides "$tmp/out.json")" = "[3,5,2,4]"
+check "pattern 4_1 chosen" test "$(jq -r .pattern.key "$tmp/out.json")" = "4_1"
+check "every face a quad" test "$(jq '[.mesh.faces[] | length] | unique' -c "$tmp/out.json")" = "[4]"
+check "side lengths as requested" test "$(jq -c '[.mesh.sides[] | length - 1]' "$tmp/out.json")" = "[3,5,2,4]"
+check "three components per vertex" test "$(jq -c '[.mesh.vertices[] | length] | unique' "$tmp/out.json")" = "[3]"
+check "singularities match the pattern" test \
+  "$(jq '.singularities | length' "$tmp/out.json")" = "$(jq .pattern.irregular_vertices "$tmp/out.json")"
+check "obj vertex count" test "$(grep -c '^v ' "$tmp/a.obj")" = "$(jq '.mesh.vertices | length' "$tmp/out.json")"
+check "obj face count" test "$(grep -c '^f ' "$tmp/a.obj")" = "$(jq '.mesh.faces | length' "$tmp/out.json")"
+check "svg written" grep -q '<svg' "$tmp/a.svg"
+
+"$bin" 3 5 2 3 >"$tmp/out" 2>"$tmp/err"
+check "odd total exits 2" test $? -eq 2
+check "odd total error on stderr" test "$(jq -r .error.code "$tmp/err")" = "odd_total"
+check "nothing on stdout for an error" test ! -s "$tmp/out"
+"$bin" 1 1 >/dev/null 2>"$tmp/err"
+check "too_few_edges" test "$(jq -r .error.code "$tmp/err")" = "too_few_edges"
+"$bin" 2 0 2 >/dev/null 2>"$tmp/err"
+check "side_too_small" test "$(jq -r .error.code "$tmp/err")" = "side_too_small"
+"$bin" 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1 >/dev/null 2>"$tmp/err"
+check "unsupported_sides" test "$(jq -r .error.code "$tmp/err")" = "unsupported_sides"
+"$bin" 3 x 2 >/dev/null 2>"$tmp/err"
+check "non-numeric side is invalid_field" test "$(jq -r .error.code "$tmp/err")" = "invalid_field"
+"$bin" --max-total 10 6 6 >/dev/null 2>"$tmp/err"
+check "too_large with a cap" test "$(jq -r .error.code "$tmp/err")" = "too_large"
+
+printf '3 5 2 4\n1 1\n\n4,4,4,4\n3 x\n' | "$bin" batch >"$tmp/batch" 2>/dev/null
+check "batch exits 2 when a line failed" test $? -eq 2
+check "batch one line per input" test "$(wc -l <"$tmp/batch")" -eq 4
+check "batch keeps order" test "$(jq -sc '[.[] | .pattern.key // .error.code]' "$tmp/batch")" = \
+  '["4_1","too_few_edges","4_0","invalid_field"]'
+
+"$bin" alternatives 3 5 2 4 >"$tmp/alt" 2>/dev/null
+check "alternatives listed" test "$(jq '.alternatives | length' "$tmp/alt")" -ge 1
+
+echo '{"sides":[8,6,4,10]}' | "$bin" quadrangulate >"$tmp/q" 2>/dev/null
+check "quadrangulate from stdin" test "$(jq -c .sides "$tmp/q")" = "[8,6,4,10]"
+pattern=$(jq -c '.pattern | {id, permutation, variables}' "$tmp/q")
+var=$(jq -r '.pattern.variables | keys[0]' "$tmp/q")
+echo "{\"sides\":[8,6,4,10],\"pattern\":$pattern,\"variable\":\"$var\",\"direction\":\"increase\"}" | "$bin" adjust >"$tmp/adj" 2>"$tmp/err"
+code=$?
+check "adjust answers a result or adjustment_infeasible" test $code -eq 0 -o "$(jq -r .error.code "$tmp/err" 2>/dev/null)" = "adjustment_infeasible"
+echo 'not json' | "$bin" transfer >/dev/null 2>"$tmp/err"
+check "transfer with a bad body: malformed_json" test "$(jq -r .error.code "$tmp/err")" = "malformed_json"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,9 @@
+add_executable(qp_core_tests
+  catalogue_test.cpp
+  pattern_test.cpp
+  sweep_test.cpp)
+target_link_libraries(qp_core_tests PRIVATE qp::core nlohmann_json::nlohmann_json GTest::gtest_main qp_flags)
+target_compile_definitions(qp_core_tests PRIVATE
+  QP_PROJECT_CATALOGUE="${PROJECT_SOURCE_DIR}/core/data/catalogue.json"
+  QP_SHARED_CATALOGUE="${PROJECT_SOURCE_DIR}/../shared/patterns/catalogue.json")
+gtest_discover_tests(qp_core_tests DISCOVERY_TIMEOUT 60)
