@@ -40,7 +40,9 @@ int emit(const Response& r) {
 }
 
 int usage_error(const std::string& message) {
-  std::cerr << qp::api::error_body(qp::make_error(qp::ErrorCode::kInvalidField, message, "arguments")) << "\n";
+  std::cerr << qp::api::error_body(
+                   qp::make_error(qp::ErrorCode::kInvalidField, message, "arguments"))
+            << "\n";
   return 2;
 }
 
@@ -64,7 +66,9 @@ std::vector<std::string> split_line(const std::string& line) {
   return {std::istream_iterator<std::string>(in), std::istream_iterator<std::string>()};
 }
 
-std::string read_stdin() { return {std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()}; }
+std::string read_stdin() {
+  return {std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
+}
 
 bool write_file(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -117,9 +121,10 @@ int main(int argc, char** argv) {
       const auto tokens = split_line(line);
       if (tokens.empty()) continue;
       auto sides = parse_side_tokens(tokens);
-      Response r = sides ? qp::api::handle_quadrangulate(nlohmann::json{{"sides", *sides}}.dump(), config)
-                         : qp::api::error_response(qp::ErrorCode::kInvalidField,
-                                                   "a line must hold integers (the side counts)", "sides");
+      Response r =
+          sides ? qp::api::handle_quadrangulate(nlohmann::json{{"sides", *sides}}.dump(), config)
+                : qp::api::error_response(qp::ErrorCode::kInvalidField,
+                                          "a line must hold integers (the side counts)", "sides");
       if (r.status >= 400) status = 2;
       std::cout << r.body << "\n";
     }
@@ -135,12 +140,14 @@ int main(int argc, char** argv) {
   const std::string body = nlohmann::json{{"sides", *sides}}.dump();
   Response r = qp::api::handle_quadrangulate(body, config);
   if (r.status < 400 && !obj_path.empty()) {
-    if (!write_file(obj_path, qp::api::handle_quadrangulate(body, config, qp::api::Format::kObj).body)) {
+    if (!write_file(obj_path,
+                    qp::api::handle_quadrangulate(body, config, qp::api::Format::kObj).body)) {
       return usage_error("cannot write " + obj_path);
     }
   }
   if (r.status < 400 && !svg_path.empty()) {
-    if (!write_file(svg_path, qp::api::handle_quadrangulate(body, config, qp::api::Format::kSvg).body)) {
+    if (!write_file(svg_path,
+                    qp::api::handle_quadrangulate(body, config, qp::api::Format::kSvg).body)) {
       return usage_error("cannot write " + svg_path);
     }
   }

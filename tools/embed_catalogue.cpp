@@ -79,8 +79,9 @@ int main(int argc, char** argv) {
     first = true;
     for (const auto& c : r.at("extra_constraints")) {
       std::string rel = c.at("relation");
-      std::string relation = rel == "<=" ? "R::kLessEqual" : rel == ">=" ? "R::kGreaterEqual"
-                                                                           : "R::kEqual";
+      std::string relation = rel == "<="   ? "R::kLessEqual"
+                             : rel == ">=" ? "R::kGreaterEqual"
+                                           : "R::kEqual";
       out << (first ? "" : ", ") << "{" << int_list(c.at("coeffs")) << ", " << relation << ", "
           << c.at("rhs").get<int>() << "}";
       first = false;

@@ -31,10 +31,15 @@ nlohmann::ordered_json result_json(const Quadrangulation& q) {
   nlohmann::ordered_json faces = nlohmann::ordered_json::array();
   for (const auto& f : q.mesh.faces) faces.push_back({f[0], f[1], f[2], f[3]});
   nlohmann::ordered_json sing = nlohmann::ordered_json::array();
-  for (const auto& s : q.singularities) sing.push_back({{"vertex", s.vertex}, {"valence", s.valence}});
+  for (const auto& s : q.singularities)
+    sing.push_back({{"vertex", s.vertex}, {"valence", s.valence}});
   return {{"sides", q.sides},
           {"pattern", choice_json(n, q.choice)},
-          {"mesh", {{"vertices", verts}, {"faces", faces}, {"corners", q.mesh.corners}, {"sides", q.mesh.sides}}},
+          {"mesh",
+           {{"vertices", verts},
+            {"faces", faces},
+            {"corners", q.mesh.corners},
+            {"sides", q.mesh.sides}}},
           {"singularities", sing}};
 }
 
@@ -46,7 +51,8 @@ nlohmann::ordered_json alternative_json(int num_sides, const Alternative& a) {
   return j;
 }
 
-nlohmann::ordered_json controls_json(int num_sides, const PatternChoice& choice, const Controls& c) {
+nlohmann::ordered_json controls_json(int num_sides, const PatternChoice& choice,
+                                     const Controls& c) {
   const Pattern* p = find_pattern(num_sides, choice.id);
   nlohmann::ordered_json vars = nlohmann::ordered_json::object();
   for (int j = 0; j < p->num_params; ++j) {
@@ -79,11 +85,16 @@ namespace {
 
 const char* valence_colour(int valence) {
   switch (valence) {
-    case 3: return "#2f6fdf";  // blue, as in the paper
-    case 5: return "#f2c400";  // yellow, as in the paper
-    case 2: return "#1faa59";
-    case 6: return "#e0441b";
-    default: return "#9b30d9";
+    case 3:
+      return "#2f6fdf";  // blue, as in the paper
+    case 5:
+      return "#f2c400";  // yellow, as in the paper
+    case 2:
+      return "#1faa59";
+    case 6:
+      return "#e0441b";
+    default:
+      return "#9b30d9";
   }
 }
 
@@ -103,31 +114,38 @@ std::string to_svg(const Quadrangulation& q) {
   const double size = 512, margin = 24, scale = (size - 2 * margin) / extent;
   auto px = [&](const Vec3& v) { return margin + (v[0] - lo_x) * scale; };
   auto py = [&](const Vec3& v) { return size - margin - (v[1] - lo_y) * scale; };  // y up
-  const double dot = std::clamp(160.0 / std::sqrt(static_cast<double>(verts.size()) + 1.0), 2.0, 7.0);
+  const double dot =
+      std::clamp(160.0 / std::sqrt(static_cast<double>(verts.size()) + 1.0), 2.0, 7.0);
   std::string out;
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" viewBox=\"0 0 %g %g\">\n",
+                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" viewBox=\"0 "
+                "0 %g %g\">\n",
                 size, size, size, size);
   out += buf;
-  out += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n<g class=\"faces\" fill=\"#dfe8f5\" stroke=\"#33415c\" "
-         "stroke-width=\"1\" stroke-linejoin=\"round\">\n";
+  out +=
+      "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n<g class=\"faces\" "
+      "fill=\"#dfe8f5\" stroke=\"#33415c\" "
+      "stroke-width=\"1\" stroke-linejoin=\"round\">\n";
   for (const auto& f : q.mesh.faces) {
-    std::snprintf(buf, sizeof buf, "<polygon points=\"%.2f,%.2f %.2f,%.2f %.2f,%.2f %.2f,%.2f\"/>\n", px(verts[f[0]]),
-                  py(verts[f[0]]), px(verts[f[1]]), py(verts[f[1]]), px(verts[f[2]]), py(verts[f[2]]),
-                  px(verts[f[3]]), py(verts[f[3]]));
+    std::snprintf(buf, sizeof buf,
+                  "<polygon points=\"%.2f,%.2f %.2f,%.2f %.2f,%.2f %.2f,%.2f\"/>\n",
+                  px(verts[f[0]]), py(verts[f[0]]), px(verts[f[1]]), py(verts[f[1]]),
+                  px(verts[f[2]]), py(verts[f[2]]), px(verts[f[3]]), py(verts[f[3]]));
     out += buf;
   }
   out += "</g>\n<g class=\"corners\" fill=\"none\" stroke=\"#d7263d\" stroke-width=\"2\">\n";
   for (int c : q.mesh.corners) {
-    std::snprintf(buf, sizeof buf, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\"/>\n", px(verts[c]), py(verts[c]),
-                  dot + 2);
+    std::snprintf(buf, sizeof buf, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\"/>\n", px(verts[c]),
+                  py(verts[c]), dot + 2);
     out += buf;
   }
   out += "</g>\n<g class=\"singularities\" stroke=\"#000000\" stroke-width=\"0.8\">\n";
   for (const auto& s : q.singularities) {
-    std::snprintf(buf, sizeof buf, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\" fill=\"%s\" data-valence=\"%d\"/>\n",
-                  px(verts[s.vertex]), py(verts[s.vertex]), dot, valence_colour(s.valence), s.valence);
+    std::snprintf(buf, sizeof buf,
+                  "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\" fill=\"%s\" data-valence=\"%d\"/>\n",
+                  px(verts[s.vertex]), py(verts[s.vertex]), dot, valence_colour(s.valence),
+                  s.valence);
     out += buf;
   }
   out += "</g>\n</svg>\n";

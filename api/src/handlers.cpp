@@ -58,18 +58,22 @@ Result<json> parse_body(std::string_view body, const ApiConfig& config) {
     return make_error(ErrorCode::kMalformedJson, "the request body is empty; send a JSON object");
   }
   if (nesting_depth(body) > config.max_depth) {
-    return make_error(ErrorCode::kMalformedJson,
-                      "the request nests deeper than " + std::to_string(config.max_depth) + " levels");
+    return make_error(ErrorCode::kMalformedJson, "the request nests deeper than " +
+                                                     std::to_string(config.max_depth) + " levels");
   }
   json j = json::parse(body.begin(), body.end(), nullptr, false);
-  if (j.is_discarded()) return make_error(ErrorCode::kMalformedJson, "the request body is not valid JSON");
-  if (!j.is_object()) return make_error(ErrorCode::kInvalidField, "the request body must be a JSON object");
+  if (j.is_discarded())
+    return make_error(ErrorCode::kMalformedJson, "the request body is not valid JSON");
+  if (!j.is_object())
+    return make_error(ErrorCode::kInvalidField, "the request body must be a JSON object");
   return j;
 }
 
-std::optional<Error> only_fields(const json& obj, std::initializer_list<const char*> allowed, const std::string& where) {
+std::optional<Error> only_fields(const json& obj, std::initializer_list<const char*> allowed,
+                                 const std::string& where) {
   for (const auto& item : obj.items()) {
-    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return item.key() == a; }) == allowed.end()) {
+    if (std::find_if(allowed.begin(), allowed.end(),
+                     [&](const char* a) { return item.key() == a; }) == allowed.end()) {
       const std::string name = where.empty() ? item.key() : where + "." + item.key();
       return make_error(ErrorCode::kInvalidField, "unknown field " + name, name);
     }
@@ -80,7 +84,8 @@ std::optional<Error> only_fields(const json& obj, std::initializer_list<const ch
 // An integer field (JSON integer, or a float with an integral value is refused).
 Result<long long> read_integer(const json& v, const std::string& field) {
   if (v.is_number_unsigned()) {
-    if (v.get<unsigned long long>() > static_cast<unsigned long long>(std::numeric_limits<long long>::max())) {
+    if (v.get<unsigned long long>() >
+        static_cast<unsigned long long>(std::numeric_limits<long long>::max())) {
       return field_error(field, "is out of range");
     }
     return static_cast<long long>(v.get<unsigned long long>());
@@ -98,13 +103,17 @@ Result<bool> read_bool(const json& obj, const char* name, bool fallback) {
 
 Result<std::vector<int>> read_sides(const json& obj, const ApiConfig& config) {
   auto it = obj.find("sides");
-  if (it == obj.end()) return make_error(ErrorCode::kInvalidField, "sides is required: an array of edge counts", "sides");
+  if (it == obj.end())
+    return make_error(ErrorCode::kInvalidField, "sides is required: an array of edge counts",
+                      "sides");
   if (!it->is_array()) return field_error("sides", "must be an array of integers");
   const auto& arr = *it;
-  if (arr.size() < static_cast<size_t>(config.limits.min_sides) || arr.size() > static_cast<size_t>(config.limits.max_sides)) {
+  if (arr.size() < static_cast<size_t>(config.limits.min_sides) ||
+      arr.size() > static_cast<size_t>(config.limits.max_sides)) {
     return make_error(ErrorCode::kUnsupportedSides,
                       "a patch needs between " + std::to_string(config.limits.min_sides) + " and " +
-                          std::to_string(config.limits.max_sides) + " sides, got " + std::to_string(arr.size()),
+                          std::to_string(config.limits.max_sides) + " sides, got " +
+                          std::to_string(arr.size()),
                       "sides");
   }
   std::vector<int> sides;
@@ -118,7 +127,8 @@ Result<std::vector<int>> read_sides(const json& obj, const ApiConfig& config) {
     }
     if (*v < 1) {
       return make_error(ErrorCode::kSideTooSmall,
-                        "side " + std::to_string(i) + " has " + std::to_string(*v) + " edges; every side needs at least 1",
+                        "side " + std::to_string(i) + " has " + std::to_string(*v) +
+                            " edges; every side needs at least 1",
                         "sides");
     }
     if (*v > config.limits.max_total) {
@@ -136,7 +146,8 @@ Result<std::vector<int>> read_sides(const json& obj, const ApiConfig& config) {
 }
 
 Result<Vec3> read_point(const json& v, const std::string& field) {
-  if (!v.is_array() || v.size() < 2 || v.size() > 3) return field_error(field, "must be [x, y] or [x, y, z]");
+  if (!v.is_array() || v.size() < 2 || v.size() > 3)
+    return field_error(field, "must be [x, y] or [x, y, z]");
   Vec3 p{0, 0, 0};
   for (size_t d = 0; d < v.size(); ++d) {
     if (!v[d].is_number()) return field_error(field, "must hold numbers");
@@ -150,10 +161,12 @@ Result<BoundarySpec> read_boundary(const json& obj) {
   BoundarySpec spec;
   auto it = obj.find("boundary");
   if (it == obj.end() || it->is_null()) return spec;
-  if (!it->is_object()) return field_error("boundary", "must be {\"corners\": [...]} or {\"points\": [...]}");
+  if (!it->is_object())
+    return field_error("boundary", "must be {\"corners\": [...]} or {\"points\": [...]}");
   if (auto err = only_fields(*it, {"corners", "points"}, "boundary")) return *err;
   const bool has_corners = it->contains("corners"), has_points = it->contains("points");
-  if (has_corners == has_points) return field_error("boundary", "needs exactly one of corners or points");
+  if (has_corners == has_points)
+    return field_error("boundary", "needs exactly one of corners or points");
   const char* name = has_corners ? "corners" : "points";
   spec.kind = has_corners ? BoundarySpec::Kind::kCorners : BoundarySpec::Kind::kPoints;
   const json& list = it->at(name);
@@ -171,35 +184,46 @@ Result<BoundarySpec> read_boundary(const json& obj) {
 Result<PatternChoice> read_choice(const json& obj, const std::vector<int>& sides, bool required) {
   auto it = obj.find("pattern");
   if (it == obj.end() || it->is_null()) {
-    if (required) return make_error(ErrorCode::kInvalidField, "pattern is required: {id, permutation, variables}", "pattern");
+    if (required)
+      return make_error(ErrorCode::kInvalidField,
+                        "pattern is required: {id, permutation, variables}", "pattern");
     return PatternChoice{};  // id -1: use the default selection
   }
   const json& pj = *it;
-  if (!pj.is_object()) return field_error("pattern", "must be an object {id, permutation, variables}");
-  if (auto err = only_fields(pj, {"id", "permutation", "variables", "key", "irregular_vertices"}, "pattern")) return *err;
+  if (!pj.is_object())
+    return field_error("pattern", "must be an object {id, permutation, variables}");
+  if (auto err = only_fields(pj, {"id", "permutation", "variables", "key", "irregular_vertices"},
+                             "pattern"))
+    return *err;
   const int n = static_cast<int>(sides.size());
   PatternChoice c;
-  if (!pj.contains("id")) return make_error(ErrorCode::kInvalidField, "pattern.id is required", "pattern.id");
+  if (!pj.contains("id"))
+    return make_error(ErrorCode::kInvalidField, "pattern.id is required", "pattern.id");
   auto id = read_integer(pj["id"], "pattern.id");
   if (!id) return id.error();
   const Pattern* p = (*id >= 0 && *id < 64) ? find_pattern(n, static_cast<int>(*id)) : nullptr;
   if (!p) {
-    return make_error(ErrorCode::kInvalidField,
-                      "there is no pattern " + std::to_string(*id) + " for " + std::to_string(n) + " sides", "pattern.id");
+    return make_error(
+        ErrorCode::kInvalidField,
+        "there is no pattern " + std::to_string(*id) + " for " + std::to_string(n) + " sides",
+        "pattern.id");
   }
   c.id = p->id();
   if (!pj.contains("permutation")) {
-    return make_error(ErrorCode::kInvalidField, "pattern.permutation is required", "pattern.permutation");
+    return make_error(ErrorCode::kInvalidField, "pattern.permutation is required",
+                      "pattern.permutation");
   }
   auto perm = read_integer(pj["permutation"], "pattern.permutation");
   if (!perm) return perm.error();
   if (*perm < 0 || *perm >= 2 * n) {
-    return make_error(ErrorCode::kInvalidField, "pattern.permutation must be between 0 and " + std::to_string(2 * n - 1),
+    return make_error(ErrorCode::kInvalidField,
+                      "pattern.permutation must be between 0 and " + std::to_string(2 * n - 1),
                       "pattern.permutation");
   }
   c.permutation = static_cast<int>(*perm);
   if (!pj.contains("variables") || !pj["variables"].is_object()) {
-    return field_error("pattern.variables", "must be an object naming every variable of pattern " + p->key());
+    return field_error("pattern.variables",
+                       "must be an object naming every variable of pattern " + p->key());
   }
   const json& vars = pj["variables"];
   c.variables.assign(p->num_params, 0);
@@ -208,33 +232,39 @@ Result<PatternChoice> read_choice(const json& obj, const std::vector<int>& sides
     if (j < 0) {
       std::string names;
       for (const auto& nm : p->data.parameters) names += (names.empty() ? "" : ", ") + nm;
-      return make_error(ErrorCode::kUnknownVariable,
-                        "pattern " + p->key() + " has no variable '" + item.key() + "' (it has " + names + ")",
-                        "pattern.variables." + item.key());
+      return make_error(
+          ErrorCode::kUnknownVariable,
+          "pattern " + p->key() + " has no variable '" + item.key() + "' (it has " + names + ")",
+          "pattern.variables." + item.key());
     }
     auto v = read_integer(item.value(), "pattern.variables." + item.key());
     if (!v) return v.error();
-    if (*v < 0) return field_error("pattern.variables." + item.key(), "must be a non-negative integer");
-    if (*v > 1'000'000'000) return field_error("pattern.variables." + item.key(), "is out of range");
+    if (*v < 0)
+      return field_error("pattern.variables." + item.key(), "must be a non-negative integer");
+    if (*v > 1'000'000'000)
+      return field_error("pattern.variables." + item.key(), "is out of range");
     c.variables[j] = *v;
   }
   for (const auto& nm : p->data.parameters) {
     if (!vars.contains(nm)) {
-      return make_error(ErrorCode::kInvalidField, "pattern.variables is missing " + nm, "pattern.variables." + nm);
+      return make_error(ErrorCode::kInvalidField, "pattern.variables is missing " + nm,
+                        "pattern.variables." + nm);
     }
   }
   if (auto err = check_choice(sides, c)) return *err;
   return c;
 }
 
-Result<int> read_variable_name(const json& obj, const char* field, const std::vector<int>& sides, const PatternChoice& c) {
+Result<int> read_variable_name(const json& obj, const char* field, const std::vector<int>& sides,
+                               const PatternChoice& c) {
   auto it = obj.find(field);
   if (it == obj.end() || !it->is_string()) return field_error(field, "must be a variable name");
   const Pattern* p = find_pattern(static_cast<int>(sides.size()), c.id);
   const int j = p->parameter_index(it->get<std::string>());
   if (j < 0) {
     return make_error(ErrorCode::kUnknownVariable,
-                      "pattern " + p->key() + " has no variable '" + it->get<std::string>() + "'", field);
+                      "pattern " + p->key() + " has no variable '" + it->get<std::string>() + "'",
+                      field);
   }
   return j;
 }
@@ -250,7 +280,8 @@ Response render(const Quadrangulation& q, Format format, const ojson* extra_fiel
       r.body = to_svg(q);
       r.content_type = "image/svg+xml";
       return r;
-    case Format::kJson: break;
+    case Format::kJson:
+      break;
   }
   ojson body = result_json(q);
   if (extra_fields) {
@@ -268,8 +299,9 @@ Response from_error(const Error& e) {
 }
 
 // Builds the result for a decoded, checked choice, with the optional extras.
-Response finish(const std::vector<int>& sides, const PatternChoice& choice, const BoundarySpec& boundary,
-                bool want_alternatives, bool want_controls, const ApiConfig& config, Format format) {
+Response finish(const std::vector<int>& sides, const PatternChoice& choice,
+                const BoundarySpec& boundary, bool want_alternatives, bool want_controls,
+                const ApiConfig& config, Format format) {
   QuadrangulateOptions opts;
   opts.limits = config.limits;
   opts.boundary = boundary;
@@ -289,7 +321,8 @@ Response finish(const std::vector<int>& sides, const PatternChoice& choice, cons
 }
 
 Response quadrangulate_json(const json& j, const ApiConfig& config, Format format) {
-  if (auto err = only_fields(j, {"sides", "pattern", "boundary", "alternatives", "controls"}, "")) return from_error(*err);
+  if (auto err = only_fields(j, {"sides", "pattern", "boundary", "alternatives", "controls"}, ""))
+    return from_error(*err);
   auto sides = read_sides(j, config);
   if (!sides) return from_error(sides.error());
   auto boundary = read_boundary(j);
@@ -346,7 +379,9 @@ Response handle_alternatives(std::string_view body, const ApiConfig& config) {
 Response handle_adjust(std::string_view body, const ApiConfig& config, Format format) {
   auto j = parse_body(body, config);
   if (!j) return from_error(j.error());
-  if (auto err = only_fields(*j, {"sides", "pattern", "variable", "direction", "boundary", "controls", "alternatives"}, "")) {
+  if (auto err = only_fields(
+          *j, {"sides", "pattern", "variable", "direction", "boundary", "controls", "alternatives"},
+          "")) {
     return from_error(*err);
   }
   auto sides = read_sides(*j, config);
@@ -365,7 +400,8 @@ Response handle_adjust(std::string_view body, const ApiConfig& config, Format fo
   if (!alts) return from_error(alts.error());
   auto ctrl = read_bool(*j, "controls", false);
   if (!ctrl) return from_error(ctrl.error());
-  auto next = adjust(*sides, *choice, *var, *dir == "increase" ? Direction::kIncrease : Direction::kDecrease);
+  auto next = adjust(*sides, *choice, *var,
+                     *dir == "increase" ? Direction::kIncrease : Direction::kDecrease);
   if (!next) return from_error(next.error());
   return finish(*sides, *next, *boundary, *alts, *ctrl, config, format);
 }
@@ -373,7 +409,8 @@ Response handle_adjust(std::string_view body, const ApiConfig& config, Format fo
 Response handle_transfer(std::string_view body, const ApiConfig& config, Format format) {
   auto j = parse_body(body, config);
   if (!j) return from_error(j.error());
-  if (auto err = only_fields(*j, {"sides", "pattern", "from", "to", "boundary", "controls", "alternatives"}, "")) {
+  if (auto err = only_fields(
+          *j, {"sides", "pattern", "from", "to", "boundary", "controls", "alternatives"}, "")) {
     return from_error(*err);
   }
   auto sides = read_sides(*j, config);
@@ -400,12 +437,13 @@ Response handle_batch(std::string_view body, const ApiConfig& config) {
   if (!j) return from_error(j.error());
   if (auto err = only_fields(*j, {"requests"}, "")) return from_error(*err);
   auto it = j->find("requests");
-  if (it == j->end() || !it->is_array()) return from_error(field_error("requests", "must be an array of request bodies"));
+  if (it == j->end() || !it->is_array())
+    return from_error(field_error("requests", "must be an array of request bodies"));
   const json& reqs = *it;
   if (reqs.size() > config.max_batch) {
     return from_error(make_error(ErrorCode::kTooLarge,
-                                 "a batch holds at most " + std::to_string(config.max_batch) + " requests, got " +
-                                     std::to_string(reqs.size()),
+                                 "a batch holds at most " + std::to_string(config.max_batch) +
+                                     " requests, got " + std::to_string(reqs.size()),
                                  "requests"));
   }
   std::vector<std::string> parts(reqs.size());
@@ -415,7 +453,8 @@ Response handle_batch(std::string_view body, const ApiConfig& config) {
       const json& r = reqs[i];
       try {
         Response res = r.is_object() ? quadrangulate_json(r, config, Format::kJson)
-                                     : from_error(field_error("requests[" + std::to_string(i) + "]", "must be an object"));
+                                     : from_error(field_error("requests[" + std::to_string(i) + "]",
+                                                              "must be an object"));
         parts[i] = std::move(res.body);
       } catch (const std::exception&) {
         // A bug, not an input error: report it for this entry without taking the batch down.
@@ -423,7 +462,8 @@ Response handle_batch(std::string_view body, const ApiConfig& config) {
       }
     }
   };
-  const unsigned threads = std::max(1u, std::min<unsigned>(config.batch_threads, static_cast<unsigned>(reqs.size())));
+  const unsigned threads =
+      std::max(1u, std::min<unsigned>(config.batch_threads, static_cast<unsigned>(reqs.size())));
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
@@ -451,7 +491,8 @@ Response handle_patterns() {
                       {"columns", p.columns},
                       {"constant", p.constant},
                       {"irregular_vertices", p.irregular_count()},
-                      {"default_order", p.data.default_order < 0 ? ojson(nullptr) : ojson(p.data.default_order)}});
+                      {"default_order",
+                       p.data.default_order < 0 ? ojson(nullptr) : ojson(p.data.default_order)}});
     }
     return dump(ojson{{"patterns", list}});
   }();

@@ -22,7 +22,8 @@ std::vector<int> permute_sides(const std::vector<int>& sides, int permutation) {
   return out;
 }
 
-std::vector<long long> pattern_side_counts(const Pattern& pattern, const std::vector<long long>& values) {
+std::vector<long long> pattern_side_counts(const Pattern& pattern,
+                                           const std::vector<long long>& values) {
   std::vector<long long> l(pattern.constant.begin(), pattern.constant.end());
   for (int j = 0; j < pattern.num_params; ++j) {
     for (int s = 0; s < pattern.num_sides; ++s) l[s] += values[j] * pattern.columns[j][s];
@@ -92,7 +93,8 @@ class TopologyBuilder {
     const auto& fe = pattern_.face_edges[f];
     const int m1 = multiplicity(fe[0]), m2 = multiplicity(fe[1]);
     if (multiplicity(fe[2]) != m1 || multiplicity(fe[3]) != m2) {
-      throw std::logic_error("pattern " + pattern_.key() + ": opposite edges differ in multiplicity");
+      throw std::logic_error("pattern " + pattern_.key() +
+                             ": opposite edges differ in multiplicity");
     }
     // grid[i * (m2 + 1) + j] = P(i, j); i runs a->b, j runs a->d.
     grid_.assign(static_cast<size_t>(m1 + 1) * (m2 + 1), -1);
@@ -109,7 +111,8 @@ class TopologyBuilder {
       for (int j = 1; j < m2; ++j) at(i, j) = next_vertex_++;
     }
     for (int i = 0; i < m1; ++i) {
-      for (int j = 0; j < m2; ++j) faces_.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+      for (int j = 0; j < m2; ++j)
+        faces_.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
     }
   }
 
@@ -171,7 +174,8 @@ class TopologyBuilder {
     topo.faces = std::move(faces_);
     topo.corners.resize(n);
     for (int i = 0; i < n; ++i) topo.corners[i] = topo.sides[i].front();
-    topo.singularities = find_singularities(topo.num_vertices, topo.faces, topo.corners, topo.sides);
+    topo.singularities =
+        find_singularities(topo.num_vertices, topo.faces, topo.corners, topo.sides);
     return topo;
   }
 
@@ -186,7 +190,8 @@ class TopologyBuilder {
 
 }  // namespace
 
-Topology build_topology(const Pattern& pattern, const std::vector<long long>& values, int permutation) {
+Topology build_topology(const Pattern& pattern, const std::vector<long long>& values,
+                        int permutation) {
   return TopologyBuilder(pattern, values).build(permutation);
 }
 

@@ -43,10 +43,12 @@ Pattern derive_pattern(const PatternData& d) {
 
   BaseMesh mesh;
   std::vector<BaseMesh::VertexHandle> vh;
-  for (size_t i = 0; i < d.labels.size(); ++i) vh.push_back(mesh.add_vertex(BaseMesh::Point(0, 0, 0)));
+  for (size_t i = 0; i < d.labels.size(); ++i)
+    vh.push_back(mesh.add_vertex(BaseMesh::Point(0, 0, 0)));
   for (const auto& f : d.faces) {
     std::vector<BaseMesh::VertexHandle> fv = {vh[f[0]], vh[f[1]], vh[f[2]], vh[f[3]]};
-    if (!mesh.add_face(fv).is_valid()) fail(d, "face cannot be added (non-manifold or misoriented)");
+    if (!mesh.add_face(fv).is_valid())
+      fail(d, "face cannot be added (non-manifold or misoriented)");
   }
 
   // Base edges in our own numbering: the OpenMesh edge index, endpoints lower label first.
@@ -102,7 +104,8 @@ Pattern derive_pattern(const PatternData& d) {
       const auto seed = d.seeds[j];
       if (seed[0] < 0) fail(d, "parameter " + d.parameters[j] + " has no seed");
       auto h = mesh.find_halfedge(vh[seed[0]], vh[seed[1]]);
-      if (!h.is_valid() || !mesh.is_boundary(h)) fail(d, "seed of " + d.parameters[j] + " is not a clockwise boundary edge");
+      if (!h.is_valid() || !mesh.is_boundary(h))
+        fail(d, "seed of " + d.parameters[j] + " is not a clockwise boundary edge");
       const int first = mesh.edge_handle(h).idx();
       h = mesh.opposite_halfedge_handle(h);
       p.edge_param[first] = j;
@@ -119,7 +122,8 @@ Pattern derive_pattern(const PatternData& d) {
         }
         h = opp;
       }
-      if (!boundary_edge_side.count(last)) fail(d, "polychord of " + d.parameters[j] + " does not end");
+      if (!boundary_edge_side.count(last))
+        fail(d, "polychord of " + d.parameters[j] + " does not end");
       p.end_sides[j] = {boundary_edge_side.at(first), boundary_edge_side.at(last)};
     }
     p.columns[j][p.end_sides[j][0]] += 1;
@@ -156,7 +160,8 @@ const Pattern* find_pattern(int num_sides, int id) {
 std::vector<int> default_selection_order(int num_sides) {
   std::vector<std::pair<int, int>> order;
   for (const auto& p : patterns()) {
-    if (p.num_sides == num_sides && p.data.default_order >= 0) order.push_back({p.data.default_order, p.id()});
+    if (p.num_sides == num_sides && p.data.default_order >= 0)
+      order.push_back({p.data.default_order, p.id()});
   }
   std::sort(order.begin(), order.end());
   std::vector<int> ids;

@@ -20,13 +20,17 @@ bool same_column(const Pattern& p, int a, int b) { return p.columns[a] == p.colu
 
 }  // namespace
 
-std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces, const std::vector<int>& corners,
+std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces,
+                               const std::vector<int>& corners,
                                const std::vector<std::vector<int>>& sides) {
   std::unordered_map<long long, std::pair<int, int>> halfedge;  // (from, to) -> (face, slot)
   halfedge.reserve(faces.size() * 4);
-  auto key = [](int a, int b) { return (static_cast<long long>(a) << 32) | static_cast<unsigned>(b); };
+  auto key = [](int a, int b) {
+    return (static_cast<long long>(a) << 32) | static_cast<unsigned>(b);
+  };
   for (size_t f = 0; f < faces.size(); ++f) {
-    for (int k = 0; k < 4; ++k) halfedge[key(faces[f][k], faces[f][(k + 1) % 4])] = {static_cast<int>(f), k};
+    for (int k = 0; k < 4; ++k)
+      halfedge[key(faces[f][k], faces[f][(k + 1) % 4])] = {static_cast<int>(f), k};
   }
   std::vector<int> label(num_vertices, -1);
   std::vector<char> seen(faces.size(), 0);
@@ -56,7 +60,8 @@ std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces,
   return out;
 }
 
-Result<std::vector<Alternative>> list_alternatives(const std::vector<int>& sides, const Limits& limits) {
+Result<std::vector<Alternative>> list_alternatives(const std::vector<int>& sides,
+                                                   const Limits& limits) {
   if (auto err = validate_sides(sides, limits)) return *err;
   const int n = static_cast<int>(sides.size());
   std::vector<Alternative> found;
@@ -94,7 +99,8 @@ Result<std::vector<Alternative>> list_alternatives(const std::vector<int>& sides
   return out;
 }
 
-Result<PatternChoice> adjust(const std::vector<int>& sides, const PatternChoice& choice, int k, Direction direction) {
+Result<PatternChoice> adjust(const std::vector<int>& sides, const PatternChoice& choice, int k,
+                             Direction direction) {
   const int n = static_cast<int>(sides.size());
   const Pattern* p = find_pattern(n, choice.id);
   const int m = p->num_params;
@@ -102,7 +108,8 @@ Result<PatternChoice> adjust(const std::vector<int>& sides, const PatternChoice&
   const auto& cur = choice.variables;
   if (direction == Direction::kDecrease && cur[k] == 0) {
     return make_error(ErrorCode::kAdjustmentInfeasible,
-                      "variable " + p->data.parameters[k] + " is already 0 and cannot decrease", "variable");
+                      "variable " + p->data.parameters[k] + " is already 0 and cannot decrease",
+                      "variable");
   }
   // Variables: v_0..v_{m-1}, then w_0..w_{m-1} with w_j >= |v_j - cur_j|.
   IntegerProgram ip = IntegerProgram::with_vars(2 * m);
@@ -149,21 +156,25 @@ Result<PatternChoice> adjust(const std::vector<int>& sides, const PatternChoice&
   return next;
 }
 
-Result<PatternChoice> transfer(const std::vector<int>& sides, const PatternChoice& choice, int from, int to) {
+Result<PatternChoice> transfer(const std::vector<int>& sides, const PatternChoice& choice, int from,
+                               int to) {
   const Pattern* p = find_pattern(static_cast<int>(sides.size()), choice.id);
   const auto& names = p->data.parameters;
   if (from == to) {
-    return make_error(ErrorCode::kTransferInfeasible, "a transfer needs two different variables", "to");
-  }
-  if (!same_column(*p, from, to)) {
-    return make_error(ErrorCode::kTransferInfeasible,
-                      names[from] + " and " + names[to] +
-                          " change the sides differently (their constraint columns differ), so a unit "
-                          "cannot move between them",
+    return make_error(ErrorCode::kTransferInfeasible, "a transfer needs two different variables",
                       "to");
   }
+  if (!same_column(*p, from, to)) {
+    return make_error(
+        ErrorCode::kTransferInfeasible,
+        names[from] + " and " + names[to] +
+            " change the sides differently (their constraint columns differ), so a unit "
+            "cannot move between them",
+        "to");
+  }
   if (choice.variables[from] <= 0) {
-    return make_error(ErrorCode::kTransferInfeasible, names[from] + " is 0: there is no unit to move", "from");
+    return make_error(ErrorCode::kTransferInfeasible,
+                      names[from] + " is 0: there is no unit to move", "from");
   }
   PatternChoice next = choice;
   --next.variables[from];
@@ -179,7 +190,8 @@ Controls controls(const std::vector<int>& sides, const PatternChoice& choice) {
   c.can_decrease.assign(m, false);
   for (int j = 0; j < m; ++j) {
     c.can_increase[j] = adjust(sides, choice, j, Direction::kIncrease).ok();
-    c.can_decrease[j] = choice.variables[j] > 0 && adjust(sides, choice, j, Direction::kDecrease).ok();
+    c.can_decrease[j] =
+        choice.variables[j] > 0 && adjust(sides, choice, j, Direction::kDecrease).ok();
     for (int t = 0; t < m; ++t) {
       if (t != j && choice.variables[j] > 0 && same_column(*p, j, t)) c.transfers.push_back({j, t});
     }

@@ -64,9 +64,15 @@ std::optional<std::vector<long long>> solve_integer_program(const IntegerProgram
     const int ri = static_cast<int>(r) + 1;
     const double rhs = row.rhs;
     switch (row.relation) {
-      case LinearConstraint::Relation::kEqual: glp_set_row_bnds(p, ri, GLP_FX, rhs, rhs); break;
-      case LinearConstraint::Relation::kLessEqual: glp_set_row_bnds(p, ri, GLP_UP, 0.0, rhs); break;
-      case LinearConstraint::Relation::kGreaterEqual: glp_set_row_bnds(p, ri, GLP_LO, rhs, 0.0); break;
+      case LinearConstraint::Relation::kEqual:
+        glp_set_row_bnds(p, ri, GLP_FX, rhs, rhs);
+        break;
+      case LinearConstraint::Relation::kLessEqual:
+        glp_set_row_bnds(p, ri, GLP_UP, 0.0, rhs);
+        break;
+      case LinearConstraint::Relation::kGreaterEqual:
+        glp_set_row_bnds(p, ri, GLP_LO, rhs, 0.0);
+        break;
     }
     int nz = 0;
     for (int j = 0; j < ip.num_vars; ++j) {

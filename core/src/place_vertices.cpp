@@ -20,7 +20,8 @@ Vec3 lerp(const Vec3& a, const Vec3& b, double s) {
 std::vector<Vec3> regular_polygon(int n) {
   std::vector<Vec3> c(n);
   for (int i = 0; i < n; ++i) {
-    const double theta = 2.0 * std::numbers::pi * i / n - std::numbers::pi / 2 - std::numbers::pi / n;
+    const double theta =
+        2.0 * std::numbers::pi * i / n - std::numbers::pi / 2 - std::numbers::pi / n;
     c[i] = {std::cos(theta), std::sin(theta), 0.0};
   }
   return c;
@@ -30,7 +31,8 @@ std::vector<Vec3> straight_sides(const std::vector<int>& sides, const std::vecto
   const int n = static_cast<int>(sides.size());
   std::vector<Vec3> out;
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < sides[i]; ++j) out.push_back(lerp(corners[i], corners[(i + 1) % n], double(j) / sides[i]));
+    for (int j = 0; j < sides[i]; ++j)
+      out.push_back(lerp(corners[i], corners[(i + 1) % n], double(j) / sides[i]));
   }
   return out;
 }
@@ -52,13 +54,16 @@ std::vector<Vec3> lens(const std::vector<int>& sides) {
 
 }  // namespace
 
-Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides, const BoundarySpec& spec) {
+Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides,
+                                             const BoundarySpec& spec) {
   const int n = static_cast<int>(sides.size());
   long long total = 0;
   for (int l : sides) total += l;
   for (const auto& p : spec.points) {
     for (double c : p) {
-      if (!std::isfinite(c)) return make_error(ErrorCode::kInvalidField, "boundary coordinates must be finite numbers", "boundary");
+      if (!std::isfinite(c))
+        return make_error(ErrorCode::kInvalidField, "boundary coordinates must be finite numbers",
+                          "boundary");
     }
   }
   switch (spec.kind) {
@@ -66,9 +71,10 @@ Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides, cons
       return n == 2 ? lens(sides) : straight_sides(sides, regular_polygon(n));
     case BoundarySpec::Kind::kCorners:
       if (static_cast<int>(spec.points.size()) != n) {
-        return make_error(ErrorCode::kInvalidField,
-                          "boundary.corners needs exactly " + std::to_string(n) + " points (one per corner)",
-                          "boundary.corners");
+        return make_error(
+            ErrorCode::kInvalidField,
+            "boundary.corners needs exactly " + std::to_string(n) + " points (one per corner)",
+            "boundary.corners");
       }
       return straight_sides(sides, spec.points);
     case BoundarySpec::Kind::kPoints:

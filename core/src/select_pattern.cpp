@@ -108,10 +108,11 @@ std::optional<Error> validate_sides(const std::vector<int>& sides, const Limits&
                       "sides");
   }
   if (total % 2 != 0) {
-    return make_error(ErrorCode::kOddTotal,
-                      "the sides add up to " + std::to_string(total) +
-                          " edges; a quad mesh needs an even total (add or remove one edge on a side)",
-                      "sides");
+    return make_error(
+        ErrorCode::kOddTotal,
+        "the sides add up to " + std::to_string(total) +
+            " edges; a quad mesh needs an even total (add or remove one edge on a side)",
+        "sides");
   }
   if (total < 4) {
     return make_error(ErrorCode::kTooFewEdges,
@@ -128,7 +129,8 @@ Result<PatternChoice> select_default(const std::vector<int>& sides, const Limits
   for (int id : default_selection_order(n)) {
     const Pattern* p = find_pattern(n, id);
     for (int r = 0; r < 2 * n; ++r) {
-      if (auto v = run_recipe(*p, permute_sides(sides, r))) return PatternChoice{id, r, std::move(*v)};
+      if (auto v = run_recipe(*p, permute_sides(sides, r)))
+        return PatternChoice{id, r, std::move(*v)};
     }
   }
   return make_error(ErrorCode::kNoPattern, "no catalogue pattern fits these sides", "sides");

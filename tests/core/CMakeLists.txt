@@ -1,8 +1,10 @@
 add_executable(qp_core_tests
   catalogue_test.cpp
   pattern_test.cpp
-  sweep_test.cpp)
-target_link_libraries(qp_core_tests PRIVATE qp::core nlohmann_json::nlohmann_json GTest::gtest_main qp_flags)
+  sweep_test.cpp
+  explore_test.cpp
+  concurrency_test.cpp)
+target_link_libraries(qp_core_tests PRIVATE qp::core nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads qp_flags)
 target_compile_definitions(qp_core_tests PRIVATE
   QP_PROJECT_CATALOGUE="${PROJECT_SOURCE_DIR}/core/data/catalogue.json"
   QP_SHARED_CATALOGUE="${PROJECT_SOURCE_DIR}/../shared/patterns/catalogue.json")

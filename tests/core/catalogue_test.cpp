@@ -1,3 +1,5 @@
+#include "qp/core/catalogue.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -6,7 +8,6 @@
 #include <nlohmann/json.hpp>
 
 #include "qp/core/build_topology.h"
-#include "qp/core/catalogue.h"
 
 namespace {
 
@@ -42,7 +43,8 @@ TEST(PatternCatalogue, holds_all_twenty_patterns) {
 TEST(PatternCatalogue, derived_columns_match_listed_columns) {
   for (const auto& p : qp::patterns()) {
     const auto& e = entry(p);
-    EXPECT_EQ(p.columns, e.at("constraint_matrix_columns").get<std::vector<std::vector<int>>>()) << p.key();
+    EXPECT_EQ(p.columns, e.at("constraint_matrix_columns").get<std::vector<std::vector<int>>>())
+        << p.key();
     EXPECT_EQ(p.constant, e.at("constant").get<std::vector<int>>()) << p.key();
     EXPECT_EQ(p.constant, e.at("base_side_counts").get<std::vector<int>>()) << p.key();
     EXPECT_EQ(p.data.parameters, e.at("parameters").get<std::vector<std::string>>()) << p.key();
@@ -62,11 +64,14 @@ TEST(PatternCatalogue, derived_sides_and_polychords_match_listed_ones) {
     for (const auto& pc : e.at("polychords")) {
       const int j = p.parameter_index(pc.at("parameter").get<std::string>());
       ASSERT_GE(j, 0) << p.key();
-      EXPECT_EQ(p.end_sides[j][0], pc.at("end_sides")[0].get<int>()) << p.key() << " " << pc.at("parameter");
-      EXPECT_EQ(p.end_sides[j][1], pc.at("end_sides")[1].get<int>()) << p.key() << " " << pc.at("parameter");
+      EXPECT_EQ(p.end_sides[j][0], pc.at("end_sides")[0].get<int>())
+          << p.key() << " " << pc.at("parameter");
+      EXPECT_EQ(p.end_sides[j][1], pc.at("end_sides")[1].get<int>())
+          << p.key() << " " << pc.at("parameter");
       int rungs_on_strip = 0;
       for (size_t ed = 0; ed < p.edges.size(); ++ed) rungs_on_strip += p.edge_param[ed] == j;
-      EXPECT_EQ(rungs_on_strip, static_cast<int>(pc.at("rungs").size())) << p.key() << " " << pc.at("parameter");
+      EXPECT_EQ(rungs_on_strip, static_cast<int>(pc.at("rungs").size()))
+          << p.key() << " " << pc.at("parameter");
     }
   }
 }
@@ -88,10 +93,12 @@ TEST(PatternCatalogue, base_mesh_irregular_vertices_match_listed_valences) {
     const auto& listed = entry(p).at("irregular_vertices_zero_params");
     const std::vector<long long> zeros(p.num_params, 0);
     const auto topo = qp::build_topology(p, zeros, 0);
-    EXPECT_EQ(static_cast<int>(topo.singularities.size()), listed.at("count").get<int>()) << p.key();
+    EXPECT_EQ(static_cast<int>(topo.singularities.size()), listed.at("count").get<int>())
+        << p.key();
     EXPECT_EQ(p.irregular_count(), listed.at("count").get<int>()) << p.key();
     std::map<std::string, int> got;
-    for (const auto& s : topo.singularities) got[p.data.labels.at(s.vertex)] = s.valence;  // base ids = labels
+    for (const auto& s : topo.singularities)
+      got[p.data.labels.at(s.vertex)] = s.valence;  // base ids = labels
     const auto want = listed.at("valences").get<std::map<std::string, int>>();
     EXPECT_EQ(got, want) << p.key();
   }

@@ -15,7 +15,8 @@
 namespace qp::testing {
 
 /// Irregular vertices recomputed by counting distinct edges (paper valence).
-inline std::vector<Singularity> recount_singularities(int num_vertices, const std::vector<Quad>& faces,
+inline std::vector<Singularity> recount_singularities(int num_vertices,
+                                                      const std::vector<Quad>& faces,
                                                       const std::vector<int>& corners,
                                                       const std::vector<std::vector<int>>& sides) {
   std::set<std::pair<int, int>> edges;
@@ -43,8 +44,9 @@ inline std::vector<Singularity> recount_singularities(int num_vertices, const st
 }
 
 /// Checks everything the core sweep requires; returns an empty string when valid, else why not.
-inline std::string check_patch(const std::vector<int>& requested, int num_vertices, const std::vector<Quad>& faces,
-                               const std::vector<int>& corners, const std::vector<std::vector<int>>& sides,
+inline std::string check_patch(const std::vector<int>& requested, int num_vertices,
+                               const std::vector<Quad>& faces, const std::vector<int>& corners,
+                               const std::vector<std::vector<int>>& sides,
                                const std::vector<Singularity>& reported) {
   const int n = static_cast<int>(requested.size());
   if (faces.empty()) return "no faces";
@@ -56,7 +58,8 @@ inline std::string check_patch(const std::vector<int>& requested, int num_vertic
     for (int k = 0; k < 4; ++k) {
       if (q[k] < 0 || q[k] >= num_vertices) return "vertex id out of range";
       used[q[k]] = 1;
-      if (++halfedges[{q[k], q[(k + 1) % 4]}] > 1) return "a directed edge is used twice (inconsistent orientation or non-manifold)";
+      if (++halfedges[{q[k], q[(k + 1) % 4]}] > 1)
+        return "a directed edge is used twice (inconsistent orientation or non-manifold)";
     }
   }
   for (int v = 0; v < num_vertices; ++v) {
@@ -67,11 +70,13 @@ inline std::string check_patch(const std::vector<int>& requested, int num_vertic
   for (const auto& [h, count] : halfedges) {
     edges.insert({std::min(h.first, h.second), std::max(h.first, h.second)});
     if (!halfedges.count({h.second, h.first})) {
-      if (boundary_next.count(h.first)) return "boundary is not a simple loop (vertex " + std::to_string(h.first) + ")";
+      if (boundary_next.count(h.first))
+        return "boundary is not a simple loop (vertex " + std::to_string(h.first) + ")";
       boundary_next[h.first] = h.second;
     }
   }
-  const long long euler = static_cast<long long>(num_vertices) - static_cast<long long>(edges.size()) +
+  const long long euler = static_cast<long long>(num_vertices) -
+                          static_cast<long long>(edges.size()) +
                           static_cast<long long>(faces.size());
   if (euler != 1) return "Euler characteristic " + std::to_string(euler) + " != 1";
   // One boundary loop holding every boundary halfedge.
@@ -86,22 +91,26 @@ inline std::string check_patch(const std::vector<int>& requested, int num_vertic
   } while (v != start && steps <= boundary_next.size());
   if (v != start || steps != boundary_next.size()) return "more than one boundary loop";
   // Sides: consecutive boundary edges from corner i to corner i+1, in the loop's order.
-  if (static_cast<int>(corners.size()) != n || static_cast<int>(sides.size()) != n) return "wrong number of corners/sides";
+  if (static_cast<int>(corners.size()) != n || static_cast<int>(sides.size()) != n)
+    return "wrong number of corners/sides";
   long long total = 0;
   for (int i = 0; i < n; ++i) {
     const auto& s = sides[i];
     if (static_cast<int>(s.size()) != requested[i] + 1) {
-      return "side " + std::to_string(i) + " has " + std::to_string(s.size() - 1) + " edges, wanted " +
-             std::to_string(requested[i]);
+      return "side " + std::to_string(i) + " has " + std::to_string(s.size() - 1) +
+             " edges, wanted " + std::to_string(requested[i]);
     }
-    if (s.front() != corners[i] || s.back() != corners[(i + 1) % n]) return "side " + std::to_string(i) + " does not run corner to corner";
+    if (s.front() != corners[i] || s.back() != corners[(i + 1) % n])
+      return "side " + std::to_string(i) + " does not run corner to corner";
     for (size_t k = 0; k + 1 < s.size(); ++k) {
       auto it = boundary_next.find(s[k]);
-      if (it == boundary_next.end() || it->second != s[k + 1]) return "side " + std::to_string(i) + " is not along the CCW boundary";
+      if (it == boundary_next.end() || it->second != s[k + 1])
+        return "side " + std::to_string(i) + " is not along the CCW boundary";
     }
     total += requested[i];
   }
-  if (static_cast<long long>(boundary_next.size()) != total) return "boundary is longer than the sides";
+  if (static_cast<long long>(boundary_next.size()) != total)
+    return "boundary is longer than the sides";
   std::set<int> corner_set(corners.begin(), corners.end());
   if (static_cast<int>(corner_set.size()) != n) return "corners repeat";
   auto expected = recount_singularities(num_vertices, faces, corners, sides);

@@ -25,8 +25,8 @@ TEST(PatternBuild, random_parameters_give_the_matrix_side_counts_for_every_permu
         for (int i = 0; i < n; ++i) input[qp::permuted_side(i, r, n)] = static_cast<int>(counts[i]);
         ASSERT_EQ(qp::permute_sides(input, r), std::vector<int>(counts.begin(), counts.end()));
         const auto topo = qp::build_topology(p, v, r);
-        const std::string why =
-            qp::testing::check_patch(input, topo.num_vertices, topo.faces, topo.corners, topo.sides, topo.singularities);
+        const std::string why = qp::testing::check_patch(
+            input, topo.num_vertices, topo.faces, topo.corners, topo.sides, topo.singularities);
         ASSERT_EQ(why, "") << p.key() << " permutation " << r << " trial " << trial;
         ASSERT_EQ(static_cast<int>(topo.singularities.size()), p.irregular_count()) << p.key();
       }
@@ -41,7 +41,8 @@ TEST(PatternBuild, face_count_follows_euler_relation) {
     const auto topo = qp::build_topology(p, v, 0);
     long long total = 0;
     for (long long l : qp::pattern_side_counts(p, v)) total += l;
-    EXPECT_EQ(topo.num_vertices - static_cast<long long>(topo.faces.size()), 1 + total / 2) << p.key();
+    EXPECT_EQ(topo.num_vertices - static_cast<long long>(topo.faces.size()), 1 + total / 2)
+        << p.key();
   }
 }
 

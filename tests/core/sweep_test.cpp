@@ -76,10 +76,11 @@ void sweep(int n, int max_side) {
     ++valid;
     ASSERT_TRUE(q.ok()) << ::testing::PrintToString(l) << ": " << q.error().message;
     const auto& m = q->mesh;
-    const std::string why =
-        qp::testing::check_patch(l, static_cast<int>(m.vertices.size()), m.faces, m.corners, m.sides, q->singularities);
+    const std::string why = qp::testing::check_patch(l, static_cast<int>(m.vertices.size()),
+                                                     m.faces, m.corners, m.sides, q->singularities);
     ASSERT_EQ(why, "") << ::testing::PrintToString(l);
-    ASSERT_EQ(static_cast<int>(q->singularities.size()), q->pattern->irregular_count()) << ::testing::PrintToString(l);
+    ASSERT_EQ(static_cast<int>(q->singularities.size()), q->pattern->irregular_count())
+        << ::testing::PrintToString(l);
     ASSERT_EQ(q->irregular_count, q->pattern->irregular_count());
     ++per_pattern[q->pattern->key()];
     if (opts.positions) {
@@ -91,9 +92,10 @@ void sweep(int n, int max_side) {
   });
   std::string patterns;
   for (const auto& [k, c] : per_pattern) patterns += " " + k + ":" + std::to_string(c);
-  std::cout << "N=" << n << " sides<=" << max_side << ": " << valid << " valid, " << invalid << " invalid;" << patterns
-            << "; positioned quads " << geo.quads << ", with a straight corner " << geo.non_convex << ", flipped "
-            << geo.flipped << ", reflex " << geo.reflex << "\n";
+  std::cout << "N=" << n << " sides<=" << max_side << ": " << valid << " valid, " << invalid
+            << " invalid;" << patterns << "; positioned quads " << geo.quads
+            << ", with a straight corner " << geo.non_convex << ", flipped " << geo.flipped
+            << ", reflex " << geo.reflex << "\n";
   EXPECT_GT(valid, 0);
 }
 

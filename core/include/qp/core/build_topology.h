@@ -15,13 +15,15 @@ int permuted_side(int i, int permutation, int num_sides);
 std::vector<int> permute_sides(const std::vector<int>& sides, int permutation);
 
 /// Side counts that (pattern, values) produce in pattern order: A.v + constant.
-std::vector<long long> pattern_side_counts(const Pattern& pattern, const std::vector<long long>& values);
+std::vector<long long> pattern_side_counts(const Pattern& pattern,
+                                           const std::vector<long long>& values);
 
 /// Builds the quad mesh of `pattern` with parameter `values` (>= 0, one per parameter),
 /// mapped to the input's corner order by `permutation`. Faces are CCW, corners and sides
 /// in the input's order, singularities computed from the connectivity.
 /// \pre values.size() == pattern.num_params, all values >= 0, 0 <= permutation < 2N.
-Topology build_topology(const Pattern& pattern, const std::vector<long long>& values, int permutation);
+Topology build_topology(const Pattern& pattern, const std::vector<long long>& values,
+                        int permutation);
 
 /// Irregular vertices of an all-quad disk from its connectivity, with the paper's valence:
 /// interior = edges, corner = edges + 2, other boundary vertex = edges + 1. Sorted by vertex.

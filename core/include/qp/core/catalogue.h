@@ -32,8 +32,8 @@ struct PatternData {
   std::string key;
   int num_sides = 0;
   int id = 0;
-  int default_order = -1;           ///< position in the default order, -1 when never tried
-  std::vector<std::string> labels;  ///< C0..C{N-1}, then V0..
+  int default_order = -1;                 ///< position in the default order, -1 when never tried
+  std::vector<std::string> labels;        ///< C0..C{N-1}, then V0..
   std::vector<std::array<int, 4>> faces;  ///< CCW, as label indices
   std::vector<std::string> parameters;
   std::vector<std::array<int, 2>> seeds;  ///< per parameter: seed edge [from, to], {-1,-1} for p_i

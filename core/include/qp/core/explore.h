@@ -24,18 +24,20 @@ struct Alternative {
 /// parameters (relaxed to the equalities where the recipe alone fails), sorted by irregular
 /// count, pattern id, permutation; entries giving the same mesh (canonical renumbering from
 /// corner 0) are listed once. Errors: those of validate_sides.
-Result<std::vector<Alternative>> list_alternatives(const std::vector<int>& sides, const Limits& limits = {});
+Result<std::vector<Alternative>> list_alternatives(const std::vector<int>& sides,
+                                                   const Limits& limits = {});
 
 enum class Direction { kIncrease, kDecrease };
 
 /// Paper Eq. 7-11: force `variable` up (>= +1) or down (<= -1), minimise the L1 change of all
 /// variables. \pre the choice is valid for the sides (check_choice). Errors: kAdjustmentInfeasible.
-Result<PatternChoice> adjust(const std::vector<int>& sides, const PatternChoice& choice, int variable,
-                             Direction direction);
+Result<PatternChoice> adjust(const std::vector<int>& sides, const PatternChoice& choice,
+                             int variable, Direction direction);
 
 /// Moves one unit from `from` to `to`. \pre the choice is valid. Errors: kTransferInfeasible
 /// (same variable, columns differ, or `from` is 0).
-Result<PatternChoice> transfer(const std::vector<int>& sides, const PatternChoice& choice, int from, int to);
+Result<PatternChoice> transfer(const std::vector<int>& sides, const PatternChoice& choice, int from,
+                               int to);
 
 /// A possible transfer between two variables.
 struct TransferOption {
@@ -55,7 +57,8 @@ Controls controls(const std::vector<int>& sides, const PatternChoice& choice);
 
 /// Canonical form of a quad disk: faces renumbered by a walk from corner 0 along side 0,
 /// flattened, followed by the renumbered corners. Equal keys = identical meshes.
-std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces, const std::vector<int>& corners,
+std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces,
+                               const std::vector<int>& corners,
                                const std::vector<std::vector<int>>& sides);
 
 }  // namespace qp

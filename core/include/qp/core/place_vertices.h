@@ -22,7 +22,8 @@ struct BoundarySpec {
 
 /// Positions of all boundary vertices in order from corner 0 (CCW), `sum(sides)` of them.
 /// Errors: kInvalidField (field "boundary") when the point count does not match.
-Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides, const BoundarySpec& spec);
+Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides,
+                                             const BoundarySpec& spec);
 
 /// Positions of all vertices: boundary fixed at `boundary` (in order from corner 0 along the
 /// topology's sides), interior from the uniform Laplacian.

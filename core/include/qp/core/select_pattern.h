@@ -20,7 +20,8 @@ enum class RecipeMode {
 
 /// Runs the pattern's default recipe for the input as the pattern sees it (`permuted` =
 /// l o pi). Returns the parameter vector, or nullopt when the pattern does not fit.
-std::optional<std::vector<long long>> run_recipe(const Pattern& pattern, const std::vector<int>& permuted,
+std::optional<std::vector<long long>> run_recipe(const Pattern& pattern,
+                                                 const std::vector<int>& permuted,
                                                  RecipeMode mode = RecipeMode::kStrict);
 
 /// Checks the input against the limits. Errors: kUnsupportedSides, kSideTooSmall,
