@@ -1,0 +1,11 @@
+# Google Benchmark programs (only configured when the package is found, see the top
+# CMakeLists.txt). Labelled Benchmark so `ctest -LE Benchmark` skips them.
+add_executable(qp_bench_core bench_core.cpp)
+target_link_libraries(qp_bench_core PRIVATE qp::core benchmark::benchmark qp_flags)
+target_compile_definitions(qp_bench_core PRIVATE QP_BENCH_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bench_inputs.txt")
+
+if(QP_BUILD_TESTS)
+  # A short smoke run so a broken benchmark is noticed; excluded from the default test run.
+  add_test(NAME bench_core_smoke COMMAND qp_bench_core --benchmark_min_time=0.01 --benchmark_filter=8,6,4,10)
+  set_tests_properties(bench_core_smoke PROPERTIES LABELS Benchmark)
+endif()
