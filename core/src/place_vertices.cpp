@@ -1,10 +1,12 @@
 // Positions stage. The uniform Laplacian of the interior vertices is assembled straight from
-// the quad arrays (each interior edge appears once per direction as a face halfedge) and
-// factorised once with a simplicial LDL^T for all three coordinates.
+// the quad arrays into compressed columns (each interior edge appears once per direction as a
+// face halfedge), in a nested-dissection order computed from the mesh graph, and factorised
+// once with a simplicial LDL^T for every coordinate that is not zero on the whole boundary.
 #include "qp/core/place_vertices.h"
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -20,7 +22,8 @@ Vec3 lerp(const Vec3& a, const Vec3& b, double s) {
 std::vector<Vec3> regular_polygon(int n) {
   std::vector<Vec3> c(n);
   for (int i = 0; i < n; ++i) {
-    const double theta = 2.0 * std::numbers::pi * i / n - std::numbers::pi / 2 - std::numbers::pi / n;
+    const double theta =
+        2.0 * std::numbers::pi * i / n - std::numbers::pi / 2 - std::numbers::pi / n;
     c[i] = {std::cos(theta), std::sin(theta), 0.0};
   }
   return c;
@@ -30,7 +33,8 @@ std::vector<Vec3> straight_sides(const std::vector<int>& sides, const std::vecto
   const int n = static_cast<int>(sides.size());
   std::vector<Vec3> out;
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < sides[i]; ++j) out.push_back(lerp(corners[i], corners[(i + 1) % n], double(j) / sides[i]));
+    for (int j = 0; j < sides[i]; ++j)
+      out.push_back(lerp(corners[i], corners[(i + 1) % n], double(j) / sides[i]));
   }
   return out;
 }
@@ -50,15 +54,142 @@ std::vector<Vec3> lens(const std::vector<int>& sides) {
   return out;
 }
 
+// The graph of the interior vertices in compressed rows: neighbours of unknown u are
+// adj[start[u] .. start[u+1]), each once (in an all-quad disk every outgoing halfedge of an
+// interior vertex leads to a different neighbour).
+struct Graph {
+  std::vector<int> start;
+  std::vector<int> adj;
+  std::vector<int> degree;  ///< all edges, boundary neighbours included (the diagonal)
+};
+
+// Nested dissection by breadth-first level structures (George's automatic nested dissection):
+// a part is split by the middle level of a BFS from a pseudo-peripheral vertex, the two halves
+// are numbered first and the separator last. On the grid blocks of our meshes this keeps the
+// Cholesky fill near n log n without a general-purpose ordering pass.
+class NestedDissection {
+ public:
+  explicit NestedDissection(const Graph& g)
+      : g_(g),
+        n_(static_cast<int>(g.degree.size())),
+        part_(n_, 0),
+        level_(n_, -1),
+        order_(n_, -1) {}
+
+  /// new index of every unknown
+  std::vector<int> run() {
+    std::vector<int> all(n_);
+    for (int u = 0; u < n_; ++u) all[u] = u;
+    dissect(all, 0);
+    return order_;
+  }
+
+ private:
+  static constexpr int kLeafSize = 48;
+
+  // BFS within the vertices with part_ == id; returns the vertices in visiting order and
+  // fills level_.
+  std::vector<int> bfs(int root, int id, std::vector<int>& level_sizes) {
+    std::vector<int> queue{root};
+    level_sizes.assign(1, 1);
+    level_[root] = 0;
+    for (size_t h = 0; h < queue.size(); ++h) {
+      const int u = queue[h];
+      for (int k = g_.start[u]; k < g_.start[u + 1]; ++k) {
+        const int w = g_.adj[k];
+        if (part_[w] != id || level_[w] >= 0) continue;
+        level_[w] = level_[u] + 1;
+        if (level_[w] >= static_cast<int>(level_sizes.size())) level_sizes.push_back(0);
+        ++level_sizes[level_[w]];
+        queue.push_back(w);
+      }
+    }
+    return queue;
+  }
+
+  void clear_levels(const std::vector<int>& vs) {
+    for (int v : vs) level_[v] = -1;
+  }
+
+  void dissect(std::vector<int> vs, int depth) {
+    if (static_cast<int>(vs.size()) <= kLeafSize || depth > 40) {
+      for (int v : vs) order_[v] = next_++;
+      return;
+    }
+    const int id = ++next_id_;
+    for (int v : vs) part_[v] = id;
+    // Pseudo-peripheral root: restart from the last vertex reached while that deepens the BFS.
+    std::vector<int> sizes;
+    std::vector<int> reached = bfs(vs.front(), id, sizes);
+    for (int tries = 0; tries < 3; ++tries) {
+      const int far = reached.back();
+      const size_t depth_before = sizes.size();
+      clear_levels(reached);
+      std::vector<int> again = bfs(far, id, sizes);
+      reached.swap(again);
+      if (sizes.size() <= depth_before) break;
+    }
+    if (reached.size() < vs.size()) {
+      // Several components: each is dissected on its own.
+      std::vector<int> rest;
+      for (int v : vs) {
+        if (level_[v] < 0) rest.push_back(v);
+      }
+      clear_levels(reached);
+      dissect(std::move(reached), depth + 1);
+      dissect(std::move(rest), depth + 1);
+      return;
+    }
+    // The separator: the smallest level among those where the running count lies between
+    // 35% and 65% (balanced halves, short cut).
+    int cut = -1;
+    {
+      const long long total = static_cast<long long>(reached.size());
+      long long acc = 0;
+      for (int l = 0; l < static_cast<int>(sizes.size()); ++l) {
+        const long long before = acc;
+        acc += sizes[l];
+        const bool balanced = 100 * before <= 65 * total && 100 * acc >= 35 * total;
+        if (balanced && (cut < 0 || sizes[l] < sizes[cut])) cut = l;
+      }
+    }
+    if (cut <= 0 || cut + 1 >= static_cast<int>(sizes.size())) {
+      clear_levels(reached);
+      for (int v : reached) order_[v] = next_++;
+      return;
+    }
+    std::vector<int> low, high, separator;
+    for (int v : reached) {
+      const int l = level_[v];
+      (l < cut ? low : l > cut ? high : separator).push_back(v);
+    }
+    clear_levels(reached);
+    dissect(std::move(low), depth + 1);
+    dissect(std::move(high), depth + 1);
+    for (int v : separator) order_[v] = next_++;
+  }
+
+  const Graph& g_;
+  int n_;
+  std::vector<int> part_;
+  std::vector<int> level_;
+  std::vector<int> order_;
+  int next_ = 0;
+  int next_id_ = 0;
+};
+
 }  // namespace
 
-Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides, const BoundarySpec& spec) {
+Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides,
+                                             const BoundarySpec& spec) {
   const int n = static_cast<int>(sides.size());
   long long total = 0;
   for (int l : sides) total += l;
   for (const auto& p : spec.points) {
     for (double c : p) {
-      if (!std::isfinite(c)) return make_error(ErrorCode::kInvalidField, "boundary coordinates must be finite numbers", "boundary");
+      if (!std::isfinite(c))
+        return make_error(ErrorCode::kInvalidField, "boundary coordinates must be finite numbers",
+                          "boundary");
     }
   }
   switch (spec.kind) {
@@ -66,9 +197,10 @@ Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides, cons
       return n == 2 ? lens(sides) : straight_sides(sides, regular_polygon(n));
     case BoundarySpec::Kind::kCorners:
       if (static_cast<int>(spec.points.size()) != n) {
-        return make_error(ErrorCode::kInvalidField,
-                          "boundary.corners needs exactly " + std::to_string(n) + " points (one per corner)",
-                          "boundary.corners");
+        return make_error(
+            ErrorCode::kInvalidField,
+            "boundary.corners needs exactly " + std::to_string(n) + " points (one per corner)",
+            "boundary.corners");
       }
       return straight_sides(sides, spec.points);
     case BoundarySpec::Kind::kPoints:
@@ -101,30 +233,84 @@ std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec
   }
   if (m == 0) return pos;
 
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(topology.faces.size() * 8);
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 3);
+  // Coordinates that vanish on the whole boundary vanish inside too (harmonic with zero data).
+  std::array<bool, 3> used{false, false, false};
+  for (const auto& p : boundary) {
+    for (int d = 0; d < 3; ++d) used[d] = used[d] || p[d] != 0.0;
+  }
+  std::vector<int> dims;
+  for (int d = 0; d < 3; ++d) {
+    if (used[d]) dims.push_back(d);
+  }
+  if (dims.empty()) return pos;
+  const int k = static_cast<int>(dims.size());
+
+  // Graph and right-hand side from the halfedges leaving interior vertices.
+  Graph g;
+  g.degree.assign(m, 0);
+  g.start.assign(m + 1, 0);
   for (const auto& q : topology.faces) {
-    for (int k = 0; k < 4; ++k) {
-      const int a = q[k], c = q[(k + 1) % 4];
-      const int ia = unknown[a];
+    for (int e = 0; e < 4; ++e) {
+      const int ia = unknown[q[e]];
       if (ia < 0) continue;
-      triplets.emplace_back(ia, ia, 1.0);
+      ++g.degree[ia];
+      if (unknown[q[(e + 1) % 4]] >= 0) ++g.start[ia + 1];
+    }
+  }
+  for (int u = 0; u < m; ++u) g.start[u + 1] += g.start[u];
+  g.adj.resize(g.start[m]);
+  std::vector<int> fill(g.start.begin(), g.start.end() - 1);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, k);
+  for (const auto& q : topology.faces) {
+    for (int e = 0; e < 4; ++e) {
+      const int ia = unknown[q[e]];
+      if (ia < 0) continue;
+      const int c = q[(e + 1) % 4];
       const int ic = unknown[c];
       if (ic >= 0) {
-        triplets.emplace_back(ia, ic, -1.0);
+        g.adj[fill[ia]++] = ic;
       } else {
-        for (int d = 0; d < 3; ++d) rhs(ia, d) += pos[c][d];
+        for (int d = 0; d < k; ++d) rhs(ia, d) += pos[c][dims[d]];
       }
     }
   }
+
+  // Upper triangle in compressed columns, in nested-dissection order: column j holds the
+  // neighbours numbered before j, then the diagonal (Eigen grabs this layout without a copy).
+  const std::vector<int> order = NestedDissection(g).run();
+  std::vector<int> inverse(m);
+  for (int u = 0; u < m; ++u) inverse[order[u]] = u;
   Eigen::SparseMatrix<double> lap(m, m);
-  lap.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(lap);
+  lap.resizeNonZeros(static_cast<Eigen::Index>(g.adj.size() / 2 + m));
+  int* outer = lap.outerIndexPtr();
+  int* inner = lap.innerIndexPtr();
+  double* value = lap.valuePtr();
+  int nz = 0;
+  for (int j = 0; j < m; ++j) {
+    outer[j] = nz;
+    const int u = inverse[j];
+    const int first = nz;
+    for (int t = g.start[u]; t < g.start[u + 1]; ++t) {
+      const int i = order[g.adj[t]];
+      if (i < j) inner[nz++] = i;
+    }
+    std::sort(inner + first, inner + nz);
+    for (int t = first; t < nz; ++t) value[t] = -1.0;
+    inner[nz] = j;
+    value[nz++] = g.degree[u];
+  }
+  outer[m] = nz;
+  Eigen::MatrixXd permuted_rhs(m, k);
+  for (int u = 0; u < m; ++u) permuted_rhs.row(order[u]) = rhs.row(u);
+
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
+      solver(lap);
   if (solver.info() != Eigen::Success) throw std::runtime_error("Laplacian factorisation failed");
-  Eigen::MatrixXd x = solver.solve(rhs);
+  const Eigen::MatrixXd x = solver.solve(permuted_rhs);
   for (int v = 0; v < nv; ++v) {
-    if (unknown[v] >= 0) pos[v] = {x(unknown[v], 0), x(unknown[v], 1), x(unknown[v], 2)};
+    const int u = unknown[v];
+    if (u < 0) continue;
+    for (int d = 0; d < k; ++d) pos[v][dims[d]] = x(order[u], d);
   }
   return pos;
 }
