@@ -104,6 +104,10 @@ void run_timed(benchmark::State& state, const std::vector<Prepared>& patches, co
   state.counters["median_us"] = medians[medians.size() / 2];
   state.counters["mean_us"] = sum / static_cast<double>(medians.size());
   state.counters["patches"] = static_cast<double>(patches.size());
+  // CPU time per patch (less disturbed by other processes than the wall-clock medians).
+  state.counters["cpu_per_patch"] = benchmark::Counter(
+      static_cast<double>(patches.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 // The reference cost of merely writing F quads into preallocated arrays: each quad of the

@@ -1,7 +1,6 @@
 #include "qp/core/explore.h"
 
 #include <algorithm>
-#include <deque>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -20,60 +19,73 @@ bool same_column(const Pattern& p, int a, int b) { return p.columns[a] == p.colu
 
 }  // namespace
 
-std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces, const std::vector<int>& corners,
+std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces,
+                               const std::vector<int>& corners,
                                const std::vector<std::vector<int>>& sides) {
-  std::unordered_map<long long, std::pair<int, int>> halfedge;  // (from, to) -> (face, slot)
-  halfedge.reserve(faces.size() * 4);
-  auto key = [](int a, int b) { return (static_cast<long long>(a) << 32) | static_cast<unsigned>(b); };
-  for (size_t f = 0; f < faces.size(); ++f) {
-    for (int k = 0; k < 4; ++k) halfedge[key(faces[f][k], faces[f][(k + 1) % 4])] = {static_cast<int>(f), k};
+  // Halfedges grouped by their start vertex (compressed rows): finding the twin of (a, b)
+  // scans the few halfedges leaving b.
+  const int nf = static_cast<int>(faces.size());
+  std::vector<int> start(num_vertices + 1, 0);
+  for (const auto& q : faces) {
+    for (int v : q) ++start[v + 1];
   }
+  for (int v = 0; v < num_vertices; ++v) start[v + 1] += start[v];
+  struct Half {
+    int to, face, slot;
+  };
+  std::vector<Half> out_half(start[num_vertices]);
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int f = 0; f < nf; ++f) {
+    for (int k = 0; k < 4; ++k) out_half[fill[faces[f][k]]++] = {faces[f][(k + 1) % 4], f, k};
+  }
+  auto find = [&](int a, int b) -> const Half* {
+    for (int t = start[a]; t < start[a + 1]; ++t) {
+      if (out_half[t].to == b) return &out_half[t];
+    }
+    return nullptr;
+  };
   std::vector<int> label(num_vertices, -1);
-  std::vector<char> seen(faces.size(), 0);
+  std::vector<char> seen(nf, 0);
   std::vector<int> out;
   out.reserve(faces.size() * 4 + corners.size());
   int next = 0;
-  std::deque<std::pair<int, int>> queue;
-  auto start = halfedge.find(key(sides[0][0], sides[0][1]));
-  if (start != halfedge.end()) queue.push_back(start->second);
-  while (!queue.empty()) {
-    auto [f, k] = queue.front();
-    queue.pop_front();
+  std::vector<std::pair<int, int>> queue;  // FIFO: read position `head`
+  queue.reserve(faces.size());
+  if (!sides.empty() && sides[0].size() >= 2 && sides[0][0] >= 0 && sides[0][0] < num_vertices) {
+    if (const Half* h = find(sides[0][0], sides[0][1])) queue.emplace_back(h->face, h->slot);
+  }
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const auto [f, k] = queue[head];
     if (seen[f]) continue;
     seen[f] = 1;
     for (int t = 0; t < 4; ++t) {
-      int v = faces[f][(k + t) % 4];
+      const int v = faces[f][(k + t) % 4];
       if (label[v] < 0) label[v] = next++;
       out.push_back(label[v]);
     }
     for (int t = 0; t < 4; ++t) {
       const int a = faces[f][(k + t) % 4], b = faces[f][(k + t + 1) % 4];
-      auto it = halfedge.find(key(b, a));
-      if (it != halfedge.end() && !seen[it->second.first]) queue.push_back(it->second);
+      const Half* twin = find(b, a);
+      if (twin && !seen[twin->face]) queue.emplace_back(twin->face, twin->slot);
     }
   }
   for (int c : corners) out.push_back(c >= 0 && c < num_vertices ? label[c] : -1);
   return out;
 }
 
-Result<std::vector<Alternative>> list_alternatives(const std::vector<int>& sides, const Limits& limits) {
+Result<std::vector<Alternative>> list_alternatives(const std::vector<int>& sides,
+                                                   const Limits& limits) {
   if (auto err = validate_sides(sides, limits)) return *err;
   const int n = static_cast<int>(sides.size());
   std::vector<Alternative> found;
   for (const Pattern* p : patterns_for(n)) {
     for (int r = 0; r < 2 * n; ++r) {
-      const auto permuted = permute_sides(sides, r);
-      bool relaxed = false;
-      auto v = run_recipe(*p, permuted, RecipeMode::kStrict);
-      if (!v) {
-        v = run_recipe(*p, permuted, RecipeMode::kFallbackToEqualities);
-        relaxed = v.has_value();
-      }
+      auto v = run_recipe_outcome(*p, permute_sides(sides, r), RecipeMode::kFallbackToEqualities);
       if (!v) continue;
       Alternative a;
-      a.choice = {p->id(), r, std::move(*v)};
+      a.choice = {p->id(), r, std::move(v->values)};
       a.irregular_count = p->irregular_count();
-      a.relaxed = relaxed;
+      a.relaxed = v->relaxed;
       found.push_back(std::move(a));
     }
   }
@@ -81,20 +93,50 @@ Result<std::vector<Alternative>> list_alternatives(const std::vector<int>& sides
     return std::tie(a.irregular_count, a.choice.id, a.choice.permutation) <
            std::tie(b.irregular_count, b.choice.id, b.choice.permutation);
   });
-  std::set<std::vector<int>> keys;
+  // Identical meshes have identical (V, F, singular valences); canonical keys, the costly
+  // part, are only compared among entries that share that signature.
+  struct Kept {
+    Topology topology;
+    std::vector<int> key;  // computed when a second entry with the signature arrives
+  };
+  std::map<std::vector<int>, std::vector<Kept>> groups;
+  auto key_of = [](const Topology& t) {
+    return canonical_key(t.num_vertices, t.faces, t.corners, t.sides);
+  };
   std::vector<Alternative> out;
   for (auto& a : found) {
     const Pattern* p = find_pattern(n, a.choice.id);
     Topology t = build_topology(*p, a.choice.variables, a.choice.permutation);
-    if (!keys.insert(canonical_key(t.num_vertices, t.faces, t.corners, t.sides)).second) continue;
-    a.face_count = static_cast<int>(t.faces.size());
-    a.vertex_count = t.num_vertices;
+    std::vector<int> signature{t.num_vertices, static_cast<int>(t.faces.size())};
+    for (const auto& s : t.singularities) signature.push_back(s.valence);
+    std::sort(signature.begin() + 2, signature.end());
+    auto& group = groups[std::move(signature)];
+    if (!group.empty()) {
+      const std::vector<int> key = key_of(t);
+      bool duplicate = false;
+      for (auto& kept : group) {
+        if (kept.key.empty()) kept.key = key_of(kept.topology);
+        if (kept.key == key) {
+          duplicate = true;
+          break;
+        }
+      }
+      if (duplicate) continue;
+      a.face_count = static_cast<int>(t.faces.size());
+      a.vertex_count = t.num_vertices;
+      group.push_back({std::move(t), key});
+    } else {
+      a.face_count = static_cast<int>(t.faces.size());
+      a.vertex_count = t.num_vertices;
+      group.push_back({std::move(t), {}});
+    }
     out.push_back(std::move(a));
   }
   return out;
 }
 
-Result<PatternChoice> adjust(const std::vector<int>& sides, const PatternChoice& choice, int k, Direction direction) {
+Result<PatternChoice> adjust(const std::vector<int>& sides, const PatternChoice& choice, int k,
+                             Direction direction) {
   const int n = static_cast<int>(sides.size());
   const Pattern* p = find_pattern(n, choice.id);
   const int m = p->num_params;
@@ -102,7 +144,8 @@ Result<PatternChoice> adjust(const std::vector<int>& sides, const PatternChoice&
   const auto& cur = choice.variables;
   if (direction == Direction::kDecrease && cur[k] == 0) {
     return make_error(ErrorCode::kAdjustmentInfeasible,
-                      "variable " + p->data.parameters[k] + " is already 0 and cannot decrease", "variable");
+                      "variable " + p->data.parameters[k] + " is already 0 and cannot decrease",
+                      "variable");
   }
   // Variables: v_0..v_{m-1}, then w_0..w_{m-1} with w_j >= |v_j - cur_j|.
   IntegerProgram ip = IntegerProgram::with_vars(2 * m);
@@ -149,21 +192,25 @@ Result<PatternChoice> adjust(const std::vector<int>& sides, const PatternChoice&
   return next;
 }
 
-Result<PatternChoice> transfer(const std::vector<int>& sides, const PatternChoice& choice, int from, int to) {
+Result<PatternChoice> transfer(const std::vector<int>& sides, const PatternChoice& choice, int from,
+                               int to) {
   const Pattern* p = find_pattern(static_cast<int>(sides.size()), choice.id);
   const auto& names = p->data.parameters;
   if (from == to) {
-    return make_error(ErrorCode::kTransferInfeasible, "a transfer needs two different variables", "to");
-  }
-  if (!same_column(*p, from, to)) {
-    return make_error(ErrorCode::kTransferInfeasible,
-                      names[from] + " and " + names[to] +
-                          " change the sides differently (their constraint columns differ), so a unit "
-                          "cannot move between them",
+    return make_error(ErrorCode::kTransferInfeasible, "a transfer needs two different variables",
                       "to");
   }
+  if (!same_column(*p, from, to)) {
+    return make_error(
+        ErrorCode::kTransferInfeasible,
+        names[from] + " and " + names[to] +
+            " change the sides differently (their constraint columns differ), so a unit "
+            "cannot move between them",
+        "to");
+  }
   if (choice.variables[from] <= 0) {
-    return make_error(ErrorCode::kTransferInfeasible, names[from] + " is 0: there is no unit to move", "from");
+    return make_error(ErrorCode::kTransferInfeasible,
+                      names[from] + " is 0: there is no unit to move", "from");
   }
   PatternChoice next = choice;
   --next.variables[from];
@@ -179,7 +226,8 @@ Controls controls(const std::vector<int>& sides, const PatternChoice& choice) {
   c.can_decrease.assign(m, false);
   for (int j = 0; j < m; ++j) {
     c.can_increase[j] = adjust(sides, choice, j, Direction::kIncrease).ok();
-    c.can_decrease[j] = choice.variables[j] > 0 && adjust(sides, choice, j, Direction::kDecrease).ok();
+    c.can_decrease[j] =
+        choice.variables[j] > 0 && adjust(sides, choice, j, Direction::kDecrease).ok();
     for (int t = 0; t < m; ++t) {
       if (t != j && choice.variables[j] > 0 && same_column(*p, j, t)) c.transfers.push_back({j, t});
     }

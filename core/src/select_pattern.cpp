@@ -1,8 +1,12 @@
 // Selection stage. Integer programs over the parameter vector v with A.v = l' - constant,
-// v >= 0 integer; a cheap exact pre-check (every column is non-negative, so b >= 0 is
-// necessary) rejects most (pattern, permutation) pairs before a solver is built.
+// v >= 0 integer. Cheap exact pre-checks reject most (pattern, permutation) pairs before a
+// solver is built: each is a necessary condition for A.v = b to have a solution v >= 0
+// integer, so a pair they reject is one GLPK would find infeasible (tests/core prove it over
+// the sweep box); pairs they pass go to GLPK unchanged.
 #include "qp/core/select_pattern.h"
 
+#include <algorithm>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +15,73 @@
 
 namespace qp {
 namespace {
+
+// For every y in a small box, y^T A is computed once per pattern:
+// - Farkas rows: y^T A >= 0 componentwise, so A.v = b with v >= 0 needs y^T b >= 0
+//   (y >= 0 is implied by b >= 0 and left out);
+// - congruences: y^T A = 0 mod d, so an integer v needs y^T b = 0 mod d.
+struct EqualityChecks {
+  std::vector<std::vector<int>> farkas;
+  std::vector<std::pair<std::vector<int>, int>> congruences;  // (y, modulus)
+};
+
+int column_dot(const Pattern& p, const std::vector<int>& y, int j) {
+  int t = 0;
+  for (int s = 0; s < p.num_sides; ++s) t += y[s] * p.columns[j][s];
+  return t;
+}
+
+// Calls fn(y) for every y in {lo..hi}^n except 0.
+template <class Fn>
+void for_each_vector(int n, int lo, int hi, Fn fn) {
+  std::vector<int> y(n, lo);
+  while (true) {
+    if (std::any_of(y.begin(), y.end(), [](int v) { return v != 0; })) fn(y);
+    int i = 0;
+    while (i < n && y[i] == hi) y[i++] = lo;
+    if (i == n) return;
+    ++y[i];
+  }
+}
+
+EqualityChecks derive_checks(const Pattern& p) {
+  EqualityChecks c;
+  const int n = p.num_sides, m = p.num_params;
+  for_each_vector(n, -2, 2, [&](const std::vector<int>& y) {
+    if (std::all_of(y.begin(), y.end(), [](int v) { return v >= 0; })) return;
+    int g = 0;
+    for (int v : y) g = std::gcd(g, std::abs(v));
+    if (g != 1) return;  // a multiple of a vector already listed
+    for (int j = 0; j < m; ++j) {
+      if (column_dot(p, y, j) < 0) return;
+    }
+    c.farkas.push_back(y);
+  });
+  for (int d : {2, 3, 4}) {
+    for_each_vector(n, 0, d - 1, [&](const std::vector<int>& y) {
+      for (int j = 0; j < m; ++j) {
+        if (column_dot(p, y, j) % d != 0) return;
+      }
+      c.congruences.emplace_back(y, d);
+    });
+  }
+  return c;
+}
+
+const EqualityChecks& checks_for(const Pattern& p) {
+  static const std::vector<EqualityChecks> all = [] {
+    std::vector<EqualityChecks> out;
+    for (const auto& q : patterns()) out.push_back(derive_checks(q));
+    return out;
+  }();
+  const auto& ps = patterns();
+  if (&p >= ps.data() && &p < ps.data() + ps.size())
+    return all[static_cast<size_t>(&p - ps.data())];
+  // A pattern derived outside the catalogue (tests): derive for this call.
+  thread_local EqualityChecks local;
+  local = derive_checks(p);
+  return local;
+}
 
 IntegerProgram base_program(const Pattern& p, const std::vector<long long>& b) {
   IntegerProgram ip = IntegerProgram::with_vars(p.num_params);
@@ -32,6 +103,25 @@ void set_objective(IntegerProgram& ip, const std::vector<int>& coeffs, bool maxi
 
 }  // namespace
 
+bool equalities_surely_infeasible(const Pattern& pattern, const std::vector<long long>& b) {
+  for (long long v : b) {
+    if (v < 0) return true;
+  }
+  const EqualityChecks& c = checks_for(pattern);
+  const int n = pattern.num_sides;
+  for (const auto& y : c.farkas) {
+    long long t = 0;
+    for (int s = 0; s < n; ++s) t += y[s] * b[s];
+    if (t < 0) return true;
+  }
+  for (const auto& [y, d] : c.congruences) {
+    long long t = 0;
+    for (int s = 0; s < n; ++s) t += y[s] * b[s];
+    if (t % d != 0) return true;
+  }
+  return false;
+}
+
 bool satisfies_equations(const Pattern& pattern, const std::vector<int>& permuted,
                          const std::vector<long long>& values) {
   if (static_cast<int>(values.size()) != pattern.num_params) return false;
@@ -45,13 +135,12 @@ bool satisfies_equations(const Pattern& pattern, const std::vector<int>& permute
   return true;
 }
 
-std::optional<std::vector<long long>> run_recipe(const Pattern& p, const std::vector<int>& permuted,
-                                                 RecipeMode mode) {
+std::optional<RecipeOutcome> run_recipe_outcome(const Pattern& p, const std::vector<int>& permuted,
+                                                RecipeMode mode) {
   std::vector<long long> b(p.num_sides);
-  for (int s = 0; s < p.num_sides; ++s) {
-    b[s] = static_cast<long long>(permuted[s]) - p.constant[s];
-    if (b[s] < 0) return std::nullopt;
-  }
+  for (int s = 0; s < p.num_sides; ++s) b[s] = static_cast<long long>(permuted[s]) - p.constant[s];
+  // Every stage includes A.v = b, so when that alone has no solution nothing does.
+  if (equalities_surely_infeasible(p, b)) return std::nullopt;
   const Recipe& r = p.data.recipe;
   IntegerProgram ip = base_program(p, b);
   if (r.centering_index >= 0) {
@@ -60,6 +149,7 @@ std::optional<std::vector<long long>> run_recipe(const Pattern& p, const std::ve
     unit[j] = 1;
     set_objective(ip, unit, false);
     auto lo = solve_integer_program(ip);
+    // The centring stage is A.v = b alone: if it fails, so would the fallback.
     if (!lo) return std::nullopt;
     set_objective(ip, unit, true);
     auto hi = solve_integer_program(ip);
@@ -70,17 +160,28 @@ std::optional<std::vector<long long>> run_recipe(const Pattern& p, const std::ve
   }
   for (const auto& c : r.extra_constraints) ip.rows.push_back(c);
   set_objective(ip, r.objective, r.maximize);
+  RecipeOutcome out;
   auto v = solve_integer_program(ip);
   if (!v && mode == RecipeMode::kFallbackToEqualities) {
     // Drops the centring window as well as the extra constraints: both only shape the default.
     IntegerProgram equalities_only = base_program(p, b);
     set_objective(equalities_only, r.objective, r.maximize);
     v = solve_integer_program(equalities_only);
+    out.relaxed = v.has_value();
   }
-  if (v && !satisfies_equations(p, permuted, *v)) {
+  if (!v) return std::nullopt;
+  if (!satisfies_equations(p, permuted, *v)) {
     throw std::logic_error("ILP solution of pattern " + p.key() + " violates its equations");
   }
-  return v;
+  out.values = std::move(*v);
+  return out;
+}
+
+std::optional<std::vector<long long>> run_recipe(const Pattern& p, const std::vector<int>& permuted,
+                                                 RecipeMode mode) {
+  auto out = run_recipe_outcome(p, permuted, mode);
+  if (!out) return std::nullopt;
+  return std::move(out->values);
 }
 
 std::optional<Error> validate_sides(const std::vector<int>& sides, const Limits& limits) {
@@ -108,10 +209,11 @@ std::optional<Error> validate_sides(const std::vector<int>& sides, const Limits&
                       "sides");
   }
   if (total % 2 != 0) {
-    return make_error(ErrorCode::kOddTotal,
-                      "the sides add up to " + std::to_string(total) +
-                          " edges; a quad mesh needs an even total (add or remove one edge on a side)",
-                      "sides");
+    return make_error(
+        ErrorCode::kOddTotal,
+        "the sides add up to " + std::to_string(total) +
+            " edges; a quad mesh needs an even total (add or remove one edge on a side)",
+        "sides");
   }
   if (total < 4) {
     return make_error(ErrorCode::kTooFewEdges,
@@ -128,7 +230,8 @@ Result<PatternChoice> select_default(const std::vector<int>& sides, const Limits
   for (int id : default_selection_order(n)) {
     const Pattern* p = find_pattern(n, id);
     for (int r = 0; r < 2 * n; ++r) {
-      if (auto v = run_recipe(*p, permute_sides(sides, r))) return PatternChoice{id, r, std::move(*v)};
+      if (auto v = run_recipe(*p, permute_sides(sides, r)))
+        return PatternChoice{id, r, std::move(*v)};
     }
   }
   return make_error(ErrorCode::kNoPattern, "no catalogue pattern fits these sides", "sides");

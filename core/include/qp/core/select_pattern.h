@@ -20,8 +20,27 @@ enum class RecipeMode {
 
 /// Runs the pattern's default recipe for the input as the pattern sees it (`permuted` =
 /// l o pi). Returns the parameter vector, or nullopt when the pattern does not fit.
-std::optional<std::vector<long long>> run_recipe(const Pattern& pattern, const std::vector<int>& permuted,
+std::optional<std::vector<long long>> run_recipe(const Pattern& pattern,
+                                                 const std::vector<int>& permuted,
                                                  RecipeMode mode = RecipeMode::kStrict);
+
+/// A recipe's parameters, and whether the fallback to the equalities alone produced them.
+struct RecipeOutcome {
+  std::vector<long long> values;
+  bool relaxed = false;
+};
+
+/// As run_recipe, in one pass: with kFallbackToEqualities, `relaxed` tells whether the strict
+/// recipe failed and the equalities-only fallback gave the values.
+std::optional<RecipeOutcome> run_recipe_outcome(const Pattern& pattern,
+                                                const std::vector<int>& permuted,
+                                                RecipeMode mode = RecipeMode::kStrict);
+
+/// The exact pre-check run before any solver: true only when A.v = b (b = l' - constant) has
+/// no integer solution v >= 0, shown by a negative entry of b, a Farkas vector y (y^T A >= 0,
+/// y^T b < 0) or a congruence (y^T A = 0 mod d, y^T b != 0 mod d) from a small fixed set.
+/// False means "not ruled out" (GLPK decides). \pre b.size() == pattern.num_sides.
+bool equalities_surely_infeasible(const Pattern& pattern, const std::vector<long long>& b);
 
 /// Checks the input against the limits. Errors: kUnsupportedSides, kSideTooSmall,
 /// kOddTotal, kTooFewEdges, kTooLarge (field "sides").
