@@ -15,6 +15,7 @@ add_library(qp_core
   src/catalogue.cpp
   src/ilp.cpp
   src/select_pattern.cpp
+  src/selection_cache.cpp
   src/build_topology.cpp
   src/place_vertices.cpp
   src/quadrangulate.cpp

@@ -302,7 +302,7 @@ Response quadrangulate_json(const json& j, const ApiConfig& config, Format forma
   if (!choice) return from_error(choice.error());
   PatternChoice c = *choice;
   if (c.id < 0) {
-    auto selected = select_default(*sides, config.limits);
+    auto selected = select_default(*sides, config.limits, config.selection_cache.get());
     if (!selected) return from_error(selected.error());
     c = *selected;
   }

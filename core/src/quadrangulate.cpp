@@ -65,7 +65,7 @@ Result<Quadrangulation> realise(const std::vector<int>& sides, const PatternChoi
 }
 
 Result<Quadrangulation> quadrangulate(const std::vector<int>& sides, const QuadrangulateOptions& options) {
-  auto choice = select_default(sides, options.limits);
+  auto choice = select_default(sides, options.limits, options.selection_cache);
   if (!choice) return choice.error();
   return realise(sides, *choice, options);
 }

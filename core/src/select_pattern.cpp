@@ -224,14 +224,21 @@ std::optional<Error> validate_sides(const std::vector<int>& sides, const Limits&
   return std::nullopt;
 }
 
-Result<PatternChoice> select_default(const std::vector<int>& sides, const Limits& limits) {
+Result<PatternChoice> select_default(const std::vector<int>& sides, const Limits& limits,
+                                     SelectionCache* cache) {
   if (auto err = validate_sides(sides, limits)) return *err;
+  if (cache) {
+    if (auto hit = cache->find(sides)) return std::move(*hit);
+  }
   const int n = static_cast<int>(sides.size());
   for (int id : default_selection_order(n)) {
     const Pattern* p = find_pattern(n, id);
     for (int r = 0; r < 2 * n; ++r) {
-      if (auto v = run_recipe(*p, permute_sides(sides, r)))
-        return PatternChoice{id, r, std::move(*v)};
+      if (auto v = run_recipe(*p, permute_sides(sides, r))) {
+        PatternChoice choice{id, r, std::move(*v)};
+        if (cache) cache->insert(sides, choice);
+        return choice;
+      }
     }
   }
   return make_error(ErrorCode::kNoPattern, "no catalogue pattern fits these sides", "sides");

@@ -3,11 +3,13 @@
 // and the CLI both call these.
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 
 #include "qp/core/result.h"
+#include "qp/core/selection_cache.h"
 #include "qp/core/types.h"
 
 namespace qp::api {
@@ -31,6 +33,9 @@ struct ApiConfig {
   std::size_t max_batch = 1000;    ///< requests in one /v1/batch
   unsigned batch_threads = 2;      ///< workers computing one batch
   std::size_t max_depth = 32;      ///< JSON nesting depth
+  /// Default selections shared by every copy of this config (bounded LRU, thread-safe);
+  /// nullptr, or a capacity of 0, turns caching off. Its stats() feed the server's metrics.
+  std::shared_ptr<SelectionCache> selection_cache = std::make_shared<SelectionCache>();
 };
 
 /// POST /v1/quadrangulate. Errors: every code of the core and of request decoding.

@@ -8,6 +8,7 @@
 #include "qp/core/catalogue.h"
 #include "qp/core/place_vertices.h"
 #include "qp/core/result.h"
+#include "qp/core/selection_cache.h"
 #include "qp/core/types.h"
 
 namespace qp {
@@ -16,6 +17,7 @@ struct QuadrangulateOptions {
   Limits limits;
   BoundarySpec boundary;
   bool positions = true;  ///< false leaves every vertex at the origin (topology only)
+  SelectionCache* selection_cache = nullptr;  ///< used by the default selection when set
 };
 
 /// A filled patch.

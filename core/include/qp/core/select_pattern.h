@@ -7,6 +7,7 @@
 
 #include "qp/core/catalogue.h"
 #include "qp/core/result.h"
+#include "qp/core/selection_cache.h"
 #include "qp/core/types.h"
 
 namespace qp {
@@ -47,8 +48,11 @@ bool equalities_surely_infeasible(const Pattern& pattern, const std::vector<long
 std::optional<Error> validate_sides(const std::vector<int>& sides, const Limits& limits);
 
 /// The paper's default choice: patterns in the default order, permutations 0..2N-1, first
-/// success wins. Errors: those of validate_sides, and kNoPattern (never for valid N <= 6).
-Result<PatternChoice> select_default(const std::vector<int>& sides, const Limits& limits = {});
+/// success wins. With a `cache`, valid sides are looked up first and computed choices stored
+/// (the answer is the same either way). Errors: those of validate_sides, and kNoPattern
+/// (never for valid N <= 6).
+Result<PatternChoice> select_default(const std::vector<int>& sides, const Limits& limits = {},
+                                     SelectionCache* cache = nullptr);
 
 /// True when the pattern's equations A.v + constant = l' hold exactly (l' = permuted input).
 bool satisfies_equations(const Pattern& pattern, const std::vector<int>& permuted,
