@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <tuple>
@@ -79,9 +80,20 @@ Result<std::vector<Alternative>> list_alternatives(const std::vector<int>& sides
   const int n = static_cast<int>(sides.size());
   std::vector<Alternative> found;
   for (const Pattern* p : patterns_for(n)) {
+    // Permutations that present the pattern the same side counts (repeated sides) get the
+    // same recipe outcome: solve each distinct presentation once.
+    std::vector<std::pair<std::vector<int>, std::optional<RecipeOutcome>>> seen;
     for (int r = 0; r < 2 * n; ++r) {
-      auto v = run_recipe_outcome(*p, permute_sides(sides, r), RecipeMode::kFallbackToEqualities);
-      if (!v) continue;
+      auto permuted = permute_sides(sides, r);
+      auto hit = std::find_if(seen.begin(), seen.end(),
+                              [&](const auto& e) { return e.first == permuted; });
+      if (hit == seen.end()) {
+        auto outcome = run_recipe_outcome(*p, permuted, RecipeMode::kFallbackToEqualities);
+        seen.emplace_back(std::move(permuted), std::move(outcome));
+        hit = seen.end() - 1;
+      }
+      if (!hit->second) continue;
+      auto v = hit->second;
       Alternative a;
       a.choice = {p->id(), r, std::move(v->values)};
       a.irregular_count = p->irregular_count();

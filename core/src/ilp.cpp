@@ -1,9 +1,11 @@
-// GLPK wrapper: builds a problem object per call, solves its LP relaxation with the simplex
-// method and then branch-and-cut with glp_intopt, with all terminal output off.
+// GLPK wrapper: builds a problem object per call and solves it with glp_intopt (presolver on),
+// with all terminal output off. integer_range answers from the LP relaxation where that is
+// exact (an integral optimal vertex) and asks glp_intopt otherwise.
 #include "qp/core/ilp.h"
 
 #include <glpk.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -35,12 +37,13 @@ IntegerProgram IntegerProgram::with_vars(int n) {
   return ip;
 }
 
-std::optional<std::vector<long long>> solve_integer_program(const IntegerProgram& ip) {
-  silence_glpk();
-  for (int j = 0; j < ip.num_vars; ++j) {
-    if (ip.upper[j] != IntegerProgram::kUnbounded && ip.upper[j] < ip.lower[j]) return std::nullopt;
-  }
-  std::unique_ptr<glp_prob, ProblemDeleter> lp(glp_create_prob());
+namespace {
+
+using Problem = std::unique_ptr<glp_prob, ProblemDeleter>;
+
+// The GLPK problem object of `ip` (columns integer, bounds, rows, objective).
+Problem build_problem(const IntegerProgram& ip) {
+  Problem lp(glp_create_prob());
   glp_prob* p = lp.get();
   glp_set_obj_dir(p, ip.maximize ? GLP_MAX : GLP_MIN);
   glp_add_cols(p, ip.num_vars);
@@ -64,9 +67,15 @@ std::optional<std::vector<long long>> solve_integer_program(const IntegerProgram
     const int ri = static_cast<int>(r) + 1;
     const double rhs = row.rhs;
     switch (row.relation) {
-      case LinearConstraint::Relation::kEqual: glp_set_row_bnds(p, ri, GLP_FX, rhs, rhs); break;
-      case LinearConstraint::Relation::kLessEqual: glp_set_row_bnds(p, ri, GLP_UP, 0.0, rhs); break;
-      case LinearConstraint::Relation::kGreaterEqual: glp_set_row_bnds(p, ri, GLP_LO, rhs, 0.0); break;
+      case LinearConstraint::Relation::kEqual:
+        glp_set_row_bnds(p, ri, GLP_FX, rhs, rhs);
+        break;
+      case LinearConstraint::Relation::kLessEqual:
+        glp_set_row_bnds(p, ri, GLP_UP, 0.0, rhs);
+        break;
+      case LinearConstraint::Relation::kGreaterEqual:
+        glp_set_row_bnds(p, ri, GLP_LO, rhs, 0.0);
+        break;
     }
     int nz = 0;
     for (int j = 0; j < ip.num_vars; ++j) {
@@ -78,6 +87,85 @@ std::optional<std::vector<long long>> solve_integer_program(const IntegerProgram
     }
     glp_set_mat_row(p, ri, nz, idx.data(), val.data());
   }
+  return lp;
+}
+
+bool has_empty_box(const IntegerProgram& ip) {
+  for (int j = 0; j < ip.num_vars; ++j) {
+    if (ip.upper[j] != IntegerProgram::kUnbounded && ip.upper[j] < ip.lower[j]) return true;
+  }
+  return false;
+}
+
+// The LP optimum of the problem's current objective, rounded, when it is an integer point
+// that satisfies every constraint exactly; then it is also an integer optimum (the LP
+// optimum bounds the integer one). nullopt: LP infeasible (so is the integer program) is
+// reported through `lp_infeasible`; otherwise the LP said nothing conclusive.
+std::optional<std::vector<long long>> integral_lp_optimum(glp_prob* p, const IntegerProgram& ip,
+                                                          bool& lp_infeasible) {
+  lp_infeasible = false;
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  if (glp_simplex(p, &parm) != 0) return std::nullopt;
+  const int status = glp_get_status(p);
+  if (status == GLP_NOFEAS) {
+    lp_infeasible = true;
+    return std::nullopt;
+  }
+  if (status != GLP_OPT) return std::nullopt;
+  std::vector<long long> x(ip.num_vars);
+  for (int j = 0; j < ip.num_vars; ++j) {
+    const double v = glp_get_col_prim(p, j + 1);
+    x[j] = std::llround(v);
+    if (std::abs(v - static_cast<double>(x[j])) > 1e-6) return std::nullopt;
+    if (x[j] < ip.lower[j]) return std::nullopt;
+    if (ip.upper[j] != IntegerProgram::kUnbounded && x[j] > ip.upper[j]) return std::nullopt;
+  }
+  for (const auto& row : ip.rows) {
+    long long t = 0;
+    for (int j = 0; j < ip.num_vars; ++j) t += static_cast<long long>(row.coeffs[j]) * x[j];
+    const bool ok = row.relation == LinearConstraint::Relation::kEqual       ? t == row.rhs
+                    : row.relation == LinearConstraint::Relation::kLessEqual ? t <= row.rhs
+                                                                             : t >= row.rhs;
+    if (!ok) return std::nullopt;
+  }
+  return x;
+}
+
+}  // namespace
+
+std::optional<std::pair<long long, long long>> integer_range(const IntegerProgram& ip, int var) {
+  silence_glpk();
+  if (has_empty_box(ip)) return std::nullopt;
+  IntegerProgram unit = ip;
+  std::fill(unit.objective.begin(), unit.objective.end(), 0.0);
+  unit.objective[var] = 1.0;
+  Problem lp = build_problem(unit);
+  long long ends[2] = {0, 0};
+  for (int side = 0; side < 2; ++side) {
+    const bool maximize = side == 1;
+    glp_set_obj_dir(lp.get(), maximize ? GLP_MAX : GLP_MIN);
+    bool lp_infeasible = false;
+    if (auto x = integral_lp_optimum(lp.get(), unit, lp_infeasible)) {
+      ends[side] = (*x)[var];
+      continue;
+    }
+    if (lp_infeasible) return std::nullopt;
+    // Inconclusive relaxation: the integer program decides.
+    unit.maximize = maximize;
+    auto x = solve_integer_program(unit);
+    if (!x) return std::nullopt;
+    ends[side] = (*x)[var];
+  }
+  return std::make_pair(ends[0], ends[1]);
+}
+
+std::optional<std::vector<long long>> solve_integer_program(const IntegerProgram& ip) {
+  silence_glpk();
+  if (has_empty_box(ip)) return std::nullopt;
+  Problem lp = build_problem(ip);
+  glp_prob* p = lp.get();
 
   glp_iocp parm;
   glp_init_iocp(&parm);

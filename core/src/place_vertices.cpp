@@ -8,6 +8,7 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -69,19 +70,20 @@ struct Graph {
 // Cholesky fill near n log n without a general-purpose ordering pass.
 class NestedDissection {
  public:
-  explicit NestedDissection(const Graph& g)
-      : g_(g),
-        n_(static_cast<int>(g.degree.size())),
-        part_(n_, 0),
-        level_(n_, -1),
-        order_(n_, -1) {}
+  /// `part`, `level` and `order` are caller-owned buffers (reused across calls).
+  NestedDissection(const Graph& g, std::vector<int>& part, std::vector<int>& level,
+                   std::vector<int>& order)
+      : g_(g), n_(static_cast<int>(g.degree.size())), part_(part), level_(level), order_(order) {
+    part_.assign(n_, 0);
+    level_.assign(n_, -1);
+    order_.assign(n_, -1);
+  }
 
-  /// new index of every unknown
-  std::vector<int> run() {
+  /// Fills `order` with the new index of every unknown.
+  void run() {
     std::vector<int> all(n_);
     for (int u = 0; u < n_; ++u) all[u] = u;
     dissect(all, 0);
-    return order_;
   }
 
  private:
@@ -121,7 +123,7 @@ class NestedDissection {
     // Pseudo-peripheral root: restart from the last vertex reached while that deepens the BFS.
     std::vector<int> sizes;
     std::vector<int> reached = bfs(vs.front(), id, sizes);
-    for (int tries = 0; tries < 3; ++tries) {
+    for (int tries = 0; tries < 1; ++tries) {
       const int far = reached.back();
       const size_t depth_before = sizes.size();
       clear_levels(reached);
@@ -171,11 +173,26 @@ class NestedDissection {
 
   const Graph& g_;
   int n_;
-  std::vector<int> part_;
-  std::vector<int> level_;
-  std::vector<int> order_;
+  std::vector<int>& part_;
+  std::vector<int>& level_;
+  std::vector<int>& order_;
   int next_ = 0;
   int next_id_ = 0;
+};
+
+using LaplacianSolver =
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>;
+
+// Buffers of one solve, kept per thread: large patches otherwise spend much of their time
+// faulting in freshly allocated pages. Dropped after a solve above kKeepUnknowns so a rare
+// huge patch does not pin its memory.
+struct Workspace {
+  static constexpr int kKeepUnknowns = 40000;
+  std::vector<int> unknown, fill, part, level, order, inverse;
+  Graph graph;
+  std::vector<double> rhs, permuted_rhs, x;
+  Eigen::SparseMatrix<double> lap;
+  LaplacianSolver solver;
 };
 
 }  // namespace
@@ -216,10 +233,14 @@ Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides,
 }
 
 std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec3>& boundary) {
+  thread_local std::unique_ptr<Workspace> held;
+  if (!held) held = std::make_unique<Workspace>();
+  Workspace& ws = *held;
   const int nv = topology.num_vertices;
   std::vector<Vec3> pos(nv, Vec3{0, 0, 0});
   // unknown[v] = index among interior vertices, or -1 for boundary vertices.
-  std::vector<int> unknown(nv, 0);
+  std::vector<int>& unknown = ws.unknown;
+  unknown.assign(nv, 0);
   size_t b = 0;
   for (const auto& side : topology.sides) {
     for (size_t k = 0; k + 1 < side.size(); ++k) {
@@ -238,15 +259,16 @@ std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec
   for (const auto& p : boundary) {
     for (int d = 0; d < 3; ++d) used[d] = used[d] || p[d] != 0.0;
   }
-  std::vector<int> dims;
+  std::array<int, 3> dims{};
+  int k = 0;
   for (int d = 0; d < 3; ++d) {
-    if (used[d]) dims.push_back(d);
+    if (used[d]) dims[k++] = d;
   }
-  if (dims.empty()) return pos;
-  const int k = static_cast<int>(dims.size());
+  if (k == 0) return pos;
 
-  // Graph and right-hand side from the halfedges leaving interior vertices.
-  Graph g;
+  // Graph and right-hand side (column-major, m x k) from the halfedges leaving interior
+  // vertices.
+  Graph& g = ws.graph;
   g.degree.assign(m, 0);
   g.start.assign(m + 1, 0);
   for (const auto& q : topology.faces) {
@@ -259,8 +281,8 @@ std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec
   }
   for (int u = 0; u < m; ++u) g.start[u + 1] += g.start[u];
   g.adj.resize(g.start[m]);
-  std::vector<int> fill(g.start.begin(), g.start.end() - 1);
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, k);
+  ws.fill.assign(g.start.begin(), g.start.end() - 1);
+  ws.rhs.assign(static_cast<size_t>(m) * k, 0.0);
   for (const auto& q : topology.faces) {
     for (int e = 0; e < 4; ++e) {
       const int ia = unknown[q[e]];
@@ -268,19 +290,21 @@ std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec
       const int c = q[(e + 1) % 4];
       const int ic = unknown[c];
       if (ic >= 0) {
-        g.adj[fill[ia]++] = ic;
+        g.adj[ws.fill[ia]++] = ic;
       } else {
-        for (int d = 0; d < k; ++d) rhs(ia, d) += pos[c][dims[d]];
+        for (int d = 0; d < k; ++d) ws.rhs[static_cast<size_t>(d) * m + ia] += pos[c][dims[d]];
       }
     }
   }
 
   // Upper triangle in compressed columns, in nested-dissection order: column j holds the
   // neighbours numbered before j, then the diagonal (Eigen grabs this layout without a copy).
-  const std::vector<int> order = NestedDissection(g).run();
-  std::vector<int> inverse(m);
-  for (int u = 0; u < m; ++u) inverse[order[u]] = u;
-  Eigen::SparseMatrix<double> lap(m, m);
+  NestedDissection(g, ws.part, ws.level, ws.order).run();
+  const std::vector<int>& order = ws.order;
+  ws.inverse.resize(m);
+  for (int u = 0; u < m; ++u) ws.inverse[order[u]] = u;
+  Eigen::SparseMatrix<double>& lap = ws.lap;
+  lap.resize(m, m);
   lap.resizeNonZeros(static_cast<Eigen::Index>(g.adj.size() / 2 + m));
   int* outer = lap.outerIndexPtr();
   int* inner = lap.innerIndexPtr();
@@ -288,7 +312,7 @@ std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec
   int nz = 0;
   for (int j = 0; j < m; ++j) {
     outer[j] = nz;
-    const int u = inverse[j];
+    const int u = ws.inverse[j];
     const int first = nz;
     for (int t = g.start[u]; t < g.start[u + 1]; ++t) {
       const int i = order[g.adj[t]];
@@ -300,18 +324,24 @@ std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec
     value[nz++] = g.degree[u];
   }
   outer[m] = nz;
-  Eigen::MatrixXd permuted_rhs(m, k);
-  for (int u = 0; u < m; ++u) permuted_rhs.row(order[u]) = rhs.row(u);
+  ws.permuted_rhs.resize(static_cast<size_t>(m) * k);
+  for (int d = 0; d < k; ++d) {
+    const size_t col = static_cast<size_t>(d) * m;
+    for (int u = 0; u < m; ++u) ws.permuted_rhs[col + order[u]] = ws.rhs[col + u];
+  }
 
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
-      solver(lap);
-  if (solver.info() != Eigen::Success) throw std::runtime_error("Laplacian factorisation failed");
-  const Eigen::MatrixXd x = solver.solve(permuted_rhs);
+  ws.solver.compute(lap);
+  if (ws.solver.info() != Eigen::Success)
+    throw std::runtime_error("Laplacian factorisation failed");
+  ws.x.resize(static_cast<size_t>(m) * k);
+  Eigen::Map<Eigen::MatrixXd> x(ws.x.data(), m, k);
+  x = ws.solver.solve(Eigen::Map<const Eigen::MatrixXd>(ws.permuted_rhs.data(), m, k));
   for (int v = 0; v < nv; ++v) {
     const int u = unknown[v];
     if (u < 0) continue;
     for (int d = 0; d < k; ++d) pos[v][dims[d]] = x(order[u], d);
   }
+  if (m > Workspace::kKeepUnknowns) held.reset();
   return pos;
 }
 

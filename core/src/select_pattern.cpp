@@ -145,16 +145,11 @@ std::optional<RecipeOutcome> run_recipe_outcome(const Pattern& p, const std::vec
   IntegerProgram ip = base_program(p, b);
   if (r.centering_index >= 0) {
     const int j = r.centering_index;
-    std::vector<int> unit(p.num_params, 0);
-    unit[j] = 1;
-    set_objective(ip, unit, false);
-    auto lo = solve_integer_program(ip);
-    // The centring stage is A.v = b alone: if it fails, so would the fallback.
-    if (!lo) return std::nullopt;
-    set_objective(ip, unit, true);
-    auto hi = solve_integer_program(ip);
-    if (!hi) return std::nullopt;
-    const long long mid = ((*lo)[j] + (*hi)[j]) / 2;
+    // The centring stage is A.v = b alone: if it fails, so would the fallback. Only the
+    // range's end values matter, which any exact method gives identically.
+    auto range = integer_range(ip, j);
+    if (!range) return std::nullopt;
+    const long long mid = (range->first + range->second) / 2;
     ip.lower[j] = std::max(0LL, mid - r.centering_half_width);
     ip.upper[j] = mid + r.centering_half_width;
   }

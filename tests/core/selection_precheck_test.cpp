@@ -92,3 +92,58 @@ TEST(SelectionPrecheck, recipe_outcome_matches_the_two_pass_recipe) {
 }
 
 }  // namespace
+
+namespace {
+
+// The centring window comes from integer_range; it must give exactly the ends that two
+// glp_intopt solves (min and max of the variable) give, for every centred pattern, every
+// permutation and every input in a box.
+TEST(SelectionPrecheck, integer_range_equals_the_two_glpk_solves) {
+  long long compared = 0;
+  for (const auto& p : qp::patterns()) {
+    const int j = p.data.recipe.centering_index;
+    if (j < 0) continue;
+    const int n = p.num_sides;
+    const int max_side = n == 2 ? 24 : n == 3 ? 11 : n == 5 ? 5 : 4;
+    std::vector<int> l(n, 1);
+    while (true) {
+      for (int r = 0; r < 2 * n; ++r) {
+        const auto permuted = qp::permute_sides(l, r);
+        std::vector<long long> b(n);
+        bool negative = false;
+        for (int s = 0; s < n; ++s) negative = negative || (b[s] = permuted[s] - p.constant[s]) < 0;
+        if (negative) continue;
+        qp::IntegerProgram ip = qp::IntegerProgram::with_vars(p.num_params);
+        for (int s = 0; s < n; ++s) {
+          qp::LinearConstraint row;
+          row.relation = qp::LinearConstraint::Relation::kEqual;
+          row.rhs = static_cast<int>(b[s]);
+          for (int k = 0; k < p.num_params; ++k) row.coeffs.push_back(p.columns[k][s]);
+          ip.rows.push_back(row);
+        }
+        ip.objective.assign(p.num_params, 0.0);
+        ip.objective[j] = 1.0;
+        ip.maximize = false;
+        const auto lo = qp::solve_integer_program(ip);
+        ip.maximize = true;
+        const auto hi = qp::solve_integer_program(ip);
+        const auto range = qp::integer_range(ip, j);
+        ASSERT_EQ(range.has_value(), lo.has_value())
+            << p.key() << " " << ::testing::PrintToString(l);
+        if (!range) continue;
+        ++compared;
+        ASSERT_EQ(range->first, (*lo)[j])
+            << p.key() << " r" << r << " " << ::testing::PrintToString(l);
+        ASSERT_EQ(range->second, (*hi)[j])
+            << p.key() << " r" << r << " " << ::testing::PrintToString(l);
+      }
+      int i = 0;
+      while (i < n && l[i] == max_side) l[i++] = 1;
+      if (i == n) break;
+      ++l[i];
+    }
+  }
+  EXPECT_GT(compared, 1000);
+}
+
+}  // namespace

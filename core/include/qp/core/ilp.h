@@ -3,6 +3,7 @@
 // file includes glpk.h.
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "qp/core/catalogue.h"
@@ -28,5 +29,12 @@ struct IntegerProgram {
 /// GLPK prints nothing. Throws std::runtime_error for a solver failure other than
 /// infeasibility (a bug: our programs are small and bounded).
 std::optional<std::vector<long long>> solve_integer_program(const IntegerProgram& ip);
+
+/// The smallest and largest value of variable `var` over the integer points of the program
+/// (its objective is ignored), or nullopt when there are none. Values, not solution vectors,
+/// so they are the same whichever exact method finds them: each end comes from the LP
+/// relaxation when its optimal vertex is an integer point (checked exactly in integers),
+/// else from solve_integer_program. \pre the feasible set is bounded in `var`.
+std::optional<std::pair<long long, long long>> integer_range(const IntegerProgram& ip, int var);
 
 }  // namespace qp
