@@ -1,0 +1,71 @@
+#pragma once
+// The HTTP route table, without sockets: a request as plain values in, a Response out.
+// The server adapts cpp-httplib to this; tests drive it directly. Routing decides 404, 405
+// and 415 here so that every transport answers them the same way.
+
+#include <functional>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "qp/api/handlers.h"
+
+namespace qp::api {
+
+/// A request as the router sees it.
+struct HttpRequest {
+  std::string method;                             ///< "GET", "POST", ...
+  std::string path;                               ///< decoded path, no query
+  std::multimap<std::string, std::string> query;  ///< decoded query parameters
+  std::string content_type;                       ///< the Content-Type header, may be empty
+  std::string_view body;
+};
+
+using RouteHandler = std::function<Response(const HttpRequest&)>;
+
+/// One route: exact path and method.
+struct Route {
+  std::string method;
+  std::string path;
+  RouteHandler handler;
+  bool json_body = false;  ///< POST routes that take a JSON body (415 otherwise)
+};
+
+/// Exact-path routing with 404/405/415 answered as JSON errors.
+class Router {
+ public:
+  /// Adds a route; a later route with the same method and path replaces the earlier one.
+  void add(std::string method, std::string path, RouteHandler handler, bool json_body = false);
+  /// Answers GET/HEAD requests whose path matches no route (e.g. static files). Without one,
+  /// such requests get 404 not_found.
+  void set_fallback(RouteHandler handler);
+
+  /// Routes a request. Errors: not_found (404), method_not_allowed (405),
+  /// unsupported_media_type (415) for a JSON route whose Content-Type is not JSON, and
+  /// invalid_field (400, field "format") for an unknown `format` query parameter; everything
+  /// else comes from the handler.
+  Response dispatch(const HttpRequest& request) const;
+
+  /// The methods a path answers (empty when the path has no route), e.g. {"GET", "POST"}.
+  std::vector<std::string> allowed_methods(std::string_view path) const;
+  /// The bounded label for metrics: the route path, "static" for the fallback, "unmatched".
+  std::string label(std::string_view method, std::string_view path) const;
+  const std::vector<Route>& routes() const { return routes_; }
+
+ private:
+  std::vector<Route> routes_;
+  RouteHandler fallback_;
+};
+
+/// True for `application/json` and `application/<x>+json`, with any parameters.
+bool is_json_media_type(std::string_view content_type);
+
+/// The API routes: /v1/* (with `?format=json|obj|svg` on result routes), /healthz and
+/// /openapi.json. The server adds /metrics and the static fallback.
+Router make_api_router(const ApiConfig& config);
+
+/// The OpenAPI 3 document of every route the server answers, as JSON text.
+const std::string& openapi_document();
+
+}  // namespace qp::api

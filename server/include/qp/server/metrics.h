@@ -1,0 +1,48 @@
+#pragma once
+// Request metrics in the Prometheus text format (exposition format 0.0.4).
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <string>
+#include <tuple>
+
+namespace qp::server {
+
+/// Counters by route, method and status; a latency histogram by route; in-flight requests;
+/// and how often the last-resort exception handler ran. Thread-safe.
+class Metrics {
+ public:
+  /// Upper bounds of the latency buckets, in seconds (+Inf is implied).
+  static constexpr std::array<double, 12> kBuckets = {0.001, 0.0025, 0.005, 0.01, 0.025, 0.05,
+                                                      0.1,   0.25,   0.5,   1,    2.5,   10};
+
+  void request_started();
+  /// `started` says whether request_started() ran for this request (in-flight bookkeeping).
+  void request_finished(const std::string& route, const std::string& method, int status,
+                        double seconds, bool started);
+  void internal_error();
+
+  std::int64_t in_flight() const;
+  std::uint64_t internal_errors() const;
+  /// Requests counted so far for this route, method and status.
+  std::uint64_t count(const std::string& route, const std::string& method, int status) const;
+
+  /// The whole exposition.
+  std::string render() const;
+
+ private:
+  struct Histogram {
+    std::array<std::uint64_t, kBuckets.size()> buckets{};
+    std::uint64_t count = 0;
+    double sum = 0;
+  };
+  mutable std::mutex mutex_;
+  std::map<std::tuple<std::string, std::string, int>, std::uint64_t> requests_;
+  std::map<std::string, Histogram> latency_;
+  std::int64_t in_flight_ = 0;
+  std::uint64_t internal_errors_ = 0;
+};
+
+}  // namespace qp::server

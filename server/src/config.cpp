@@ -1,0 +1,244 @@
+#include "qp/server/config.h"
+
+#include <charconv>
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+namespace qp::server {
+namespace {
+
+std::optional<long long> parse_int(std::string_view text, long long lo, long long hi) {
+  long long v = 0;
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi)
+    return std::nullopt;
+  return v;
+}
+
+// Seconds, decimals allowed ("0.5"), between 1 ms and one hour.
+std::optional<std::chrono::milliseconds> parse_seconds(const std::string& text) {
+  try {
+    size_t used = 0;
+    const double s = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(s) || s < 0.001 || s > 3600) return std::nullopt;
+    return std::chrono::milliseconds(static_cast<long long>(std::llround(s * 1000)));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    while (!item.empty() && item.back() == ' ') item.pop_back();
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+constexpr const char* kLevels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
+
+// One setting: its flag, environment variable, and how to apply a textual value.
+struct Setting {
+  const char* flag;
+  const char* env;
+  const char* help;
+  // Applies the value; returns an error message or empty.
+  std::string (*apply)(ServerConfig&, const std::string&);
+};
+
+std::string set_int(long long& out, const std::string& v, long long lo, long long hi,
+                    const char* what) {
+  auto n = parse_int(v, lo, hi);
+  if (!n) {
+    return std::string(what) + " must be an integer between " + std::to_string(lo) + " and " +
+           std::to_string(hi) + ", got '" + v + "'";
+  }
+  out = *n;
+  return {};
+}
+
+const Setting kSettings[] = {
+    {"--host", "QP_HOST", "address to listen on (default 127.0.0.1)",
+     [](ServerConfig& c, const std::string& v) -> std::string {
+       if (v.empty()) return "host must not be empty";
+       c.host = v;
+       return {};
+     }},
+    {"--port", "PORT", "TCP port, 0 = any free port (default 8080)",
+     [](ServerConfig& c, const std::string& v) {
+       long long n = 0;
+       auto e = set_int(n, v, 0, 65535, "port");
+       if (e.empty()) c.port = static_cast<int>(n);
+       return e;
+     }},
+    {"--threads", "QP_THREADS", "HTTP worker threads, one per open connection (default 8)",
+     [](ServerConfig& c, const std::string& v) {
+       long long n = 0;
+       auto e = set_int(n, v, 1, 1024, "threads");
+       if (e.empty()) c.threads = static_cast<unsigned>(n);
+       return e;
+     }},
+    {"--max-body-bytes", "QP_MAX_BODY_BYTES", "largest request body, else 413 (default 1048576)",
+     [](ServerConfig& c, const std::string& v) {
+       long long n = 0;
+       auto e = set_int(n, v, 64, 1LL << 30, "max-body-bytes");
+       if (e.empty()) c.max_body_bytes = static_cast<size_t>(n);
+       return e;
+     }},
+    {"--max-total", "QP_MAX_TOTAL", "largest sum of the sides, else 413 too_large (default 2000)",
+     [](ServerConfig& c, const std::string& v) {
+       return set_int(c.api.limits.max_total, v, 4, 1'000'000, "max-total");
+     }},
+    {"--max-sides", "QP_MAX_SIDES", "most sides of a patch (default 6)",
+     [](ServerConfig& c, const std::string& v) {
+       long long n = 0;
+       auto e = set_int(n, v, c.api.limits.min_sides, 64, "max-sides");
+       if (e.empty()) c.api.limits.max_sides = static_cast<int>(n);
+       return e;
+     }},
+    {"--max-batch", "QP_MAX_BATCH", "most requests in one /v1/batch (default 256)",
+     [](ServerConfig& c, const std::string& v) {
+       long long n = 0;
+       auto e = set_int(n, v, 1, 100000, "max-batch");
+       if (e.empty()) c.api.max_batch = static_cast<size_t>(n);
+       return e;
+     }},
+    {"--batch-threads", "QP_BATCH_THREADS", "threads computing one batch (default 2)",
+     [](ServerConfig& c, const std::string& v) {
+       long long n = 0;
+       auto e = set_int(n, v, 1, 256, "batch-threads");
+       if (e.empty()) c.api.batch_threads = static_cast<unsigned>(n);
+       return e;
+     }},
+    {"--read-timeout", "QP_READ_TIMEOUT",
+     "seconds a client may stay silent while sending (default 5)",
+     [](ServerConfig& c, const std::string& v) -> std::string {
+       auto s = parse_seconds(v);
+       if (!s)
+         return "read-timeout must be a number of seconds between 0.001 and 3600, got '" + v + "'";
+       c.read_timeout = *s;
+       return {};
+     }},
+    {"--write-timeout", "QP_WRITE_TIMEOUT", "seconds a client may stall reading (default 5)",
+     [](ServerConfig& c, const std::string& v) -> std::string {
+       auto s = parse_seconds(v);
+       if (!s)
+         return "write-timeout must be a number of seconds between 0.001 and 3600, got '" + v + "'";
+       c.write_timeout = *s;
+       return {};
+     }},
+    {"--keep-alive-timeout", "QP_KEEP_ALIVE_TIMEOUT",
+     "seconds an idle connection is kept (default 5)",
+     [](ServerConfig& c, const std::string& v) -> std::string {
+       auto s = parse_seconds(v);
+       if (!s)
+         return "keep-alive-timeout must be a number of seconds between 0.001 and 3600, got '" + v +
+                "'";
+       c.keep_alive_timeout = *s;
+       return {};
+     }},
+    {"--keep-alive-max", "QP_KEEP_ALIVE_MAX", "requests per connection (default 100)",
+     [](ServerConfig& c, const std::string& v) {
+       long long n = 0;
+       auto e = set_int(n, v, 1, 1'000'000, "keep-alive-max");
+       if (e.empty()) c.keep_alive_max = static_cast<size_t>(n);
+       return e;
+     }},
+    {"--static-dir", "QP_STATIC_DIR", "folder served at / (default: the source tree's web/)",
+     [](ServerConfig& c, const std::string& v) -> std::string {
+       c.static_dir = v;
+       return {};
+     }},
+    {"--cors-origins", "QP_CORS_ORIGINS", "comma-separated allowed origins, * = any (default none)",
+     [](ServerConfig& c, const std::string& v) -> std::string {
+       c.cors_origins = split_list(v);
+       return {};
+     }},
+    {"--log-level", "SPDLOG_LEVEL",
+     "trace, debug, info, warn, error, critical or off (default info)",
+     [](ServerConfig& c, const std::string& v) -> std::string {
+       for (const char* l : kLevels) {
+         if (v == l) {
+           c.log_level = v;
+           return {};
+         }
+       }
+       return "log-level must be one of trace, debug, info, warn, error, critical, off; got '" + v +
+              "'";
+     }},
+};
+
+}  // namespace
+
+std::string usage() {
+  std::string out =
+      "usage: quadpatch-server [options]\n"
+      "HTTP JSON service for pattern-based quadrangulation. Options (environment variable in\n"
+      "brackets; flags win over the environment):\n";
+  for (const auto& s : kSettings) {
+    std::string left = std::string("  ") + s.flag + " VALUE [" + s.env + "]";
+    if (left.size() < 52) left.resize(52, ' ');
+    out += left + " " + s.help + "\n";
+  }
+  out += "  -h, --help                                         this text\n";
+  return out;
+}
+
+ConfigOutcome parse_config(const std::vector<std::string>& args,
+                           const std::function<const char*(const char*)>& getenv) {
+  ConfigOutcome out;
+#ifdef QP_WEB_DIR
+  out.config.static_dir = QP_WEB_DIR;
+#endif
+  out.config.api.max_batch = 256;
+  for (const auto& s : kSettings) {
+    const char* v = getenv(s.env);
+    if (v == nullptr) continue;
+    std::string e = s.apply(out.config, v);
+    if (!e.empty()) {
+      out.error = std::string(s.env) + ": " + e;
+      return out;
+    }
+  }
+  for (size_t i = 0; i < args.size(); ++i) {
+    std::string flag = args[i], value;
+    if (flag == "-h" || flag == "--help") {
+      out.help = true;
+      return out;
+    }
+    const auto eq = flag.find('=');
+    const bool inline_value = flag.rfind("--", 0) == 0 && eq != std::string::npos;
+    if (inline_value) {
+      value = flag.substr(eq + 1);
+      flag = flag.substr(0, eq);
+    }
+    const Setting* setting = nullptr;
+    for (const auto& s : kSettings) {
+      if (flag == s.flag) setting = &s;
+    }
+    if (!setting) {
+      out.error = "unknown option " + args[i];
+      return out;
+    }
+    if (!inline_value) {
+      if (i + 1 >= args.size()) {
+        out.error = flag + " needs a value";
+        return out;
+      }
+      value = args[++i];
+    }
+    std::string e = setting->apply(out.config, value);
+    if (!e.empty()) {
+      out.error = flag + ": " + e;
+      return out;
+    }
+  }
+  return out;
+}
+
+}  // namespace qp::server

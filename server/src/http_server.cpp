@@ -1,0 +1,284 @@
+// cpp-httplib adapted to the socket-free router of qp::api. Everything HTTP-specific lives
+// here: limits and timeouts, the JSON bodies of the errors cpp-httplib raises itself, CORS,
+// request ids, the access log and the metrics.
+#include "qp/server/http_server.h"
+
+#include <httplib.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "qp/api/errors.h"
+#include "qp/api/router.h"
+#include "qp/server/static_files.h"
+
+namespace qp::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// What one request carries from the pre-routing hook to the logger. cpp-httplib serves a
+// connection on one worker thread from start to end, so a thread_local is per request.
+struct RequestContext {
+  bool started = false;
+  Clock::time_point start;
+  std::string id;
+};
+thread_local RequestContext t_request;
+
+bool valid_client_id(const std::string& id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (unsigned char c : id) {
+    if (!std::isalnum(c) && c != '-' && c != '_' && c != '.') return false;
+  }
+  return true;
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+bool method_takes_body(const std::string& method) {
+  return method == "POST" || method == "PUT" || method == "PATCH" || method == "DELETE";
+}
+
+bool known_method(const std::string& method) {
+  return method_takes_body(method) || method == "GET" || method == "HEAD" || method == "OPTIONS";
+}
+
+// The JSON body for a status cpp-httplib set on its own (before or instead of our router).
+api::Response transport_error(int status, bool headers_read, const std::string& method) {
+  switch (status) {
+    case 413:
+      return api::error_response(ErrorCode::kPayloadTooLarge,
+                                 "the request body is over the server's byte limit");
+    case 414:
+      return api::error_response(ErrorCode::kInvalidField, "the request URI is too long", "uri");
+    case 404:
+      return api::error_response(ErrorCode::kNotFound, "no such route");
+    case 400:
+      if (!method.empty() && !known_method(method)) {
+        return api::error_response(ErrorCode::kMethodNotAllowed, method + " is not supported");
+      }
+      if (headers_read) {
+        return api::error_response(
+            ErrorCode::kMalformedJson,
+            "the request body could not be read (bad framing, or the client stalled)");
+      }
+      return api::error_response(ErrorCode::kInvalidField,
+                                 "the request line or headers could not be read", "headers");
+    default:
+      break;
+  }
+  return api::error_response(ErrorCode::kInternal, "internal error");
+}
+
+}  // namespace
+
+struct HttpServer::Impl {
+  ServerConfig config;
+  api::Router router;
+  Metrics metrics;
+  httplib::Server svr;
+  std::string id_prefix;
+  std::atomic<std::uint64_t> next_id{0};
+  std::atomic<bool> stop_requested{false};
+  std::atomic<bool> in_listen{false};
+
+  explicit Impl(ServerConfig c) : config(std::move(c)), router(api::make_api_router(config.api)) {
+    std::random_device rd;
+    std::ostringstream prefix;
+    prefix << std::hex << (rd() & 0xffffffu);
+    id_prefix = prefix.str();
+    add_server_routes();
+    configure();
+  }
+
+  bool origin_allowed(const std::string& origin) const {
+    for (const auto& o : config.cors_origins) {
+      if (o == "*" || o == origin) return true;
+    }
+    return false;
+  }
+  bool any_origin() const {
+    for (const auto& o : config.cors_origins) {
+      if (o == "*") return true;
+    }
+    return false;
+  }
+
+  void add_server_routes() {
+    router.add("GET", "/metrics", [this](const api::HttpRequest&) {
+      api::Response r;
+      r.body = metrics.render();
+      r.content_type = "text/plain; version=0.0.4; charset=utf-8";
+      return r;
+    });
+    router.set_fallback([this](const api::HttpRequest& request) {
+      auto file = resolve_static(config.static_dir, request.path);
+      if (!file) {
+        return api::error_response(ErrorCode::kNotFound, "no route or file " + request.path);
+      }
+      std::ifstream in(*file, std::ios::binary);
+      std::ostringstream text;
+      text << in.rdbuf();
+      if (!in) return api::error_response(ErrorCode::kNotFound, "cannot read " + request.path);
+      api::Response r;
+      r.body = text.str();
+      r.content_type = content_type_for(*file);
+      return r;
+    });
+  }
+
+  void handle(const httplib::Request& req, httplib::Response& res) {
+    api::HttpRequest request;
+    request.method = req.method;
+    request.path = req.path;
+    for (const auto& [k, v] : req.params) request.query.emplace(k, v);
+    request.content_type = req.get_header_value("Content-Type");
+    request.body = req.body;
+    api::Response out = router.dispatch(request);
+    res.status = out.status;
+    if (out.status != 204) res.set_content(out.body, out.content_type);
+    if (out.status == 405 || req.method == "OPTIONS") {
+      res.set_header("Allow", join(router.allowed_methods(req.path)));
+    }
+    const std::string origin = req.get_header_value("Origin");
+    if (req.method == "OPTIONS" && out.status == 204 && !origin.empty() && origin_allowed(origin)) {
+      auto methods = router.allowed_methods(req.path);
+      res.set_header("Access-Control-Allow-Methods", join(methods));
+      res.set_header("Access-Control-Allow-Headers", "Content-Type, X-Request-Id");
+      res.set_header("Access-Control-Max-Age", "600");
+    }
+  }
+
+  void configure() {
+    const unsigned threads = config.threads;
+    svr.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+    svr.set_payload_max_length(config.max_body_bytes);
+    svr.set_read_timeout(config.read_timeout);
+    svr.set_write_timeout(config.write_timeout);
+    svr.set_keep_alive_timeout(std::max<time_t>(
+        1, std::chrono::duration_cast<std::chrono::seconds>(config.keep_alive_timeout).count()));
+    svr.set_keep_alive_max_count(config.keep_alive_max);
+
+    svr.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      t_request.started = true;
+      t_request.start = Clock::now();
+      const std::string client_id = req.get_header_value("X-Request-Id");
+      t_request.id =
+          valid_client_id(client_id) ? client_id : id_prefix + "-" + std::to_string(++next_id);
+      metrics.request_started();
+      // Without Content-Length or chunked framing a request has no body (RFC 9112 6.3), but
+      // cpp-httplib would wait for one until the read timeout: answer it now, bodiless.
+      if (method_takes_body(req.method) && !req.has_header("Content-Length") &&
+          !req.has_header("Transfer-Encoding")) {
+        handle(req, res);
+        return httplib::Server::HandlerResponse::Handled;
+      }
+      return httplib::Server::HandlerResponse::Unhandled;
+    });
+
+    httplib::Server::Handler handler = [this](const httplib::Request& req, httplib::Response& res) {
+      handle(req, res);
+    };
+    svr.Get(".*", handler);
+    svr.Post(".*", handler);
+    svr.Put(".*", handler);
+    svr.Patch(".*", handler);
+    svr.Delete(".*", handler);
+    svr.Options(".*", handler);
+
+    // cpp-httplib calls this for every status >= 400, ours included: only fill empty bodies.
+    svr.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
+      if (!res.body.empty()) return;
+      api::Response out = transport_error(res.status, t_request.started, req.method);
+      res.status = out.status;
+      res.set_content(out.body, out.content_type);
+    });
+
+    // Last resort: no tested input reaches it (tests check qp_http_internal_errors_total).
+    svr.set_exception_handler(
+        [this](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+          std::string what = "unknown exception";
+          try {
+            if (ep) std::rethrow_exception(ep);
+          } catch (const std::exception& e) {
+            what = e.what();
+          } catch (...) {
+          }
+          metrics.internal_error();
+          spdlog::error("internal error on {} {} (id {}): {}", req.method, req.path, t_request.id,
+                        what);
+          api::Response out = api::error_response(ErrorCode::kInternal, "internal error");
+          res.status = out.status;
+          res.set_content(out.body, out.content_type);
+        });
+
+    svr.set_post_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      if (t_request.id.empty()) t_request.id = id_prefix + "-" + std::to_string(++next_id);
+      res.set_header("X-Request-Id", t_request.id);
+      const std::string origin = req.get_header_value("Origin");
+      if (!origin.empty() && origin_allowed(origin)) {
+        res.set_header("Access-Control-Allow-Origin", any_origin() ? "*" : origin);
+        if (!any_origin()) res.set_header("Vary", "Origin");
+        res.set_header("Access-Control-Expose-Headers", "X-Request-Id");
+      }
+    });
+
+    svr.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
+      const bool started = t_request.started;
+      const double seconds =
+          started ? std::chrono::duration<double>(Clock::now() - t_request.start).count() : 0.0;
+      const std::string id = t_request.id.empty() ? "-" : t_request.id;
+      metrics.request_finished(router.label(req.method, req.path), req.method, res.status, seconds,
+                               started);
+      spdlog::info("{} {} {} {:.3f}ms id={} remote={}", req.method, req.path, res.status,
+                   seconds * 1e3, id, req.remote_addr);
+      t_request = RequestContext{};
+    });
+  }
+};
+
+HttpServer::HttpServer(ServerConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
+
+HttpServer::~HttpServer() { stop(); }
+
+int HttpServer::bind() {
+  auto& c = impl_->config;
+  if (c.port == 0) return impl_->svr.bind_to_any_port(c.host);
+  return impl_->svr.bind_to_port(c.host, c.port) ? c.port : -1;
+}
+
+bool HttpServer::listen() {
+  impl_->in_listen = true;
+  if (impl_->stop_requested) {
+    impl_->in_listen = false;
+    return true;
+  }
+  const bool ok = impl_->svr.listen_after_bind();
+  impl_->in_listen = false;
+  return ok;
+}
+
+void HttpServer::stop() {
+  impl_->stop_requested = true;
+  // listen() may not have started its accept loop yet; keep asking until it has returned.
+  while (impl_->in_listen) {
+    impl_->svr.stop();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+bool HttpServer::is_running() const { return impl_->svr.is_running(); }
+const Metrics& HttpServer::metrics() const { return impl_->metrics; }
+const ServerConfig& HttpServer::config() const { return impl_->config; }
+
+}  // namespace qp::server
