@@ -1,2 +1,6 @@
 include(GoogleTest)
 add_subdirectory(core)
+add_subdirectory(api)
+if(TARGET qp_server)
+  add_subdirectory(server)
+endif()

@@ -50,7 +50,9 @@ const ErrorInfo* error_table_end() { return std::end(kTable); }
 std::string error_body(const Error& error) {
   nlohmann::json e = {{"code", std::string(error_name(error.code))}, {"message", error.message}};
   if (!error.field.empty()) e["field"] = error.field;
-  return nlohmann::json{{"error", e}}.dump();
+  // Messages may quote user input (a path, a field name): never throw on invalid UTF-8.
+  return nlohmann::json{{"error", e}}.dump(-1, ' ', false,
+                                           nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace qp::api

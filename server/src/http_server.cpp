@@ -137,13 +137,13 @@ struct HttpServer::Impl {
     });
   }
 
-  void handle(const httplib::Request& req, httplib::Response& res) {
+  void handle(const httplib::Request& req, httplib::Response& res, std::string_view body) {
     api::HttpRequest request;
     request.method = req.method;
     request.path = req.path;
     for (const auto& [k, v] : req.params) request.query.emplace(k, v);
     request.content_type = req.get_header_value("Content-Type");
-    request.body = req.body;
+    request.body = body;
     api::Response out = router.dispatch(request);
     res.status = out.status;
     if (out.status != 204) res.set_content(out.body, out.content_type);
@@ -157,6 +157,11 @@ struct HttpServer::Impl {
       res.set_header("Access-Control-Allow-Headers", "Content-Type, X-Request-Id");
       res.set_header("Access-Control-Max-Age", "600");
     }
+  }
+
+  static void reply(httplib::Response& res, const api::Response& out) {
+    res.status = out.status;
+    res.set_content(out.body, out.content_type);
   }
 
   void configure() {
@@ -180,21 +185,53 @@ struct HttpServer::Impl {
       // cpp-httplib would wait for one until the read timeout: answer it now, bodiless.
       if (method_takes_body(req.method) && !req.has_header("Content-Length") &&
           !req.has_header("Transfer-Encoding")) {
-        handle(req, res);
+        handle(req, res, {});
         return httplib::Server::HandlerResponse::Handled;
       }
       return httplib::Server::HandlerResponse::Unhandled;
     });
 
     httplib::Server::Handler handler = [this](const httplib::Request& req, httplib::Response& res) {
-      handle(req, res);
+      handle(req, res, {});
     };
     svr.Get(".*", handler);
-    svr.Post(".*", handler);
-    svr.Put(".*", handler);
-    svr.Patch(".*", handler);
-    svr.Delete(".*", handler);
     svr.Options(".*", handler);
+    // Bodies are read here rather than by cpp-httplib so that one byte limit covers both
+    // Content-Length and chunked framing (cpp-httplib answers an over-long chunked body 400).
+    httplib::Server::HandlerWithContentReader body_handler =
+        [this](const httplib::Request& req, httplib::Response& res,
+               const httplib::ContentReader& read) {
+          std::string body;
+          bool too_large =
+              req.get_header_value<std::uint64_t>("Content-Length") > config.max_body_bytes;
+          if (!too_large) {
+            const bool ok = read([&](const char* data, size_t length) {
+              if (body.size() + length > config.max_body_bytes) {
+                too_large = true;
+                return false;
+              }
+              body.append(data, length);
+              return true;
+            });
+            if (!ok && !too_large) {
+              reply(res, api::error_response(ErrorCode::kMalformedJson,
+                                             "the request body could not be read (bad framing, "
+                                             "or the client stalled)"));
+              return;
+            }
+          }
+          if (too_large) {
+            reply(res, api::error_response(ErrorCode::kPayloadTooLarge,
+                                           "the request body is over the limit of " +
+                                               std::to_string(config.max_body_bytes) + " bytes"));
+            return;
+          }
+          handle(req, res, body);
+        };
+    svr.Post(".*", body_handler);
+    svr.Put(".*", body_handler);
+    svr.Patch(".*", body_handler);
+    svr.Delete(".*", body_handler);
 
     // cpp-httplib calls this for every status >= 400, ours included: only fill empty bodies.
     svr.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
@@ -250,6 +287,10 @@ struct HttpServer::Impl {
 HttpServer::HttpServer(ServerConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
 
 HttpServer::~HttpServer() { stop(); }
+
+void HttpServer::add_route(std::string method, std::string path, api::RouteHandler handler) {
+  impl_->router.add(std::move(method), std::move(path), std::move(handler));
+}
 
 int HttpServer::bind() {
   auto& c = impl_->config;

@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "qp/api/router.h"
 #include "qp/server/config.h"
 #include "qp/server/metrics.h"
 
@@ -16,6 +17,9 @@ class HttpServer {
   ~HttpServer();
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;
+
+  /// Adds (or replaces) a route before listen(), e.g. for tests of the last-resort handler.
+  void add_route(std::string method, std::string path, api::RouteHandler handler);
 
   /// Binds config.host:config.port (port 0 = any free port). Returns the bound port, or -1.
   int bind();

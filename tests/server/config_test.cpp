@@ -1,0 +1,84 @@
+#include "qp/server/config.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+namespace {
+
+using qp::server::parse_config;
+
+auto env(std::map<std::string, std::string> vars) {
+  return [vars = std::move(vars)](const char* name) -> const char* {
+    auto it = vars.find(name);
+    return it == vars.end() ? nullptr : it->second.c_str();
+  };
+}
+
+TEST(ServerConfig, defaults_are_loopback_8080) {
+  auto out = parse_config({}, env({}));
+  ASSERT_TRUE(out.error.empty()) << out.error;
+  EXPECT_EQ(out.config.host, "127.0.0.1");
+  EXPECT_EQ(out.config.port, 8080);
+  EXPECT_TRUE(out.config.cors_origins.empty());
+  EXPECT_EQ(out.config.log_level, "info");
+  EXPECT_GT(out.config.max_body_bytes, 0u);
+  EXPECT_FALSE(out.help);
+}
+
+TEST(ServerConfig, environment_then_flags) {
+  auto out = parse_config({"--threads", "3", "--max-total=500"},
+                          env({{"PORT", "9001"},
+                               {"QP_THREADS", "7"},
+                               {"SPDLOG_LEVEL", "warn"},
+                               {"QP_CORS_ORIGINS", "http://a.example, http://b.example"}}));
+  ASSERT_TRUE(out.error.empty()) << out.error;
+  EXPECT_EQ(out.config.port, 9001);
+  EXPECT_EQ(out.config.threads, 3u);
+  EXPECT_EQ(out.config.api.limits.max_total, 500);
+  EXPECT_EQ(out.config.log_level, "warn");
+  EXPECT_EQ(out.config.cors_origins,
+            (std::vector<std::string>{"http://a.example", "http://b.example"}));
+  EXPECT_EQ(parse_config({"--port", "8081"}, env({{"PORT", "9001"}})).config.port, 8081);
+}
+
+TEST(ServerConfig, timeouts_take_decimal_seconds) {
+  auto out = parse_config({"--read-timeout", "0.25", "--write-timeout", "2"}, env({}));
+  ASSERT_TRUE(out.error.empty()) << out.error;
+  EXPECT_EQ(out.config.read_timeout.count(), 250);
+  EXPECT_EQ(out.config.write_timeout.count(), 2000);
+}
+
+TEST(ServerConfig, bad_values_are_errors_not_exits) {
+  for (const auto& args : std::vector<std::vector<std::string>>{{"--port", "65536"},
+                                                                {"--port", "-1"},
+                                                                {"--port", "80x"},
+                                                                {"--port"},
+                                                                {"--threads", "0"},
+                                                                {"--max-body-bytes", "1e9"},
+                                                                {"--read-timeout", "0"},
+                                                                {"--read-timeout", "nan"},
+                                                                {"--log-level", "loud"},
+                                                                {"--max-sides", "1"},
+                                                                {"--bogus", "1"},
+                                                                {"positional"}}) {
+    auto out = parse_config(args, env({}));
+    EXPECT_FALSE(out.error.empty()) << args[0];
+  }
+  auto out = parse_config({}, env({{"PORT", "http"}}));
+  EXPECT_NE(out.error.find("PORT"), std::string::npos) << out.error;
+}
+
+TEST(ServerConfig, help_lists_every_flag) {
+  EXPECT_TRUE(parse_config({"--help"}, env({})).help);
+  EXPECT_TRUE(parse_config({"-h"}, env({})).help);
+  const std::string text = qp::server::usage();
+  for (const char* flag :
+       {"--host", "--port", "--threads", "--max-body-bytes", "--max-total", "--max-sides",
+        "--max-batch", "--read-timeout", "--write-timeout", "--log-level", "--static-dir",
+        "--cors-origins", "PORT", "SPDLOG_LEVEL"}) {
+    EXPECT_NE(text.find(flag), std::string::npos) << flag;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,504 @@
+// A real server on a loopback port: the wire contract cpp-httplib and our adapters give.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "qp/server/http_server.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using qp::server::HttpServer;
+using qp::server::ServerConfig;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// Starts a server on a free loopback port in a thread; stops and joins it on scope exit.
+class RunningServer {
+ public:
+  explicit RunningServer(ServerConfig config,
+                         std::function<void(HttpServer&)> before_listen = nullptr) {
+    config.host = "127.0.0.1";
+    config.port = 0;
+    server_ = std::make_unique<HttpServer>(std::move(config));
+    if (before_listen) before_listen(*server_);
+    port_ = server_->bind();
+    EXPECT_GT(port_, 0);
+    thread_ = std::thread([this] { server_->listen(); });
+    const auto start = Clock::now();
+    while (!server_->is_running() && seconds_since(start) < 5) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    EXPECT_TRUE(server_->is_running());
+  }
+  ~RunningServer() {
+    server_->stop();
+    thread_.join();
+  }
+  int port() const { return port_; }
+  HttpServer& server() { return *server_; }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(10, 0);
+    return c;
+  }
+
+ private:
+  std::unique_ptr<HttpServer> server_;
+  std::thread thread_;
+  int port_ = -1;
+};
+
+// A raw TCP exchange, for what an HTTP client library would not send.
+struct RawReply {
+  std::string text;
+  double seconds = 0;
+  int status() const {
+    if (text.rfind("HTTP/1.1 ", 0) != 0) return 0;
+    return std::stoi(text.substr(9, 3));
+  }
+  json body() const {
+    const auto pos = text.find("\r\n\r\n");
+    return pos == std::string::npos ? json() : json::parse(text.substr(pos + 4), nullptr, false);
+  }
+};
+
+// Sends `parts` with `pause` between them, then reads until the server closes, the reply is
+// complete (Content-Length reached), or `limit` seconds pass.
+RawReply raw(int port, const std::vector<std::string>& parts, double limit = 5,
+             std::chrono::milliseconds pause = std::chrono::milliseconds(0)) {
+  RawReply reply;
+  int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    return reply;
+  }
+  const auto start = Clock::now();
+  for (size_t i = 0; i < parts.size(); ++i) {
+    if (i) std::this_thread::sleep_for(pause);
+    ::send(fd, parts[i].data(), parts[i].size(), MSG_NOSIGNAL);
+  }
+  char buf[4096];
+  while (seconds_since(start) < limit) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 50) <= 0) continue;
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n <= 0) break;
+    reply.text.append(buf, static_cast<size_t>(n));
+    const auto head = reply.text.find("\r\n\r\n");
+    const auto cl = reply.text.find("Content-Length: ");
+    if (head != std::string::npos && cl != std::string::npos && cl < head) {
+      const size_t len = std::stoul(reply.text.substr(cl + 16));
+      if (reply.text.size() >= head + 4 + len) break;
+    }
+  }
+  reply.seconds = seconds_since(start);
+  ::close(fd);
+  return reply;
+}
+
+std::string code_of(const std::string& body) {
+  const json j = json::parse(body, nullptr, false);
+  return j.is_discarded() || !j.contains("error") ? "" : j["error"]["code"].get<std::string>();
+}
+
+class Server : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { spdlog::set_level(spdlog::level::warn); }
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("qp_server_web_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "web" / "css");
+    std::ofstream(dir_ / "web" / "index.html") << "<!doctype html><title>quadpatch</title>";
+    std::ofstream(dir_ / "web" / "app.js") << "export const x = 1;";
+    std::ofstream(dir_ / "web" / "css" / "style.css") << "body{}";
+    std::ofstream(dir_ / "web" / "logo.svg") << "<svg xmlns='http://www.w3.org/2000/svg'/>";
+    std::ofstream(dir_ / "web" / "logo.png", std::ios::binary) << "\x89PNG\r\n";
+    std::ofstream(dir_ / "secret.txt") << "TOP-SECRET-CONTENT";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  ServerConfig config() const {
+    ServerConfig c;
+    c.threads = 4;
+    c.static_dir = (dir_ / "web").string();
+    c.read_timeout = std::chrono::milliseconds(400);
+    c.max_body_bytes = 64 * 1024;
+    return c;
+  }
+  fs::path dir_;
+};
+
+const char* kJson = "application/json";
+const std::string kChoice =
+    R"("pattern":{"id":1,"permutation":3,"variables":{"p0":1,"p1":2,"p2":2,"p3":3,"x":3}})";
+
+TEST_F(Server, answers_health_with_a_request_id) {
+  RunningServer s(config());
+  auto res = s.client().Get("/healthz");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_EQ(res->body, R"({"status":"ok"})");
+  EXPECT_EQ(res->get_header_value("Content-Type"), kJson);
+  const std::string id = res->get_header_value("X-Request-Id");
+  EXPECT_FALSE(id.empty());
+  auto again = s.client().Get("/healthz");
+  EXPECT_NE(again->get_header_value("X-Request-Id"), id);
+  // A sane client id is kept; anything else is replaced.
+  auto kept = s.client().Get("/healthz", {{"X-Request-Id", "trace-42.a_b"}});
+  EXPECT_EQ(kept->get_header_value("X-Request-Id"), "trace-42.a_b");
+  auto replaced = s.client().Get("/healthz", {{"X-Request-Id", "bad id with spaces"}});
+  EXPECT_NE(replaced->get_header_value("X-Request-Id"), "bad id with spaces");
+}
+
+TEST_F(Server, every_openapi_route_answers) {
+  RunningServer s(config());
+  auto doc_res = s.client().Get("/openapi.json");
+  ASSERT_TRUE(doc_res);
+  const json doc = json::parse(doc_res->body);
+  int checked = 0;
+  for (const auto& [path, ops] : doc["paths"].items()) {
+    for (const auto& [method, op] : ops.items()) {
+      SCOPED_TRACE(method + " " + path);
+      auto send = [&]() -> httplib::Result {
+        if (method == "get") return s.client().Get(path.c_str());
+        std::string body = R"({"sides":[8,6,4,10]})";
+        if (path == "/v1/adjust") {
+          body =
+              R"({"sides":[8,6,4,10],)" + kChoice + R"(,"variable":"p0","direction":"increase"})";
+        } else if (path == "/v1/transfer") {
+          body = R"({"sides":[8,6,4,10],)" + kChoice + R"(,"from":"p0","to":"p2"})";
+        } else if (path == "/v1/batch") {
+          body = R"({"requests":[{"sides":[8,6,4,10]},{"sides":[3,5,2,4]}]})";
+        }
+        return s.client().Post(path.c_str(), body, kJson);
+      };
+      httplib::Result res = send();
+      ASSERT_TRUE(res);
+      EXPECT_EQ(res->status, 200) << res->body.substr(0, 200);
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 10);
+}
+
+TEST_F(Server, renders_results_in_three_formats) {
+  RunningServer s(config());
+  const std::string body = R"({"sides":[8,6,4,10]})";
+  auto j = s.client().Post("/v1/quadrangulate", body, kJson);
+  ASSERT_EQ(j->status, 200);
+  const json result = json::parse(j->body);
+  EXPECT_EQ(result["sides"], json({8, 6, 4, 10}));
+  auto obj = s.client().Post("/v1/quadrangulate?format=obj", body, kJson);
+  EXPECT_EQ(obj->status, 200);
+  EXPECT_EQ(obj->get_header_value("Content-Type").rfind("text/plain", 0), 0u);
+  EXPECT_NE(obj->body.find("\nf "), std::string::npos);
+  auto svg = s.client().Post(
+      "/v1/adjust?format=svg",
+      R"({"sides":[8,6,4,10],)" + kChoice + R"(,"variable":"p0","direction":"increase"})", kJson);
+  EXPECT_EQ(svg->status, 200);
+  EXPECT_EQ(svg->get_header_value("Content-Type"), "image/svg+xml");
+  auto bad = s.client().Post("/v1/quadrangulate?format=stl", body, kJson);
+  EXPECT_EQ(bad->status, 400);
+  EXPECT_EQ(code_of(bad->body), "invalid_field");
+}
+
+TEST_F(Server, routing_errors_are_json) {
+  RunningServer s(config());
+  auto nf = s.client().Get("/v9/nothing");
+  EXPECT_EQ(nf->status, 404);
+  EXPECT_EQ(code_of(nf->body), "not_found");
+  auto na = s.client().Get("/v1/quadrangulate");
+  EXPECT_EQ(na->status, 405);
+  EXPECT_EQ(code_of(na->body), "method_not_allowed");
+  EXPECT_EQ(na->get_header_value("Allow"), "POST, OPTIONS");
+  auto del = s.client().Delete("/healthz");
+  EXPECT_EQ(del->status, 405);
+  auto mt = s.client().Post("/v1/quadrangulate", R"({"sides":[2,2]})", "text/plain");
+  EXPECT_EQ(mt->status, 415);
+  EXPECT_EQ(code_of(mt->body), "unsupported_media_type");
+  auto domain = s.client().Post("/v1/quadrangulate", R"({"sides":[3,5,2,3]})", kJson);
+  EXPECT_EQ(domain->status, 422);
+  EXPECT_EQ(code_of(domain->body), "odd_total");
+  // A method cpp-httplib does not know.
+  RawReply r = raw(s.port(), {"BREW /healthz HTTP/1.1\r\nHost: x\r\n\r\n"});
+  EXPECT_EQ(r.status(), 405) << r.text;
+  EXPECT_EQ(r.body()["error"]["code"], "method_not_allowed");
+  // Garbage instead of a request line.
+  RawReply g = raw(s.port(), {"\x01\x02 garbage\r\n\r\n"});
+  EXPECT_TRUE(g.status() == 400 || g.status() == 405 || g.text.empty()) << g.text;
+  EXPECT_LT(g.seconds, 2);
+}
+
+TEST_F(Server, oversized_bodies_get_413_before_parsing) {
+  RunningServer s(config());
+  const std::string big(200 * 1024, ' ');
+  const auto start = Clock::now();
+  auto res = s.client().Post("/v1/quadrangulate", big, kJson);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 413);
+  EXPECT_EQ(code_of(res->body), "payload_too_large");
+  EXPECT_LT(seconds_since(start), 2);
+  // Declared too large: answered without sending the body at all.
+  RawReply r = raw(s.port(), {"POST /v1/batch HTTP/1.1\r\nHost: x\r\nContent-Type: "
+                              "application/json\r\nContent-Length: 99999999999\r\n\r\n"});
+  EXPECT_EQ(r.status(), 413) << r.text;
+  EXPECT_EQ(r.body()["error"]["code"], "payload_too_large");
+  EXPECT_LT(r.seconds, 2);
+  // Chunked framing is counted too.
+  std::string chunked =
+      "POST /v1/batch HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+      "Transfer-Encoding: chunked\r\n\r\n";
+  std::string chunk(32 * 1024, ' ');
+  char size[16];
+  std::snprintf(size, sizeof size, "%zx\r\n", chunk.size());
+  for (int i = 0; i < 3; ++i) chunked += size + chunk + "\r\n";
+  chunked += "0\r\n\r\n";
+  RawReply c = raw(s.port(), {chunked});
+  EXPECT_EQ(c.status(), 413) << c.text.substr(0, 200);
+}
+
+TEST_F(Server, empty_and_bodiless_posts_are_answered_at_once) {
+  RunningServer s(config());
+  // No Content-Length and no chunking: the body is empty by definition; no waiting for it.
+  RawReply r = raw(s.port(), {"POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Type: "
+                              "application/json\r\n\r\n"});
+  EXPECT_EQ(r.status(), 400) << r.text;
+  EXPECT_EQ(r.body()["error"]["code"], "malformed_json");
+  EXPECT_LT(r.seconds, 0.3);
+  auto empty = s.client().Post("/v1/quadrangulate", "", kJson);
+  EXPECT_EQ(empty->status, 400);
+  EXPECT_EQ(code_of(empty->body), "malformed_json");
+}
+
+TEST_F(Server, hostile_bodies_get_quick_4xx) {
+  RunningServer s(config());
+  const std::vector<std::pair<std::string, int>> cases = {
+      {std::string(60000, '['), 400},
+      {R"({"sides":[1e400,2]})", 400},
+      {R"({"sides":[123456789012345678901234567890,2]})", 400},
+      {R"({"sides":"eight"})", 400},
+      {R"({"sides":[8,6,4,10],"alternatives":1})", 400},
+      {R"({"sides":[100000,100000]})", 413},
+      {"\xff\xfe\xfd", 400},
+  };
+  for (const auto& [body, status] : cases) {
+    SCOPED_TRACE(body.substr(0, 40));
+    const auto start = Clock::now();
+    auto res = s.client().Post("/v1/quadrangulate", body, kJson);
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, status) << res->body;
+    EXPECT_FALSE(code_of(res->body).empty()) << res->body;
+    EXPECT_LT(seconds_since(start), 2);
+  }
+}
+
+TEST_F(Server, slow_clients_are_cut_off_without_blocking_others) {
+  RunningServer s(config());  // read timeout 0.4 s
+  std::thread slow_headers([&] {
+    RawReply r = raw(s.port(), {"POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Ty"}, 5);
+    EXPECT_LT(r.seconds, 2.5) << r.text;
+    if (!r.text.empty()) {
+      EXPECT_EQ(r.status(), 400) << r.text;
+    }
+  });
+  std::thread slow_body([&] {
+    RawReply r = raw(s.port(),
+                     {"POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Type: "
+                      "application/json\r\nContent-Length: 100\r\n\r\n{\"sides\":"},
+                     5);
+    EXPECT_EQ(r.status(), 400) << r.text;
+    EXPECT_EQ(r.body()["error"]["code"], "malformed_json");
+    EXPECT_LT(r.seconds, 2.5);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const auto start = Clock::now();
+  auto res = s.client().Get("/healthz");
+  EXPECT_EQ(res->status, 200);
+  EXPECT_LT(seconds_since(start), 0.3);
+  slow_headers.join();
+  slow_body.join();
+}
+
+TEST_F(Server, cors_is_off_by_default) {
+  RunningServer s(config());
+  auto res = s.client().Get("/healthz", {{"Origin", "http://evil.example"}});
+  EXPECT_FALSE(res->has_header("Access-Control-Allow-Origin"));
+  auto pre = s.client().Options("/v1/quadrangulate", {{"Origin", "http://evil.example"},
+                                                      {"Access-Control-Request-Method", "POST"}});
+  EXPECT_EQ(pre->status, 204);
+  EXPECT_FALSE(pre->has_header("Access-Control-Allow-Origin"));
+}
+
+TEST_F(Server, cors_allows_configured_origins_with_preflight) {
+  ServerConfig c = config();
+  c.cors_origins = {"http://editor.example"};
+  RunningServer s(c);
+  auto pre =
+      s.client().Options("/v1/quadrangulate", {{"Origin", "http://editor.example"},
+                                               {"Access-Control-Request-Method", "POST"},
+                                               {"Access-Control-Request-Headers", "content-type"}});
+  EXPECT_EQ(pre->status, 204);
+  EXPECT_EQ(pre->get_header_value("Access-Control-Allow-Origin"), "http://editor.example");
+  EXPECT_NE(pre->get_header_value("Access-Control-Allow-Methods").find("POST"), std::string::npos);
+  EXPECT_NE(pre->get_header_value("Access-Control-Allow-Headers").find("Content-Type"),
+            std::string::npos);
+  auto res = s.client().Post("/v1/quadrangulate", {{"Origin", "http://editor.example"}},
+                             R"({"sides":[2,2]})", kJson);
+  EXPECT_EQ(res->get_header_value("Access-Control-Allow-Origin"), "http://editor.example");
+  EXPECT_EQ(res->get_header_value("Vary"), "Origin");
+  auto other = s.client().Get("/healthz", {{"Origin", "http://other.example"}});
+  EXPECT_FALSE(other->has_header("Access-Control-Allow-Origin"));
+  // Errors carry CORS headers too, so a browser can read them.
+  auto err = s.client().Get("/nope", {{"Origin", "http://editor.example"}});
+  EXPECT_EQ(err->status, 404);
+  EXPECT_EQ(err->get_header_value("Access-Control-Allow-Origin"), "http://editor.example");
+}
+
+TEST_F(Server, serves_static_files_with_types) {
+  RunningServer s(config());
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"/", "text/html; charset=utf-8"},
+      {"/index.html", "text/html; charset=utf-8"},
+      {"/app.js", "text/javascript; charset=utf-8"},
+      {"/css/style.css", "text/css; charset=utf-8"},
+      {"/logo.svg", "image/svg+xml"},
+      {"/logo.png", "image/png"}};
+  for (const auto& [path, type] : files) {
+    auto res = s.client().Get(path.c_str());
+    ASSERT_TRUE(res) << path;
+    EXPECT_EQ(res->status, 200) << path;
+    EXPECT_EQ(res->get_header_value("Content-Type"), type) << path;
+  }
+  EXPECT_EQ(s.client().Get("/")->body, "<!doctype html><title>quadpatch</title>");
+  EXPECT_EQ(s.client().Get("/missing.js")->status, 404);
+}
+
+TEST_F(Server, refuses_static_traversal) {
+  RunningServer s(config());
+  for (const char* path :
+       {"/../secret.txt", "/%2e%2e/secret.txt", "/%2E%2E/secret.txt",
+        "/css/%2e%2e/%2e%2e/secret.txt", "/..%2fsecret.txt", "/%2e%2e%2fsecret.txt",
+        "/..%5csecret.txt", "/css/..%2f..%2fsecret.txt", "/%252e%252e/secret.txt",
+        "/index.html%00.png", "/./../secret.txt", "/%ff%fe/../secret.txt"}) {
+    RawReply r = raw(s.port(), {std::string("GET ") + path + " HTTP/1.1\r\nHost: x\r\n\r\n"});
+    EXPECT_TRUE(r.status() == 404 || r.status() == 400) << path << "\n" << r.text;
+    EXPECT_EQ(r.text.find("TOP-SECRET"), std::string::npos) << path;
+  }
+}
+
+TEST_F(Server, missing_static_folder_is_a_json_404) {
+  ServerConfig c = config();
+  c.static_dir = (dir_ / "no-such-folder").string();
+  RunningServer s(c);
+  auto res = s.client().Get("/");
+  EXPECT_EQ(res->status, 404);
+  EXPECT_EQ(code_of(res->body), "not_found");
+  EXPECT_EQ(s.client().Get("/healthz")->status, 200);
+}
+
+TEST_F(Server, metrics_count_routes_and_statuses) {
+  RunningServer s(config());
+  s.client().Get("/healthz");
+  s.client().Get("/healthz");
+  s.client().Post("/v1/quadrangulate", R"({"sides":[3,5,2,3]})", kJson);
+  s.client().Get("/some/random/path");
+  auto m = s.client().Get("/metrics");
+  ASSERT_EQ(m->status, 200);
+  EXPECT_EQ(m->get_header_value("Content-Type").rfind("text/plain; version=0.0.4", 0), 0u);
+  const std::string& t = m->body;
+  EXPECT_NE(t.find(R"(qp_http_requests_total{route="/healthz",method="GET",status="200"} 2)"),
+            std::string::npos)
+      << t;
+  EXPECT_NE(
+      t.find(R"(qp_http_requests_total{route="/v1/quadrangulate",method="POST",status="422"} 1)"),
+      std::string::npos);
+  EXPECT_NE(t.find(R"(qp_http_requests_total{route="static",method="GET",status="404"} 1)"),
+            std::string::npos);
+  EXPECT_NE(t.find(R"(qp_http_request_duration_seconds_count{route="/healthz"} 2)"),
+            std::string::npos);
+  // The /metrics request itself is in flight while it renders.
+  EXPECT_NE(t.find("qp_http_requests_in_flight 1"), std::string::npos);
+  EXPECT_NE(t.find("qp_http_internal_errors_total 0"), std::string::npos);
+}
+
+TEST_F(Server, last_resort_handler_answers_500_and_counts) {
+  RunningServer s(config(), [](HttpServer& server) {
+    server.add_route("GET", "/boom", [](const qp::api::HttpRequest&) -> qp::api::Response {
+      throw std::runtime_error("deliberate");
+    });
+  });
+  auto res = s.client().Get("/boom");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 500);
+  EXPECT_EQ(code_of(res->body), "internal");
+  EXPECT_EQ(s.server().metrics().internal_errors(), 1u);
+  EXPECT_EQ(s.client().Get("/healthz")->status, 200);  // still serving
+}
+
+TEST_F(Server, stop_drains_requests_in_progress) {
+  RunningServer s(config());
+  // A batch that takes a while: many mid-sized patches.
+  json requests = json::array();
+  for (int i = 0; i < 40; ++i) requests.push_back({{"sides", {40 + i % 7, 36, 44, 30 + i % 7}}});
+  const std::string body = json{{"requests", requests}}.dump();
+  int status = 0;
+  size_t results = 0;
+  std::thread client([&] {
+    auto res = s.client().Post("/v1/batch", body, kJson);
+    if (!res) return;
+    status = res->status;
+    results = json::parse(res->body)["results"].size();
+  });
+  const auto start = Clock::now();
+  while (s.server().metrics().in_flight() == 0 && seconds_since(start) < 5) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  s.server().stop();  // returns once the in-flight batch is answered
+  client.join();
+  EXPECT_EQ(status, 200);
+  EXPECT_EQ(results, 40u);
+  EXPECT_FALSE(s.server().is_running());
+}
+
+// Runs last in this file: every input above left the last-resort handler untouched except
+// the deliberate /boom, which has its own server.
+TEST_F(Server, no_tested_input_reaches_the_internal_handler) {
+  RunningServer s(config());
+  const std::vector<std::pair<std::string, std::string>> bodies = {
+      {"/v1/quadrangulate", ""},
+      {"/v1/quadrangulate", "{"},
+      {"/v1/quadrangulate", std::string(100000, '[')},
+      {"/v1/adjust", R"({"sides":[8,6,4,10],"pattern":{"id":1}})"},
+      {"/v1/transfer", R"({"sides":[8,6,4,10],)" + kChoice + R"(,"from":"x","to":"x"})"},
+      {"/v1/batch", R"({"requests":[1,"a",null,{},[],{"sides":[1,1]}]})"},
+      {"/v1/alternatives", R"({"sides":[1000,1001]})"},
+  };
+  for (const auto& [path, body] : bodies) {
+    auto res = s.client().Post(path.c_str(), body, kJson);
+    ASSERT_TRUE(res);
+    EXPECT_GE(res->status, 200);
+    EXPECT_LT(res->status, 500) << path << " " << res->body;
+  }
+  EXPECT_EQ(s.server().metrics().internal_errors(), 0u);
+}
+
+}  // namespace
