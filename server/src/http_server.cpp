@@ -214,6 +214,8 @@ struct HttpServer::Impl {
               return true;
             });
             if (!ok && !too_large) {
+              // The stream is out of step now: close the connection after answering.
+              res.set_header("Connection", "close");
               reply(res, api::error_response(ErrorCode::kMalformedJson,
                                              "the request body could not be read (bad framing, "
                                              "or the client stalled)"));
@@ -221,6 +223,8 @@ struct HttpServer::Impl {
             }
           }
           if (too_large) {
+            // The unread rest of the body must not be taken for the next request.
+            res.set_header("Connection", "close");
             reply(res, api::error_response(ErrorCode::kPayloadTooLarge,
                                            "the request body is over the limit of " +
                                                std::to_string(config.max_body_bytes) + " bytes"));

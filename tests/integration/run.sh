@@ -1,0 +1,264 @@
+#!/usr/bin/env bash
+# The HTTP contract from outside: starts the built quadpatch-server on a free loopback port,
+# drives every endpoint and error with curl, checks statuses and bodies with jq, and stops it.
+# Usage: tests/integration/run.sh [BIN_DIR]
+set -uo pipefail
+bin="${1:-build/bin}/quadpatch-server"
+tmp=$(mktemp -d)
+passed=0
+failed=0
+server_pid=""
+cleanup() {
+  if [ -n "$server_pid" ] && kill -0 "$server_pid" 2>/dev/null; then kill -TERM "$server_pid"; fi
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+
+check() {  # check NAME COMMAND...: passes when the command succeeds
+  local name=$1
+  shift
+  if "$@"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $name"
+  fi
+}
+
+# start_server LOG ARGS...: starts the server on port 0 and sets $base from its log line.
+start_server() {
+  local log=$1
+  shift
+  "$bin" --host 127.0.0.1 --port 0 "$@" >"$log" 2>&1 &
+  server_pid=$!
+  local port=""
+  for _ in $(seq 1 100); do
+    port=$(sed -n 's|.*listening on http://127.0.0.1:\([0-9]*\).*|\1|p' "$log" | head -1)
+    [ -n "$port" ] && break
+    sleep 0.05
+  done
+  if [ -z "$port" ]; then
+    echo "server did not start:"
+    cat "$log"
+    exit 1
+  fi
+  base="http://127.0.0.1:$port"
+  port_number=$port
+}
+
+stop_server() {
+  kill -TERM "$server_pid"
+  wait "$server_pid"
+  local rc=$?
+  server_pid=""
+  return $rc
+}
+
+# req METHOD PATH [BODY [CONTENT_TYPE]]: sets $status, $body ($tmp/body) and $seconds.
+req() {
+  local method=$1 path=$2 data=${3-} type=${4-application/json}
+  local args=(-s --path-as-is -o "$tmp/body" -D "$tmp/headers" -w '%{http_code} %{time_total}' -X "$method")
+  if [ $# -ge 3 ]; then args+=(-H "Content-Type: $type" --data-binary "$data"); fi
+  local out
+  out=$(curl "${args[@]}" --max-time 10 "$base$path")
+  status=${out%% *}
+  seconds=${out##* }
+  body=$(cat "$tmp/body")
+}
+code() { jq -r '.error.code // empty' "$tmp/body" 2>/dev/null; }
+header() { grep -i "^$1:" "$tmp/headers" | head -1 | cut -d' ' -f2- | tr -d '\r'; }
+quick() { awk -v s="$seconds" 'BEGIN { exit !(s < 2) }'; }
+# expect_error NAME METHOD PATH BODY STATUS CODE [CONTENT_TYPE]
+expect_error() {
+  local name=$1 method=$2 path=$3 data=$4 want_status=$5 want_code=$6 type=${7-application/json}
+  req "$method" "$path" "$data" "$type"
+  check "$name: status $want_status" test "$status" = "$want_status"
+  check "$name: code $want_code" test "$(code)" = "$want_code"
+  check "$name: message" test -n "$(jq -r '.error.message // empty' "$tmp/body")"
+  check "$name: quick" quick
+}
+
+web="$tmp/web"
+mkdir -p "$web/css"
+echo '<!doctype html><title>quadpatch editor</title>' >"$web/index.html"
+echo 'export const answer = 42;' >"$web/app.js"
+echo 'body { margin: 0 }' >"$web/css/style.css"
+echo 'TOP-SECRET' >"$tmp/secret.txt"
+
+start_server "$tmp/server.log" --read-timeout 0.5 --max-body-bytes 65536 --static-dir "$web" \
+  --cors-origins http://editor.example --threads 4
+
+choice='{"id":1,"permutation":3,"variables":{"p0":1,"p1":2,"p2":2,"p3":3,"x":3}}'
+
+# --- endpoints ---
+req GET /healthz
+check "healthz 200" test "$status" = 200
+check "healthz body" test "$(jq -c . "$tmp/body")" = '{"status":"ok"}'
+check "request id header" test -n "$(header X-Request-Id)"
+
+req POST /v1/quadrangulate '{"sides":[8,6,4,10]}'
+check "quadrangulate 200" test "$status" = 200
+check "quadrangulate json type" test "$(header Content-Type)" = application/json
+check "sides echoed" test "$(jq -c .sides "$tmp/body")" = '[8,6,4,10]'
+check "every face a quad" test "$(jq -c '[.mesh.faces[] | length] | unique' "$tmp/body")" = '[4]'
+check "side lengths as requested" test "$(jq -c '[.mesh.sides[] | length - 1]' "$tmp/body")" = '[8,6,4,10]'
+check "singularities match the pattern" test \
+  "$(jq '.singularities | length' "$tmp/body")" = "$(jq .pattern.irregular_vertices "$tmp/body")"
+vertices=$(jq '.mesh.vertices | length' "$tmp/body")
+faces=$(jq '.mesh.faces | length' "$tmp/body")
+
+req POST '/v1/quadrangulate?format=obj' '{"sides":[8,6,4,10]}'
+check "obj 200" test "$status" = 200
+check "obj text/plain" test "${body:0:1}" = "#" -a "$(header Content-Type | cut -d';' -f1)" = text/plain
+check "obj vertex count" test "$(grep -c '^v ' "$tmp/body")" = "$vertices"
+check "obj face count" test "$(grep -c '^f ' "$tmp/body")" = "$faces"
+
+req POST '/v1/quadrangulate?format=svg' '{"sides":[8,6,4,10]}'
+check "svg 200" test "$status" = 200
+check "svg type" test "$(header Content-Type)" = image/svg+xml
+check "svg picture" grep -q '<svg' "$tmp/body"
+check "svg marks valence 3 and 5" test "$(grep -o 'data-valence="[35]"' "$tmp/body" | sort -u | wc -l)" = 2
+
+req POST /v1/quadrangulate '{"sides":[8,6,4,10],"alternatives":true,"controls":true}'
+check "alternatives and controls added" test "$(jq '(.alternatives | length) > 0 and (.controls.variables | length) == 5' "$tmp/body")" = true
+
+req POST /v1/alternatives '{"sides":[3,5,2,4]}'
+check "alternatives 200" test "$status" = 200
+check "alternatives listed" test "$(jq '.alternatives | length > 0' "$tmp/body")" = true
+
+req POST /v1/adjust "{\"sides\":[8,6,4,10],\"pattern\":$choice,\"variable\":\"p0\",\"direction\":\"increase\"}"
+check "adjust 200" test "$status" = 200
+check "adjust raised p0" test "$(jq .pattern.variables.p0 "$tmp/body")" = 2
+
+req POST /v1/transfer "{\"sides\":[8,6,4,10],\"pattern\":$choice,\"from\":\"p0\",\"to\":\"p2\"}"
+check "transfer 200" test "$status" = 200
+check "transfer moved a unit" test "$(jq -c '[.pattern.variables.p0, .pattern.variables.p2]' "$tmp/body")" = '[0,3]'
+
+req POST /v1/batch '{"requests":[{"sides":[8,6,4,10]},{"sides":[3,5,2,3]},{"sides":[3,5,2,4]}]}'
+check "batch 200" test "$status" = 200
+check "batch keeps order" test "$(jq -c '[.results[] | .sides // .error.code]' "$tmp/body")" = '[[8,6,4,10],"odd_total",[3,5,2,4]]'
+
+req GET /v1/patterns
+check "patterns 200" test "$status" = 200
+check "patterns fields" test "$(jq '[.patterns[] | has("sides") and has("id") and has("variables") and has("columns") and has("constant") and has("irregular_vertices")] | all' "$tmp/body")" = true
+check "twenty patterns" test "$(jq '.patterns | length' "$tmp/body")" -ge 20
+
+# --- the OpenAPI document: every route in it answers ---
+req GET /openapi.json
+check "openapi 3" test "$(jq -r '.openapi | startswith("3.")' "$tmp/body")" = true
+cp "$tmp/body" "$tmp/openapi.json"
+while read -r method path; do
+  case "$path" in
+    /v1/adjust) data="{\"sides\":[8,6,4,10],\"pattern\":$choice,\"variable\":\"p1\",\"direction\":\"decrease\"}" ;;
+    /v1/transfer) data="{\"sides\":[8,6,4,10],\"pattern\":$choice,\"from\":\"p1\",\"to\":\"p3\"}" ;;
+    /v1/batch) data='{"requests":[{"sides":[2,2]}]}' ;;
+    *) data='{"sides":[3,5,2,4]}' ;;
+  esac
+  if [ "$method" = get ]; then req GET "$path"; else req POST "$path" "$data"; fi
+  check "openapi route $method $path answers 200" test "$status" = 200
+done < <(jq -r '.paths | to_entries[] | .key as $p | .value | keys[] | "\(.) \($p)"' "$tmp/openapi.json")
+
+# --- every error code ---
+expect_error "malformed json" POST /v1/quadrangulate '{"sides":[8,6' 400 malformed_json
+expect_error "empty body" POST /v1/quadrangulate '' 400 malformed_json
+expect_error "deep nesting" POST /v1/quadrangulate "$(printf '%0.s[' $(seq 1 20000))" 400 malformed_json
+expect_error "huge number" POST /v1/quadrangulate '{"sides":[1e400,2]}' 400 malformed_json
+expect_error "huge integer" POST /v1/quadrangulate '{"sides":[123456789012345678901234567890,2]}' 400 invalid_field
+expect_error "wrong type" POST /v1/quadrangulate '{"sides":"8 6 4 10"}' 400 invalid_field
+expect_error "wrong type in list" POST /v1/quadrangulate '{"sides":[8,"6",4,10]}' 400 invalid_field
+expect_error "unknown field" POST /v1/quadrangulate '{"sides":[2,2],"colour":"red"}' 400 invalid_field
+expect_error "bad format" POST '/v1/quadrangulate?format=stl' '{"sides":[2,2]}' 400 invalid_field
+expect_error "odd total" POST /v1/quadrangulate '{"sides":[3,5,2,3]}' 422 odd_total
+expect_error "one side" POST /v1/quadrangulate '{"sides":[4]}' 422 unsupported_sides
+expect_error "side too small" POST /v1/quadrangulate '{"sides":[2,0,2]}' 422 side_too_small
+expect_error "too few edges" POST /v1/quadrangulate '{"sides":[1,1]}' 422 too_few_edges
+expect_error "too large" POST /v1/quadrangulate '{"sides":[1500,1500]}' 413 too_large
+expect_error "infeasible choice" POST /v1/quadrangulate \
+  '{"sides":[8,6,4,10],"pattern":{"id":1,"permutation":3,"variables":{"p0":1,"p1":2,"p2":2,"p3":3,"x":4}}}' 422 infeasible_choice
+expect_error "unknown variable" POST /v1/adjust "{\"sides\":[8,6,4,10],\"pattern\":$choice,\"variable\":\"q\",\"direction\":\"increase\"}" 422 unknown_variable
+expect_error "adjustment infeasible" POST /v1/adjust "{\"sides\":[8,6,4,10],\"pattern\":$choice,\"variable\":\"x\",\"direction\":\"increase\"}" 422 adjustment_infeasible
+expect_error "transfer infeasible" POST /v1/transfer "{\"sides\":[8,6,4,10],\"pattern\":$choice,\"from\":\"p0\",\"to\":\"x\"}" 422 transfer_infeasible
+expect_error "not found" GET /v2/nothing '' 404 not_found
+expect_error "method not allowed" GET /v1/quadrangulate '' 405 method_not_allowed
+check "405 lists Allow" test "$(header Allow)" = "POST, OPTIONS"
+expect_error "unsupported media type" POST /v1/quadrangulate '{"sides":[2,2]}' 415 unsupported_media_type text/plain
+expect_error "form post" POST /v1/quadrangulate 'sides=2,2' 415 unsupported_media_type application/x-www-form-urlencoded
+head -c 100000 /dev/zero | tr '\0' ' ' >"$tmp/big.json"
+out=$(curl -s -o "$tmp/body" -w '%{http_code} %{time_total}' -H 'Content-Type: application/json' \
+  --data-binary @"$tmp/big.json" --max-time 10 "$base/v1/quadrangulate")
+status=${out%% *}
+seconds=${out##* }
+check "oversized body 413" test "$status" = 413
+check "oversized body code" test "$(code)" = payload_too_large
+check "oversized body quick" quick
+batch=$(jq -cn '{requests: [range(300) | {sides: [2, 2]}]}')
+expect_error "batch too large" POST /v1/batch "$batch" 413 too_large
+
+# A client that sends half a body and stalls is answered after the read timeout (0.5 s).
+start=$EPOCHREALTIME
+exec 3<>"/dev/tcp/127.0.0.1/$port_number"
+printf 'POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: 50\r\n\r\n{"sides":' >&3
+status_line=""
+IFS= read -r -t 3 status_line <&3
+elapsed=$(awk -v a="$start" -v b="$EPOCHREALTIME" 'BEGIN { print b - a }')
+reply=$(timeout 1 cat <&3)
+exec 3<&-
+check "slow client gets 400" grep -q '^HTTP/1.1 400' <<<"$status_line"
+check "slow client gets malformed_json" grep -q '"malformed_json"' <<<"$reply"
+check "slow client answered quickly" awk -v s="$elapsed" 'BEGIN { exit !(s < 2) }'
+# Headers that never end: answered 400 (or dropped) after the read timeout, never 200.
+start=$EPOCHREALTIME
+exec 3<>"/dev/tcp/127.0.0.1/$port_number"
+printf 'GET /healthz HTTP/1.1\r\nHost: x\r\nX-Slow: ' >&3
+status_line=""
+IFS= read -r -t 3 status_line <&3
+elapsed=$(awk -v a="$start" -v b="$EPOCHREALTIME" 'BEGIN { print b - a }')
+exec 3<&-
+check "slow headers cut off quickly" awk -v s="$elapsed" 'BEGIN { exit !(s < 2) }'
+check "slow headers get 400 or nothing" test -z "$status_line" -o "${status_line:0:12}" = "HTTP/1.1 400"
+
+# --- static files and traversal ---
+req GET /
+check "index served" test "$status" = 200 -a "$(header Content-Type)" = "text/html; charset=utf-8"
+check "index content" grep -q 'quadpatch editor' "$tmp/body"
+req GET /app.js
+check "js type" test "$(header Content-Type)" = "text/javascript; charset=utf-8"
+req GET /css/style.css
+check "css type" test "$(header Content-Type)" = "text/css; charset=utf-8"
+for path in /../secret.txt /%2e%2e/secret.txt /css/%2E%2E/%2e%2e/secret.txt /..%2fsecret.txt \
+  /%2e%2e%2fsecret.txt /..%5csecret.txt /%252e%252e/secret.txt; do
+  req GET "$path"
+  check "traversal $path refused" test "$status" = 404 -o "$status" = 400
+  check "traversal $path leaks nothing" test "$(grep -c TOP-SECRET "$tmp/body")" = 0
+done
+
+# --- CORS ---
+curl -s -o /dev/null -D "$tmp/headers" -X OPTIONS -H 'Origin: http://editor.example' \
+  -H 'Access-Control-Request-Method: POST' "$base/v1/quadrangulate"
+check "preflight allows the origin" test "$(header Access-Control-Allow-Origin)" = http://editor.example
+check "preflight allows POST" grep -qi '^Access-Control-Allow-Methods:.*POST' "$tmp/headers"
+curl -s -o /dev/null -D "$tmp/headers" -H 'Origin: http://other.example' "$base/healthz"
+check "other origins get no CORS header" test -z "$(header Access-Control-Allow-Origin)"
+
+# --- metrics, and the last-resort handler was never reached ---
+req GET /metrics
+check "metrics text" test "$(header Content-Type | cut -d';' -f1)" = text/plain
+check "metrics count requests" grep -q '^qp_http_requests_total{route="/v1/quadrangulate",method="POST",status="422"} ' "$tmp/body"
+check "metrics latency histogram" grep -q '^qp_http_request_duration_seconds_bucket{route="/v1/batch",le="+Inf"} ' "$tmp/body"
+check "metrics in flight" grep -q '^qp_http_requests_in_flight 1$' "$tmp/body"
+check "no 500 on any input" test "$(grep -c 'status="5' "$tmp/body")" = 0
+check "internal handler never ran" grep -q '^qp_http_internal_errors_total 0$' "$tmp/body"
+
+# --- access log and SIGTERM ---
+check "access log line with id" grep -Eq 'GET /healthz 200 [0-9.]+ms id=[0-9a-f]+-[0-9]+' "$tmp/server.log"
+check "SIGTERM exits 0" stop_server
+check "drain logged" grep -q 'draining' "$tmp/server.log"
+
+# --- configuration errors ---
+"$bin" --port 70000 >/dev/null 2>"$tmp/err"
+check "bad port exits 2" test $? -eq 2
+check "bad port explained" grep -q 'port' "$tmp/err"
+check "help lists flags" bash -c "'$bin' --help | grep -q -- --max-body-bytes"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
