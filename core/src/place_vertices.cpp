@@ -1,11 +1,14 @@
 // Positions stage. The uniform Laplacian of the interior vertices is assembled straight from
-// the quad arrays (each interior edge appears once per direction as a face halfedge) and
-// factorised once with a simplicial LDL^T for all three coordinates.
+// the quad arrays into compressed columns (each interior edge appears once per direction as a
+// face halfedge), in a nested-dissection order computed from the mesh graph, and factorised
+// once with a simplicial LDL^T for every coordinate that is not zero on the whole boundary.
 #include "qp/core/place_vertices.h"
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -52,6 +55,146 @@ std::vector<Vec3> lens(const std::vector<int>& sides) {
   return out;
 }
 
+// The graph of the interior vertices in compressed rows: neighbours of unknown u are
+// adj[start[u] .. start[u+1]), each once (in an all-quad disk every outgoing halfedge of an
+// interior vertex leads to a different neighbour).
+struct Graph {
+  std::vector<int> start;
+  std::vector<int> adj;
+  std::vector<int> degree;  ///< all edges, boundary neighbours included (the diagonal)
+};
+
+// Nested dissection by breadth-first level structures (George's automatic nested dissection):
+// a part is split by the middle level of a BFS from a pseudo-peripheral vertex, the two halves
+// are numbered first and the separator last. On the grid blocks of our meshes this keeps the
+// Cholesky fill near n log n without a general-purpose ordering pass.
+class NestedDissection {
+ public:
+  /// `part`, `level` and `order` are caller-owned buffers (reused across calls).
+  NestedDissection(const Graph& g, std::vector<int>& part, std::vector<int>& level,
+                   std::vector<int>& order)
+      : g_(g), n_(static_cast<int>(g.degree.size())), part_(part), level_(level), order_(order) {
+    part_.assign(n_, 0);
+    level_.assign(n_, -1);
+    order_.assign(n_, -1);
+  }
+
+  /// Fills `order` with the new index of every unknown.
+  void run() {
+    std::vector<int> all(n_);
+    for (int u = 0; u < n_; ++u) all[u] = u;
+    dissect(all, 0);
+  }
+
+ private:
+  static constexpr int kLeafSize = 48;
+
+  // BFS within the vertices with part_ == id; returns the vertices in visiting order and
+  // fills level_.
+  std::vector<int> bfs(int root, int id, std::vector<int>& level_sizes) {
+    std::vector<int> queue{root};
+    level_sizes.assign(1, 1);
+    level_[root] = 0;
+    for (size_t h = 0; h < queue.size(); ++h) {
+      const int u = queue[h];
+      for (int k = g_.start[u]; k < g_.start[u + 1]; ++k) {
+        const int w = g_.adj[k];
+        if (part_[w] != id || level_[w] >= 0) continue;
+        level_[w] = level_[u] + 1;
+        if (level_[w] >= static_cast<int>(level_sizes.size())) level_sizes.push_back(0);
+        ++level_sizes[level_[w]];
+        queue.push_back(w);
+      }
+    }
+    return queue;
+  }
+
+  void clear_levels(const std::vector<int>& vs) {
+    for (int v : vs) level_[v] = -1;
+  }
+
+  void dissect(std::vector<int> vs, int depth) {
+    if (static_cast<int>(vs.size()) <= kLeafSize || depth > 40) {
+      for (int v : vs) order_[v] = next_++;
+      return;
+    }
+    const int id = ++next_id_;
+    for (int v : vs) part_[v] = id;
+    // Pseudo-peripheral root: restart from the last vertex reached while that deepens the BFS.
+    std::vector<int> sizes;
+    std::vector<int> reached = bfs(vs.front(), id, sizes);
+    for (int tries = 0; tries < 1; ++tries) {
+      const int far = reached.back();
+      const size_t depth_before = sizes.size();
+      clear_levels(reached);
+      std::vector<int> again = bfs(far, id, sizes);
+      reached.swap(again);
+      if (sizes.size() <= depth_before) break;
+    }
+    if (reached.size() < vs.size()) {
+      // Several components: each is dissected on its own.
+      std::vector<int> rest;
+      for (int v : vs) {
+        if (level_[v] < 0) rest.push_back(v);
+      }
+      clear_levels(reached);
+      dissect(std::move(reached), depth + 1);
+      dissect(std::move(rest), depth + 1);
+      return;
+    }
+    // The separator: the smallest level among those where the running count lies between
+    // 35% and 65% (balanced halves, short cut).
+    int cut = -1;
+    {
+      const long long total = static_cast<long long>(reached.size());
+      long long acc = 0;
+      for (int l = 0; l < static_cast<int>(sizes.size()); ++l) {
+        const long long before = acc;
+        acc += sizes[l];
+        const bool balanced = 100 * before <= 65 * total && 100 * acc >= 35 * total;
+        if (balanced && (cut < 0 || sizes[l] < sizes[cut])) cut = l;
+      }
+    }
+    if (cut <= 0 || cut + 1 >= static_cast<int>(sizes.size())) {
+      clear_levels(reached);
+      for (int v : reached) order_[v] = next_++;
+      return;
+    }
+    std::vector<int> low, high, separator;
+    for (int v : reached) {
+      const int l = level_[v];
+      (l < cut ? low : l > cut ? high : separator).push_back(v);
+    }
+    clear_levels(reached);
+    dissect(std::move(low), depth + 1);
+    dissect(std::move(high), depth + 1);
+    for (int v : separator) order_[v] = next_++;
+  }
+
+  const Graph& g_;
+  int n_;
+  std::vector<int>& part_;
+  std::vector<int>& level_;
+  std::vector<int>& order_;
+  int next_ = 0;
+  int next_id_ = 0;
+};
+
+using LaplacianSolver =
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>;
+
+// Buffers of one solve, kept per thread: large patches otherwise spend much of their time
+// faulting in freshly allocated pages. Dropped after a solve above kKeepUnknowns so a rare
+// huge patch does not pin its memory.
+struct Workspace {
+  static constexpr int kKeepUnknowns = 40000;
+  std::vector<int> unknown, fill, part, level, order, inverse;
+  Graph graph;
+  std::vector<double> rhs, permuted_rhs, x;
+  Eigen::SparseMatrix<double> lap;
+  LaplacianSolver solver;
+};
+
 }  // namespace
 
 Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides,
@@ -90,10 +233,14 @@ Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides,
 }
 
 std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec3>& boundary) {
+  thread_local std::unique_ptr<Workspace> held;
+  if (!held) held = std::make_unique<Workspace>();
+  Workspace& ws = *held;
   const int nv = topology.num_vertices;
   std::vector<Vec3> pos(nv, Vec3{0, 0, 0});
   // unknown[v] = index among interior vertices, or -1 for boundary vertices.
-  std::vector<int> unknown(nv, 0);
+  std::vector<int>& unknown = ws.unknown;
+  unknown.assign(nv, 0);
   size_t b = 0;
   for (const auto& side : topology.sides) {
     for (size_t k = 0; k + 1 < side.size(); ++k) {
@@ -107,31 +254,94 @@ std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec
   }
   if (m == 0) return pos;
 
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(topology.faces.size() * 8);
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 3);
+  // Coordinates that vanish on the whole boundary vanish inside too (harmonic with zero data).
+  std::array<bool, 3> used{false, false, false};
+  for (const auto& p : boundary) {
+    for (int d = 0; d < 3; ++d) used[d] = used[d] || p[d] != 0.0;
+  }
+  std::array<int, 3> dims{};
+  int k = 0;
+  for (int d = 0; d < 3; ++d) {
+    if (used[d]) dims[k++] = d;
+  }
+  if (k == 0) return pos;
+
+  // Graph and right-hand side (column-major, m x k) from the halfedges leaving interior
+  // vertices.
+  Graph& g = ws.graph;
+  g.degree.assign(m, 0);
+  g.start.assign(m + 1, 0);
   for (const auto& q : topology.faces) {
-    for (int k = 0; k < 4; ++k) {
-      const int a = q[k], c = q[(k + 1) % 4];
-      const int ia = unknown[a];
+    for (int e = 0; e < 4; ++e) {
+      const int ia = unknown[q[e]];
       if (ia < 0) continue;
-      triplets.emplace_back(ia, ia, 1.0);
+      ++g.degree[ia];
+      if (unknown[q[(e + 1) % 4]] >= 0) ++g.start[ia + 1];
+    }
+  }
+  for (int u = 0; u < m; ++u) g.start[u + 1] += g.start[u];
+  g.adj.resize(g.start[m]);
+  ws.fill.assign(g.start.begin(), g.start.end() - 1);
+  ws.rhs.assign(static_cast<size_t>(m) * k, 0.0);
+  for (const auto& q : topology.faces) {
+    for (int e = 0; e < 4; ++e) {
+      const int ia = unknown[q[e]];
+      if (ia < 0) continue;
+      const int c = q[(e + 1) % 4];
       const int ic = unknown[c];
       if (ic >= 0) {
-        triplets.emplace_back(ia, ic, -1.0);
+        g.adj[ws.fill[ia]++] = ic;
       } else {
-        for (int d = 0; d < 3; ++d) rhs(ia, d) += pos[c][d];
+        for (int d = 0; d < k; ++d) ws.rhs[static_cast<size_t>(d) * m + ia] += pos[c][dims[d]];
       }
     }
   }
-  Eigen::SparseMatrix<double> lap(m, m);
-  lap.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(lap);
-  if (solver.info() != Eigen::Success) throw std::runtime_error("Laplacian factorisation failed");
-  Eigen::MatrixXd x = solver.solve(rhs);
-  for (int v = 0; v < nv; ++v) {
-    if (unknown[v] >= 0) pos[v] = {x(unknown[v], 0), x(unknown[v], 1), x(unknown[v], 2)};
+
+  // Upper triangle in compressed columns, in nested-dissection order: column j holds the
+  // neighbours numbered before j, then the diagonal (Eigen grabs this layout without a copy).
+  NestedDissection(g, ws.part, ws.level, ws.order).run();
+  const std::vector<int>& order = ws.order;
+  ws.inverse.resize(m);
+  for (int u = 0; u < m; ++u) ws.inverse[order[u]] = u;
+  Eigen::SparseMatrix<double>& lap = ws.lap;
+  lap.resize(m, m);
+  lap.resizeNonZeros(static_cast<Eigen::Index>(g.adj.size() / 2 + m));
+  int* outer = lap.outerIndexPtr();
+  int* inner = lap.innerIndexPtr();
+  double* value = lap.valuePtr();
+  int nz = 0;
+  for (int j = 0; j < m; ++j) {
+    outer[j] = nz;
+    const int u = ws.inverse[j];
+    const int first = nz;
+    for (int t = g.start[u]; t < g.start[u + 1]; ++t) {
+      const int i = order[g.adj[t]];
+      if (i < j) inner[nz++] = i;
+    }
+    std::sort(inner + first, inner + nz);
+    for (int t = first; t < nz; ++t) value[t] = -1.0;
+    inner[nz] = j;
+    value[nz++] = g.degree[u];
   }
+  outer[m] = nz;
+  ws.permuted_rhs.resize(static_cast<size_t>(m) * k);
+  for (int d = 0; d < k; ++d) {
+    const size_t col = static_cast<size_t>(d) * m;
+    for (int u = 0; u < m; ++u) ws.permuted_rhs[col + order[u]] = ws.rhs[col + u];
+  }
+
+  ws.solver.compute(lap);
+  if (ws.solver.info() != Eigen::Success)
+    throw std::runtime_error("Laplacian factorisation failed");
+  ws.x.resize(static_cast<size_t>(m) * k);
+  Eigen::Map<Eigen::MatrixXd> x(ws.x.data(), m, k);
+  x = ws.solver.solve(Eigen::Map<const Eigen::MatrixXd>(ws.permuted_rhs.data(), m, k));
+  for (int v = 0; v < nv; ++v) {
+    const int u = unknown[v];
+    if (u < 0) continue;
+    for (int d = 0; d < k; ++d) pos[v][dims[d]] = x(order[u], d);
+  }
+  if (m > Workspace::kKeepUnknowns) held.reset();
   return pos;
 }
 
