@@ -11,8 +11,8 @@ using Quad = std::array<int, 4>;
 
 /// A (pattern, permutation, parameter values) triple: everything that fixes the topology.
 struct PatternChoice {
-  int id = -1;           ///< pattern id within its N
-  int permutation = 0;   ///< 0..2N-1; N and above are reflections
+  int id = -1;                       ///< pattern id within its N
+  int permutation = 0;               ///< 0..2N-1; N and above are reflections
   std::vector<long long> variables;  ///< in the catalogue's parameter order
   bool operator==(const PatternChoice&) const = default;
 };
@@ -27,9 +27,9 @@ struct Singularity {
 /// Connectivity of a quadrangulated patch.
 struct Topology {
   int num_vertices = 0;
-  std::vector<Quad> faces;               ///< counter-clockwise
-  std::vector<int> corners;              ///< N corner vertex ids, in order
-  std::vector<std::vector<int>> sides;   ///< per side: vertex ids from its start to end corner
+  std::vector<Quad> faces;                 ///< counter-clockwise
+  std::vector<int> corners;                ///< N corner vertex ids, in order
+  std::vector<std::vector<int>> sides;     ///< per side: vertex ids from its start to end corner
   std::vector<Singularity> singularities;  ///< sorted by vertex id
 };
 
@@ -44,7 +44,7 @@ struct QuadMesh {
 /// Caps on the input that keep one request from taking the machine.
 struct Limits {
   int min_sides = 2;
-  int max_sides = 6;
+  int max_sides = 16;          ///< above six sides the patch is decomposed (decompose.h)
   long long max_total = 2000;  ///< cap on the sum of the sides
 };
 

@@ -1,0 +1,673 @@
+// Decomposition stage. Three parts:
+//  1. build_decomposition: traces the regions of a set of non-crossing boundary-to-boundary
+//     chords, fills each region with a catalogue pattern and welds the sub-meshes (boundary
+//     vertex p of the N-gon is vertex id p; chord vertices are shared by construction).
+//  2. A chain search: chords between corners and side midpoints, each region touching at
+//     most two chords, scored by a fast estimate (is the region's lowest-count pattern
+//     feasible? solved by elimination, no ILP) plus one per chord end on a corner.
+//  3. Ranking: the best few chains and the plain fan are built and ordered by the irregular
+//     count of the merged mesh, then faces, then evenness of the quad areas.
+#include "qp/core/decompose.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <unordered_map>
+
+#include "qp/core/build_topology.h"
+#include "qp/core/catalogue.h"
+#include "qp/core/explore.h"
+#include "qp/core/place_vertices.h"
+#include "qp/core/select_pattern.h"
+
+namespace qp {
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// Sub-patch filling.
+
+// Patterns of N sides by increasing irregular count (then id).
+std::vector<const Pattern*> by_irregular_count(int n) {
+  auto ps = patterns_for(n);
+  std::stable_sort(ps.begin(), ps.end(), [](const Pattern* a, const Pattern* b) {
+    return a->irregular_count() < b->irregular_count();
+  });
+  return ps;
+}
+
+// The paper's default for the region, replaced by a pattern with fewer irregular vertices
+// when one fits the equations (its recipe relaxed to A.v = b if needed).
+PatternChoice choose_sub_pattern(const std::vector<int>& sides) {
+  Limits limits;
+  limits.max_total = std::numeric_limits<long long>::max();
+  auto def = select_default(sides, limits);
+  if (!def) throw std::logic_error("no catalogue pattern for a sub-patch: " + def.error().message);
+  const int n = static_cast<int>(sides.size());
+  const int def_count = find_pattern(n, def->id)->irregular_count();
+  for (const Pattern* p : by_irregular_count(n)) {
+    if (p->irregular_count() >= def_count) break;
+    for (int r = 0; r < 2 * n; ++r) {
+      if (auto v = run_recipe(*p, permute_sides(sides, r), RecipeMode::kFallbackToEqualities)) {
+        return PatternChoice{p->id(), r, std::move(*v)};
+      }
+    }
+  }
+  return *def;
+}
+
+// One caches sub-pattern choices within a call (no global mutable state).
+class SubPatternCache {
+ public:
+  const PatternChoice& get(const std::vector<int>& sides) {
+    auto it = cache_.find(sides);
+    if (it == cache_.end()) it = cache_.emplace(sides, choose_sub_pattern(sides)).first;
+    return it->second;
+  }
+
+ private:
+  std::map<std::vector<int>, PatternChoice> cache_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Region tracing and welding.
+
+int ccw_distance(int from, int to, int total) { return ((to - from) % total + total) % total; }
+
+struct HalfEdge {
+  bool chord = false;
+  int index = 0;        // arc index (arc i runs special[i] -> special[i+1]) or chord index
+  bool forward = true;  // chord traversed from -> to
+};
+
+Decomposition build_with_cache(const std::vector<int>& sides, const std::vector<Chord>& chords,
+                               SubPatternCache& cache) {
+  const int n = static_cast<int>(sides.size());
+  int total = 0;
+  std::vector<int> corner_pos(n);
+  for (int i = 0; i < n; ++i) {
+    corner_pos[i] = total;
+    total += sides[i];
+  }
+  std::set<int> corner_set(corner_pos.begin(), corner_pos.end());
+  // Special points: corners and chord ends, in boundary order.
+  std::set<int> special_set(corner_set);
+  std::map<int, std::vector<int>> chords_at;  // point -> chord indices
+  for (size_t c = 0; c < chords.size(); ++c) {
+    const auto& ch = chords[c];
+    if (ch.from < 0 || ch.from >= total || ch.to < 0 || ch.to >= total || ch.from == ch.to ||
+        ch.edges < 1) {
+      throw std::logic_error("invalid chord");
+    }
+    special_set.insert(ch.from);
+    special_set.insert(ch.to);
+    chords_at[ch.from].push_back(static_cast<int>(c));
+    chords_at[ch.to].push_back(static_cast<int>(c));
+  }
+  const std::vector<int> special(special_set.begin(), special_set.end());
+  std::map<int, int> special_index;
+  for (size_t i = 0; i < special.size(); ++i) special_index[special[i]] = static_cast<int>(i);
+  const int num_arcs = static_cast<int>(special.size());
+
+  Decomposition out;
+  out.sides = sides;
+  out.chords = chords;
+  int next_vertex = total;
+  // Vertex ids along each chord, from -> to.
+  std::vector<std::vector<int>> chord_ids(chords.size());
+  for (size_t c = 0; c < chords.size(); ++c) {
+    chord_ids[c].push_back(chords[c].from);
+    for (int k = 1; k < chords[c].edges; ++k) chord_ids[c].push_back(next_vertex++);
+    chord_ids[c].push_back(chords[c].to);
+  }
+  auto other_end = [&](int c, int p) {
+    return chords[c].from == p ? chords[c].to : chords[c].from;
+  };
+  auto head = [&](const HalfEdge& h) {
+    if (h.chord) return h.forward ? chords[h.index].to : chords[h.index].from;
+    return special[(h.index + 1) % num_arcs];
+  };
+  auto tail = [&](const HalfEdge& h) {
+    if (h.chord) return h.forward ? chords[h.index].from : chords[h.index].to;
+    return special[h.index];
+  };
+  auto chord_from = [&](int c, int p) { return HalfEdge{true, c, chords[c].from == p}; };
+  // The half-edge after h around the region on h's left.
+  auto next_of = [&](const HalfEdge& h) {
+    const int p = head(h);
+    auto it = chords_at.find(p);
+    if (!h.chord) {
+      if (it != chords_at.end()) {
+        // Turn onto the chord whose far end is closest behind p.
+        int best = -1, best_d = total + 1;
+        for (int c : it->second) {
+          const int d = ccw_distance(other_end(c, p), p, total);
+          if (d < best_d) best = c, best_d = d;
+        }
+        return chord_from(best, p);
+      }
+      return HalfEdge{false, special_index.at(p), true};
+    }
+    const int came_from = tail(h);
+    const int limit = ccw_distance(p, came_from, total);
+    int best = -1, best_d = -1;
+    if (it != chords_at.end()) {
+      for (int c : it->second) {
+        if (c == h.index) continue;
+        const int d = ccw_distance(p, other_end(c, p), total);
+        if (d < limit && d > best_d) best = c, best_d = d;
+      }
+    }
+    if (best >= 0) return chord_from(best, p);
+    return HalfEdge{false, special_index.at(p), true};
+  };
+  auto ids_of = [&](const HalfEdge& h) {
+    std::vector<int> ids;
+    if (h.chord) {
+      ids = chord_ids[h.index];
+      if (!h.forward) std::reverse(ids.begin(), ids.end());
+    } else {
+      const int a = special[h.index], len = ccw_distance(a, head(h), total);
+      for (int t = 0; t <= (len == 0 ? total : len); ++t) ids.push_back((a + t) % total);
+    }
+    return ids;
+  };
+
+  std::set<std::tuple<bool, int, bool>> seen;
+  std::vector<HalfEdge> starts;
+  for (int a = 0; a < num_arcs; ++a) starts.push_back({false, a, true});
+  for (size_t c = 0; c < chords.size(); ++c) {
+    starts.push_back({true, static_cast<int>(c), true});
+    starts.push_back({true, static_cast<int>(c), false});
+  }
+  for (const HalfEdge& start : starts) {
+    if (seen.count({start.chord, start.index, start.forward})) continue;
+    SubPatch part;
+    HalfEdge h = start;
+    for (int guard = 0;; ++guard) {
+      if (guard > num_arcs + 2 * static_cast<int>(chords.size())) {
+        throw std::logic_error("region tracing does not close (crossing chords?)");
+      }
+      if (!seen.insert({h.chord, h.index, h.forward}).second) {
+        throw std::logic_error("a chord side is used by two regions (crossing chords?)");
+      }
+      part.boundary.push_back(ids_of(h));
+      h = next_of(h);
+      if (h.chord == start.chord && h.index == start.index && h.forward == start.forward) break;
+    }
+    const int m = static_cast<int>(part.boundary.size());
+    if (m < 2 || m > 6) {
+      throw std::logic_error("a region has " + std::to_string(m) + " sides (2..6 supported)");
+    }
+    int region_total = 0;
+    for (const auto& s : part.boundary) {
+      part.sides.push_back(static_cast<int>(s.size()) - 1);
+      region_total += part.sides.back();
+    }
+    if (region_total % 2 != 0) throw std::logic_error("a region has an odd total");
+    part.choice = cache.get(part.sides);
+    const Pattern* p = find_pattern(m, part.choice.id);
+    part.irregular_count = p->irregular_count();
+    Topology local = build_topology(*p, part.choice.variables, part.choice.permutation);
+    std::vector<int> map(local.num_vertices, -1);
+    for (int s = 0; s < m; ++s) {
+      const auto& ls = local.sides[s];
+      const auto& gs = part.boundary[s];
+      if (ls.size() != gs.size()) throw std::logic_error("sub-patch side length mismatch");
+      for (size_t t = 0; t < ls.size(); ++t) {
+        if (map[ls[t]] >= 0 && map[ls[t]] != gs[t]) throw std::logic_error("sub-patch weld clash");
+        map[ls[t]] = gs[t];
+      }
+    }
+    for (auto& v : map) {
+      if (v < 0) v = next_vertex++;
+    }
+    for (const auto& q : local.faces) {
+      out.topology.faces.push_back({map[q[0]], map[q[1]], map[q[2]], map[q[3]]});
+    }
+    out.parts.push_back(std::move(part));
+  }
+  out.topology.num_vertices = next_vertex;
+  out.topology.corners = corner_pos;
+  out.topology.sides.resize(n);
+  for (int i = 0; i < n; ++i) {
+    for (int t = 0; t <= sides[i]; ++t)
+      out.topology.sides[i].push_back((corner_pos[i] + t) % total);
+  }
+  out.topology.singularities = find_singularities(out.topology.num_vertices, out.topology.faces,
+                                                  out.topology.corners, out.topology.sides);
+  out.irregular_count = static_cast<int>(out.topology.singularities.size());
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// Fast estimate: is the lowest-count pattern of a region feasible (A.v = b, v >= 0 integer)?
+// Its matrix is reduced once; the few free variables are enumerated within their bounds.
+
+class EquationCheck {
+ public:
+  explicit EquationCheck(const Pattern& p) : p_(p), n_(p.num_sides), m_(p.num_params) {
+    // Reduce [A | I] to row echelon form; T maps b to the reduced right-hand side.
+    std::vector<std::vector<double>> a(n_, std::vector<double>(m_ + n_, 0.0));
+    for (int s = 0; s < n_; ++s) {
+      for (int j = 0; j < m_; ++j) a[s][j] = p.columns[j][s];
+      a[s][m_ + s] = 1.0;
+    }
+    int row = 0;
+    std::vector<bool> is_pivot(m_, false);
+    for (int col = 0; col < m_ && row < n_; ++col) {
+      int best = row;
+      for (int r = row + 1; r < n_; ++r) {
+        if (std::abs(a[r][col]) > std::abs(a[best][col])) best = r;
+      }
+      if (std::abs(a[best][col]) < 1e-9) continue;
+      std::swap(a[row], a[best]);
+      const double d = a[row][col];
+      for (auto& x : a[row]) x /= d;
+      for (int r = 0; r < n_; ++r) {
+        if (r == row || std::abs(a[r][col]) < 1e-12) continue;
+        const double f = a[r][col];
+        for (int c = 0; c < m_ + n_; ++c) a[r][c] -= f * a[row][c];
+      }
+      pivot_col_.push_back(col);
+      is_pivot[col] = true;
+      ++row;
+    }
+    rank_ = row;
+    for (int j = 0; j < m_; ++j) {
+      if (!is_pivot[j]) free_.push_back(j);
+    }
+    if (free_.size() > 1 || n_ > 8) throw std::logic_error("fast check supports one free variable");
+    reduced_ = std::move(a);
+  }
+
+  // b = permuted sides - constant.
+  bool feasible(const std::vector<int>& b) const {
+    double y[8];
+    for (int r = 0; r < n_; ++r) {
+      y[r] = 0.0;
+      for (int s = 0; s < n_; ++s) y[r] += reduced_[r][m_ + s] * b[s];
+    }
+    for (int r = rank_; r < n_; ++r) {
+      if (std::abs(y[r]) > 1e-6) return false;
+    }
+    auto integral = [](double v) { return v > -1e-6 && std::abs(v - std::floor(v + 0.5)) < 1e-6; };
+    if (free_.empty()) {
+      for (int r = 0; r < rank_; ++r) {
+        if (!integral(y[r])) return false;
+      }
+      return true;
+    }
+    // One free variable x: every pivot is y_r - c_r x >= 0, an interval for x.
+    const int f = free_[0];
+    double lo = 0.0, hi = std::numeric_limits<double>::max();
+    for (int s = 0; s < n_; ++s) {
+      const int c = p_.columns[f][s];
+      if (c > 0) hi = std::min(hi, static_cast<double>(b[s] / c));
+    }
+    for (int r = 0; r < rank_; ++r) {
+      const double c = reduced_[r][f];
+      if (c > 1e-12) {
+        hi = std::min(hi, (y[r] + 1e-9) / c);
+      } else if (c < -1e-12) {
+        lo = std::max(lo, (y[r] - 1e-9) / c);
+      } else if (y[r] < -1e-6) {
+        return false;
+      }
+    }
+    for (long long x = static_cast<long long>(std::ceil(lo - 1e-9)); x <= hi + 1e-9; ++x) {
+      bool ok = true;
+      for (int r = 0; r < rank_ && ok; ++r) ok = integral(y[r] - reduced_[r][f] * x);
+      if (ok) return true;
+    }
+    return false;
+  }
+
+  bool feasible_any_permutation(const std::vector<int>& sides) const {
+    std::vector<int> b(n_);
+    for (int r = 0; r < 2 * n_; ++r) {
+      bool non_negative = true;
+      for (int s = 0; s < n_ && non_negative; ++s) {
+        b[s] = sides[permuted_side(s, r, n_)] - p_.constant[s];
+        non_negative = b[s] >= 0;
+      }
+      if (non_negative && feasible(b)) return true;
+    }
+    return false;
+  }
+
+  int irregular_count() const { return p_.irregular_count(); }
+
+ private:
+  const Pattern& p_;
+  int n_, m_;
+  int rank_ = 0;
+  std::vector<int> pivot_col_;
+  std::vector<int> free_;
+  std::vector<std::vector<double>> reduced_;
+};
+
+// The lowest-count pattern check for N = 3..6 (derived once, thread-safe).
+const std::vector<EquationCheck>& lowest_checks() {
+  static const std::vector<EquationCheck> checks = [] {
+    std::vector<EquationCheck> out;
+    for (int n = 3; n <= 6; ++n) out.emplace_back(*by_irregular_count(n).front());
+    return out;
+  }();
+  return checks;
+}
+
+// A region's side lengths (at most six) without allocation.
+struct Region {
+  std::array<int, 6> len{};
+  int size = 0;
+  void push(int l) { len[size++] = l; }
+  void append(const Region& r) {
+    for (int t = 0; t < r.size; ++t) push(r.len[t]);
+  }
+};
+
+// Estimated irregular count of a region: its lowest-count pattern when that fits, else two
+// more (the next patterns of every N have two more irregular vertices). Memoised per call.
+class RegionEstimate {
+ public:
+  RegionEstimate() { memo_.reserve(1 << 16); }
+
+  int operator()(const Region& r) {
+    // Exact key: the size and six 10-bit lengths; longer regions are not memoised.
+    unsigned long long key = static_cast<unsigned long long>(r.size);
+    bool packed = true;
+    for (int t = 0; t < r.size; ++t) {
+      packed = packed && r.len[t] < 1024;
+      key = (key << 10) | static_cast<unsigned>(r.len[t] & 1023);
+    }
+    if (packed) {
+      auto it = memo_.find(key);
+      if (it != memo_.end()) return it->second;
+    }
+    const auto& check = lowest_checks()[r.size - 3];
+    const std::vector<int> sides(r.len.begin(), r.len.begin() + r.size);
+    const int cost = check.irregular_count() + (check.feasible_any_permutation(sides) ? 0 : 2);
+    if (packed) memo_.emplace(key, cost);
+    return cost;
+  }
+
+ private:
+  std::unordered_map<unsigned long long, int> memo_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Chain search.
+
+struct Point {
+  int pos = 0;
+  bool corner = false;
+};
+
+// Dynamic programme over chains of chords. A state is a chord (i, j, k): from point i to
+// point j with k edges, with the boundary arc i -> j (CCW) and everything beyond it already
+// cut into regions. The next chord (i2, j2) lies further out: i2 before i, j2 after j; the
+// region between them is arc(i2 -> i), chord k, arc(j -> j2), chord k2. States are settled by
+// increasing arc length, so one pass suffices.
+class ChainSearch {
+ public:
+  ChainSearch(const std::vector<int>& sides, bool round_up, RegionEstimate& estimate)
+      : estimate_(estimate) {
+    const int n = static_cast<int>(sides.size());
+    for (int i = 0; i < n; ++i) {
+      points_.push_back({total_, true});
+      if (sides[i] >= 2) points_.push_back({total_ + (sides[i] + (round_up ? 1 : 0)) / 2, false});
+      total_ += sides[i];
+    }
+    // Chord counts near the mean side length (parity picks about half of them per chord).
+    const int mean = std::max(1, static_cast<int>(std::lround(double(total_) / n)));
+    for (int k = std::max(1, mean - 3); k <= mean + 3; ++k) counts_.push_back(k);
+    const int p = static_cast<int>(points_.size());
+    arcs_.resize(static_cast<size_t>(p) * p);
+    for (int i = 0; i < p; ++i) {
+      for (int j = 0; j < p; ++j) {
+        if (i != j) arcs_[i * p + j] = pieces(i, j);
+      }
+    }
+  }
+
+  // Chains found, each as its chord list, best estimate first.
+  std::vector<std::vector<Chord>> run(int wanted) {
+    const int p = static_cast<int>(points_.size());
+    const int kc = static_cast<int>(counts_.size());
+    const int inf = std::numeric_limits<int>::max();
+    best_.assign(static_cast<size_t>(p) * p * kc, inf);
+    parent_.assign(best_.size(), -1);
+    std::vector<std::vector<int>> bucket(total_ + 1);
+    for (int i = 0; i < p; ++i) {
+      for (int j = 0; j < p; ++j) {
+        if (i == j) continue;
+        const Region& arc = arc_of(i, j);
+        if (arc.size < 2 || arc.size > 5) continue;
+        const int len = ccw_distance(points_[i].pos, points_[j].pos, total_);
+        for (int k = 0; k < kc; ++k) {
+          if ((len + counts_[k]) % 2 != 0) continue;
+          Region region = arc;
+          region.push(counts_[k]);
+          const int s = state(i, j, k);
+          best_[s] = estimate_(region) + penalty(i) + penalty(j);
+          bucket[len].push_back(s);
+        }
+      }
+    }
+    std::vector<std::pair<int, int>> finals;  // (total estimate, state)
+    for (int len = 0; len <= total_; ++len) {
+      for (size_t b = 0; b < bucket[len].size(); ++b) {
+        const int s = bucket[len][b];
+        const int cost = best_[s];
+        const int i = s / (p * kc), j = (s / kc) % p, k = s % kc;
+        // Close the chain: the last region is the chord and the arc j -> i.
+        const Region& rest = arc_of(j, i);
+        if (rest.size >= 2 && rest.size <= 5) {
+          Region region;
+          region.push(counts_[k]);
+          region.append(rest);
+          finals.push_back({cost + estimate_(region), s});
+        }
+        for (int di = 1; di < p; ++di) {
+          const int i2 = (i - di + p) % p;
+          if (i2 == j) break;
+          const Region& left = arc_of(i2, i);
+          if (left.size > 3) break;
+          for (int dj = 1; dj < p; ++dj) {
+            const int j2 = (j + dj) % p;
+            if (j2 == i2) break;
+            const Region& right = arc_of(j, j2);
+            if (left.size + right.size > 4) break;
+            const int len2 = ccw_distance(points_[i2].pos, points_[j2].pos, total_);
+            const int base = cost + penalty(i2) + penalty(j2);
+            Region region = left;
+            region.push(counts_[k]);
+            region.append(right);
+            region.push(0);
+            for (int k2 = 0; k2 < kc; ++k2) {
+              if ((len2 + counts_[k2]) % 2 != 0) continue;
+              region.len[region.size - 1] = counts_[k2];
+              const int c = base + estimate_(region);
+              const int s2 = state(i2, j2, k2);
+              if (c < best_[s2]) {
+                if (best_[s2] == inf) bucket[len2].push_back(s2);
+                best_[s2] = c;
+                parent_[s2] = s;
+              }
+            }
+          }
+        }
+      }
+    }
+    std::sort(finals.begin(), finals.end());
+    std::vector<std::vector<Chord>> out;
+    for (const auto& [cost, s] : finals) {
+      if (static_cast<int>(out.size()) >= wanted) break;
+      std::vector<Chord> chords;
+      for (int t = s; t >= 0; t = parent_[t]) {
+        const int i = t / (p * kc), j = (t / kc) % p, k = t % kc;
+        chords.push_back({points_[i].pos, points_[j].pos, counts_[k]});
+      }
+      out.push_back(std::move(chords));
+    }
+    return out;
+  }
+
+ private:
+  int state(int i, int j, int k) const {
+    return (i * static_cast<int>(points_.size()) + j) * static_cast<int>(counts_.size()) + k;
+  }
+  int penalty(int i) const { return points_[i].corner ? 1 : 0; }
+  const Region& arc_of(int i, int j) const { return arcs_[i * points_.size() + j]; }
+
+  // Side lengths of the boundary from point i to point j (CCW), split at corners; size 6
+  // (and no lengths) when it has more than five pieces.
+  Region pieces(int i, int j) const {
+    const int p = static_cast<int>(points_.size());
+    Region out;
+    int start = points_[i].pos;
+    for (int t = (i + 1) % p;; t = (t + 1) % p) {
+      if (points_[t].corner || t == j) {
+        if (out.size == 5) {
+          out.size = 6;
+          return out;
+        }
+        out.push(ccw_distance(start, points_[t].pos, total_));
+        start = points_[t].pos;
+      }
+      if (t == j) return out;
+    }
+  }
+
+  RegionEstimate& estimate_;
+  std::vector<Point> points_;
+  std::vector<int> counts_;
+  int total_ = 0;
+  std::vector<Region> arcs_;
+  std::vector<int> best_;
+  std::vector<int> parent_;
+};
+
+// Spread of quad areas (coefficient of variation) with the default boundary; lower = more even.
+double area_spread(const Decomposition& d) {
+  auto boundary = boundary_positions(d.sides, BoundarySpec{});
+  const auto pos = place_vertices(d.topology, *boundary);
+  double sum = 0, sum2 = 0;
+  for (const auto& q : d.topology.faces) {
+    double a = 0;
+    for (int k = 0; k < 4; ++k) {
+      const auto& u = pos[q[k]];
+      const auto& w = pos[q[(k + 1) % 4]];
+      a += u[0] * w[1] - w[0] * u[1];
+    }
+    a *= 0.5;
+    sum += a;
+    sum2 += a * a;
+  }
+  const double nf = static_cast<double>(d.topology.faces.size());
+  const double mean = sum / nf;
+  return std::sqrt(std::max(0.0, sum2 / nf - mean * mean)) / std::abs(mean);
+}
+
+std::vector<Chord> plain_chords(const std::vector<int>& sides) {
+  const int n = static_cast<int>(sides.size());
+  std::vector<int> pos(n + 1, 0);
+  for (int i = 0; i < n; ++i) pos[i + 1] = pos[i] + sides[i];
+  std::vector<Chord> chords;
+  // The j-th chord runs from corner 0 to corner 2j+1 while more than six sides remain.
+  for (int j = 1; n - 2 * j >= 4 && n - 2 * (j - 1) > 6; ++j) {
+    const int to = 2 * j + 1;
+    int k = sides[2 * j - 1];
+    if ((pos[to] + k) % 2 != 0) ++k;
+    chords.push_back({0, pos[to], k});
+  }
+  return chords;
+}
+
+}  // namespace
+
+Decomposition build_decomposition(const std::vector<int>& sides, const std::vector<Chord>& chords) {
+  SubPatternCache cache;
+  return build_with_cache(sides, chords, cache);
+}
+
+Decomposition plain_decomposition(const std::vector<int>& sides) {
+  Decomposition d = build_decomposition(sides, plain_chords(sides));
+  d.plain = true;
+  return d;
+}
+
+std::vector<Decomposition> decomposition_candidates(const std::vector<int>& sides,
+                                                    const DecomposeOptions& options) {
+  const int n = static_cast<int>(sides.size());
+  std::vector<Decomposition> built;
+  if (n < 3) return built;
+  SubPatternCache cache;
+  RegionEstimate estimate;
+  std::set<std::vector<Chord>> tried;
+  auto add = [&](const std::vector<Chord>& chords, bool plain) {
+    if (chords.empty() || !tried.insert(chords).second) return;
+    built.push_back(build_with_cache(sides, chords, cache));
+    built.back().plain = plain;
+  };
+  if (n >= 5) add(plain_chords(sides), true);
+  bool odd_side = false;
+  for (int l : sides) odd_side = odd_side || l % 2 != 0;
+  for (bool round_up : {false, true}) {
+    if (round_up && !odd_side) break;
+    for (const auto& chords : ChainSearch(sides, round_up, estimate).run(options.candidates)) {
+      add(chords, false);
+    }
+  }
+  // Rank by the true count, then faces, then evenness (computed only where it decides).
+  std::stable_sort(built.begin(), built.end(), [](const Decomposition& a, const Decomposition& b) {
+    return std::make_tuple(a.irregular_count, a.topology.faces.size()) <
+           std::make_tuple(b.irregular_count, b.topology.faces.size());
+  });
+  if (built.size() >= 2 && built[0].irregular_count == built[1].irregular_count &&
+      built[0].topology.faces.size() == built[1].topology.faces.size()) {
+    size_t tied = 1;
+    while (tied < built.size() && built[tied].irregular_count == built[0].irregular_count &&
+           built[tied].topology.faces.size() == built[0].topology.faces.size()) {
+      ++tied;
+    }
+    std::vector<std::pair<double, size_t>> spread;
+    for (size_t t = 0; t < tied; ++t) spread.push_back({area_spread(built[t]), t});
+    std::stable_sort(spread.begin(), spread.end());
+    std::vector<Decomposition> head;
+    for (const auto& [s, t] : spread) head.push_back(std::move(built[t]));
+    std::move(head.begin(), head.end(), built.begin());
+  }
+  // Distinct meshes only.
+  std::set<std::vector<int>> keys;
+  std::vector<Decomposition> out;
+  for (auto& d : built) {
+    const auto& t = d.topology;
+    if (keys.insert(canonical_key(t.num_vertices, t.faces, t.corners, t.sides)).second) {
+      out.push_back(std::move(d));
+    }
+  }
+  return out;
+}
+
+Result<Decomposition> decompose(const std::vector<int>& sides, const Limits& limits,
+                                const DecomposeOptions& options) {
+  if (auto err = validate_sides(sides, limits)) return *err;
+  if (sides.size() < 3) {
+    return make_error(ErrorCode::kUnsupportedSides, "a decomposition needs at least 3 sides",
+                      "sides");
+  }
+  auto all = decomposition_candidates(sides, options);
+  if (all.empty()) {
+    return make_error(ErrorCode::kNoPattern, "no decomposition found for these sides", "sides");
+  }
+  return std::move(all.front());
+}
+
+}  // namespace qp
