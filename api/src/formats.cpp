@@ -24,6 +24,43 @@ nlohmann::ordered_json choice_json(int num_sides, const PatternChoice& choice) {
           {"irregular_vertices", p->irregular_count()}};
 }
 
+nlohmann::ordered_json decomposition_pattern_json(int irregular_count) {
+  return {{"id", nullptr},
+          {"key", "decomposition"},
+          {"permutation", nullptr},
+          {"variables", nlohmann::ordered_json::object()},
+          {"irregular_vertices", irregular_count}};
+}
+
+nlohmann::ordered_json decomposition_json(const std::vector<SubPatch>& parts) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const auto& part : parts) {
+    std::vector<int> corners;
+    for (const auto& side : part.boundary) corners.push_back(side.front());
+    out.push_back({{"sides", part.sides},
+                   {"corners", corners},
+                   {"pattern", choice_json(static_cast<int>(part.sides.size()), part.choice)}});
+  }
+  return out;
+}
+
+nlohmann::ordered_json chords_json(const std::vector<Chord>& chords) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const auto& c : chords) out.push_back({{"from", c.from}, {"to", c.to}, {"edges", c.edges}});
+  return out;
+}
+
+nlohmann::ordered_json decomposition_alternative_json(const Decomposition& d) {
+  nlohmann::ordered_json j = decomposition_pattern_json(d.irregular_count);
+  j["faces"] = d.topology.faces.size();
+  j["vertices"] = d.topology.num_vertices;
+  j["relaxed"] = false;
+  j["plain"] = d.plain;
+  j["decomposition"] = decomposition_json(d.parts);
+  j["chords"] = chords_json(d.chords);
+  return j;
+}
+
 nlohmann::ordered_json result_json(const Quadrangulation& q) {
   const int n = static_cast<int>(q.sides.size());
   nlohmann::ordered_json verts = nlohmann::ordered_json::array();
@@ -32,10 +69,18 @@ nlohmann::ordered_json result_json(const Quadrangulation& q) {
   for (const auto& f : q.mesh.faces) faces.push_back({f[0], f[1], f[2], f[3]});
   nlohmann::ordered_json sing = nlohmann::ordered_json::array();
   for (const auto& s : q.singularities) sing.push_back({{"vertex", s.vertex}, {"valence", s.valence}});
-  return {{"sides", q.sides},
-          {"pattern", choice_json(n, q.choice)},
-          {"mesh", {{"vertices", verts}, {"faces", faces}, {"corners", q.mesh.corners}, {"sides", q.mesh.sides}}},
-          {"singularities", sing}};
+  nlohmann::ordered_json out = {{"sides", q.sides}};
+  if (q.pattern) {
+    out["pattern"] = choice_json(n, q.choice);
+  } else {
+    out["pattern"] = decomposition_pattern_json(q.irregular_count);
+    out["decomposition"] = decomposition_json(q.decomposition);
+    out["chords"] = chords_json(q.chords);
+  }
+  out["mesh"] = {
+      {"vertices", verts}, {"faces", faces}, {"corners", q.mesh.corners}, {"sides", q.mesh.sides}};
+  out["singularities"] = sing;
+  return out;
 }
 
 nlohmann::ordered_json alternative_json(int num_sides, const Alternative& a) {

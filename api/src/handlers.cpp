@@ -14,6 +14,7 @@
 #include "qp/api/errors.h"
 #include "qp/api/formats.h"
 #include "qp/core/catalogue.h"
+#include "qp/core/decompose.h"
 #include "qp/core/explore.h"
 #include "qp/core/quadrangulate.h"
 #include "qp/core/select_pattern.h"
@@ -267,6 +268,51 @@ Response from_error(const Error& e) {
   return r;
 }
 
+// Every alternative for the sides: the catalogue layouts, then decompositions. For N <= 6 a
+// decomposition is listed only when it has strictly fewer irregular vertices than every
+// single pattern; above six sides the decompositions are all there is.
+Result<ojson> alternatives_list(const std::vector<int>& sides, const ApiConfig& config) {
+  const int n = static_cast<int>(sides.size());
+  auto alts = list_alternatives(sides, config.limits);
+  if (!alts) return alts.error();
+  ojson list = ojson::array();
+  int fewest = std::numeric_limits<int>::max();
+  for (const auto& a : *alts) {
+    list.push_back(alternative_json(n, a));
+    fewest = std::min(fewest, a.irregular_count);
+  }
+  for (const auto& d : decomposition_candidates(sides)) {
+    if (d.irregular_count < fewest) list.push_back(decomposition_alternative_json(d));
+  }
+  return list;
+}
+
+// The result above six sides: the best decomposition (no pattern to adjust, so the controls
+// are empty).
+Response finish_decomposed(const std::vector<int>& sides, const BoundarySpec& boundary,
+                           bool want_alternatives, bool want_controls, const ApiConfig& config,
+                           Format format) {
+  auto candidates = decomposition_candidates(sides);
+  if (candidates.empty()) {
+    return from_error(
+        make_error(ErrorCode::kNoPattern, "no decomposition found for these sides", "sides"));
+  }
+  QuadrangulateOptions opts;
+  opts.limits = config.limits;
+  opts.boundary = boundary;
+  auto q = realise(sides, candidates.front(), opts);
+  if (!q) return from_error(q.error());
+  ojson extra = ojson::object();
+  if (want_alternatives) {
+    ojson list = ojson::array();
+    for (const auto& d : candidates) list.push_back(decomposition_alternative_json(d));
+    extra["alternatives"] = std::move(list);
+  }
+  if (want_controls)
+    extra["controls"] = {{"variables", ojson::object()}, {"transfers", ojson::array()}};
+  return render(*q, format, &extra);
+}
+
 // Builds the result for a decoded, checked choice, with the optional extras.
 Response finish(const std::vector<int>& sides, const PatternChoice& choice, const BoundarySpec& boundary,
                 bool want_alternatives, bool want_controls, const ApiConfig& config, Format format) {
@@ -278,11 +324,9 @@ Response finish(const std::vector<int>& sides, const PatternChoice& choice, cons
   ojson extra = ojson::object();
   const int n = static_cast<int>(sides.size());
   if (want_alternatives) {
-    auto alts = list_alternatives(sides, config.limits);
-    if (!alts) return from_error(alts.error());
-    ojson list = ojson::array();
-    for (const auto& a : *alts) list.push_back(alternative_json(n, a));
-    extra["alternatives"] = std::move(list);
+    auto list = alternatives_list(sides, config);
+    if (!list) return from_error(list.error());
+    extra["alternatives"] = std::move(*list);
   }
   if (want_controls) extra["controls"] = controls_json(n, choice, controls(sides, choice));
   return render(*q, format, &extra);
@@ -301,6 +345,9 @@ Response quadrangulate_json(const json& j, const ApiConfig& config, Format forma
   auto choice = read_choice(j, *sides, false);
   if (!choice) return from_error(choice.error());
   PatternChoice c = *choice;
+  if (c.id < 0 && patterns_for(static_cast<int>(sides->size())).empty()) {
+    return finish_decomposed(*sides, *boundary, *alts, *ctrl, config, format);
+  }
   if (c.id < 0) {
     auto selected = select_default(*sides, config.limits);
     if (!selected) return from_error(selected.error());
@@ -334,12 +381,10 @@ Response handle_alternatives(std::string_view body, const ApiConfig& config) {
   if (auto err = only_fields(*j, {"sides"}, "")) return from_error(*err);
   auto sides = read_sides(*j, config);
   if (!sides) return from_error(sides.error());
-  auto alts = list_alternatives(*sides, config.limits);
-  if (!alts) return from_error(alts.error());
-  ojson list = ojson::array();
-  for (const auto& a : *alts) list.push_back(alternative_json(static_cast<int>(sides->size()), a));
+  auto list = alternatives_list(*sides, config);
+  if (!list) return from_error(list.error());
   Response r;
-  r.body = dump(ojson{{"sides", *sides}, {"alternatives", list}});
+  r.body = dump(ojson{{"sides", *sides}, {"alternatives", *list}});
   return r;
 }
 

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <queue>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -376,29 +377,51 @@ struct Region {
 // more (the next patterns of every N have two more irregular vertices). Memoised per call.
 class RegionEstimate {
  public:
-  RegionEstimate() { memo_.reserve(1 << 16); }
+  RegionEstimate() {
+    memo_.reserve(1 << 14);
+    raw_memo_.reserve(1 << 16);
+  }
 
   int operator()(const Region& r) {
-    // Exact key: the size and six 10-bit lengths; longer regions are not memoised.
-    unsigned long long key = static_cast<unsigned long long>(r.size);
+    // Exact key: the size and six 10-bit lengths, least over rotations and reflections
+    // (feasibility over all permutations does not depend on them); longer regions are not
+    // memoised.
     bool packed = true;
+    unsigned long long raw = static_cast<unsigned long long>(r.size);
     for (int t = 0; t < r.size; ++t) {
       packed = packed && r.len[t] < 1024;
-      key = (key << 10) | static_cast<unsigned>(r.len[t] & 1023);
+      raw = (raw << 10) | static_cast<unsigned>(r.len[t] & 1023);
     }
     if (packed) {
-      auto it = memo_.find(key);
-      if (it != memo_.end()) return it->second;
+      auto it = raw_memo_.find(raw);
+      if (it != raw_memo_.end()) return it->second;
     }
-    const auto& check = lowest_checks()[r.size - 3];
-    const std::vector<int> sides(r.len.begin(), r.len.begin() + r.size);
-    const int cost = check.irregular_count() + (check.feasible_any_permutation(sides) ? 0 : 2);
-    if (packed) memo_.emplace(key, cost);
+    unsigned long long key = std::numeric_limits<unsigned long long>::max();
+    for (int rot = 0; rot < 2 * r.size && packed; ++rot) {
+      unsigned long long k = static_cast<unsigned long long>(r.size);
+      for (int t = 0; t < r.size; ++t) {
+        k = (k << 10) | static_cast<unsigned>(r.len[permuted_side(t, rot, r.size)]);
+      }
+      key = std::min(key, k);
+    }
+    int cost = -1;
+    if (packed) {
+      auto it = memo_.find(key);
+      if (it != memo_.end()) cost = it->second;
+    }
+    if (cost < 0) {
+      const auto& check = lowest_checks()[r.size - 3];
+      const std::vector<int> sides(r.len.begin(), r.len.begin() + r.size);
+      cost = check.irregular_count() + (check.feasible_any_permutation(sides) ? 0 : 2);
+      if (packed) memo_.emplace(key, cost);
+    }
+    if (packed) raw_memo_.emplace(raw, cost);
     return cost;
   }
 
  private:
-  std::unordered_map<unsigned long long, int> memo_;
+  std::unordered_map<unsigned long long, int> memo_;      // canonical key -> cost
+  std::unordered_map<unsigned long long, int> raw_memo_;  // key as given -> cost
 };
 
 // ---------------------------------------------------------------------------------------
@@ -461,10 +484,14 @@ class ChainSearch {
       }
     }
     std::vector<std::pair<int, int>> finals;  // (total estimate, state)
+    // Costs never decrease along a chain, so once `wanted` chains are complete a state that
+    // already costs as much as the worst of them cannot enter the list: prune it.
+    std::priority_queue<int> kept;
     for (int len = 0; len <= total_; ++len) {
       for (size_t b = 0; b < bucket[len].size(); ++b) {
         const int s = bucket[len][b];
         const int cost = best_[s];
+        if (static_cast<int>(kept.size()) >= wanted && cost >= kept.top()) continue;
         const int i = s / (p * kc), j = (s / kc) % p, k = s % kc;
         // Close the chain: the last region is the chord and the arc j -> i.
         const Region& rest = arc_of(j, i);
@@ -472,7 +499,10 @@ class ChainSearch {
           Region region;
           region.push(counts_[k]);
           region.append(rest);
-          finals.push_back({cost + estimate_(region), s});
+          const int c = cost + estimate_(region);
+          finals.push_back({c, s});
+          kept.push(c);
+          if (static_cast<int>(kept.size()) > wanted) kept.pop();
         }
         for (int di = 1; di < p; ++di) {
           const int i2 = (i - di + p) % p;

@@ -64,7 +64,34 @@ Result<Quadrangulation> realise(const std::vector<int>& sides, const PatternChoi
   return out;
 }
 
+Result<Quadrangulation> realise(const std::vector<int>& sides, const Decomposition& decomposition,
+                                const QuadrangulateOptions& options) {
+  Quadrangulation out;
+  out.sides = sides;
+  out.irregular_count = decomposition.irregular_count;
+  out.decomposition = decomposition.parts;
+  out.chords = decomposition.chords;
+  const Topology& topo = decomposition.topology;
+  if (options.positions) {
+    auto boundary = boundary_positions(sides, options.boundary);
+    if (!boundary) return boundary.error();
+    out.mesh.vertices = place_vertices(topo, *boundary);
+  } else {
+    out.mesh.vertices.assign(topo.num_vertices, Vec3{0, 0, 0});
+  }
+  out.mesh.faces = topo.faces;
+  out.mesh.corners = topo.corners;
+  out.mesh.sides = topo.sides;
+  out.singularities = topo.singularities;
+  return out;
+}
+
 Result<Quadrangulation> quadrangulate(const std::vector<int>& sides, const QuadrangulateOptions& options) {
+  if (patterns_for(static_cast<int>(sides.size())).empty()) {
+    auto d = decompose(sides, options.limits);
+    if (!d) return d.error();
+    return realise(sides, *d, options);
+  }
   auto choice = select_default(sides, options.limits);
   if (!choice) return choice.error();
   return realise(sides, *choice, options);

@@ -1,7 +1,8 @@
 add_executable(qp_core_tests
   catalogue_test.cpp
   pattern_test.cpp
-  sweep_test.cpp)
+  sweep_test.cpp
+  decompose_test.cpp)
 target_link_libraries(qp_core_tests PRIVATE qp::core nlohmann_json::nlohmann_json GTest::gtest_main qp_flags)
 target_compile_definitions(qp_core_tests PRIVATE
   QP_PROJECT_CATALOGUE="${PROJECT_SOURCE_DIR}/core/data/catalogue.json"

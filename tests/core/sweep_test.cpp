@@ -114,7 +114,7 @@ TEST(InputValidation, invalid_inputs_get_their_codes) {
   EXPECT_EQ(code({2, 2}), "ok");
   EXPECT_EQ(code({3}), c(qp::ErrorCode::kUnsupportedSides));
   EXPECT_EQ(code({}), c(qp::ErrorCode::kUnsupportedSides));
-  EXPECT_EQ(code({1, 1, 1, 1, 1, 1, 2}), c(qp::ErrorCode::kUnsupportedSides));
+  EXPECT_EQ(code(std::vector<int>(17, 2)), c(qp::ErrorCode::kUnsupportedSides));  // default cap 16
   EXPECT_EQ(code({0, 2, 2}), c(qp::ErrorCode::kSideTooSmall));
   EXPECT_EQ(code({-3, 2, 5}), c(qp::ErrorCode::kSideTooSmall));
   EXPECT_EQ(code({1, 2, 2}), c(qp::ErrorCode::kOddTotal));

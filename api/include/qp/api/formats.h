@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "qp/core/decompose.h"
 #include "qp/core/explore.h"
 #include "qp/core/quadrangulate.h"
 
@@ -12,8 +13,19 @@ namespace qp::api {
 
 /// `{"id", "key", "permutation", "variables": {name: value}, "irregular_vertices"}`.
 nlohmann::ordered_json choice_json(int num_sides, const PatternChoice& choice);
-/// The result body: sides, pattern, mesh, singularities.
+/// The result body: sides, pattern, (decomposition, chords when decomposed,) mesh,
+/// singularities.
 nlohmann::ordered_json result_json(const Quadrangulation& q);
+/// The "pattern" of a decomposed result: `{"id": null, "key": "decomposition",
+/// "permutation": null, "variables": {}, "irregular_vertices"}`.
+nlohmann::ordered_json decomposition_pattern_json(int irregular_count);
+/// `[{"sides", "corners", "pattern": choice_json}]`, one entry per sub-patch.
+nlohmann::ordered_json decomposition_json(const std::vector<SubPatch>& parts);
+/// `[{"from", "to", "edges"}]`: chord ends are boundary vertex ids (= mesh vertex ids).
+nlohmann::ordered_json chords_json(const std::vector<Chord>& chords);
+/// One alternatives entry for a decomposition: the pattern fields above plus "faces",
+/// "vertices", "relaxed": false, "plain", "decomposition" and "chords".
+nlohmann::ordered_json decomposition_alternative_json(const Decomposition& d);
 /// One alternatives entry.
 nlohmann::ordered_json alternative_json(int num_sides, const Alternative& a);
 /// `{"variables": {name: {"increase", "decrease"}}, "transfers": [{"from","to"}]}`.

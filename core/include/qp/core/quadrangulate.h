@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "qp/core/catalogue.h"
+#include "qp/core/decompose.h"
 #include "qp/core/place_vertices.h"
 #include "qp/core/result.h"
 #include "qp/core/types.h"
@@ -18,11 +19,13 @@ struct QuadrangulateOptions {
   bool positions = true;  ///< false leaves every vertex at the origin (topology only)
 };
 
-/// A filled patch.
+/// A filled patch: one catalogue pattern, or (pattern null, choice.id -1) a decomposition.
 struct Quadrangulation {
   std::vector<int> sides;
   PatternChoice choice;
   const Pattern* pattern = nullptr;
+  std::vector<SubPatch> decomposition;  ///< sub-patches when decomposed, else empty
+  std::vector<Chord> chords;            ///< chords of the decomposition
   int irregular_count = 0;
   QuadMesh mesh;
   std::vector<Singularity> singularities;
@@ -37,7 +40,13 @@ std::optional<Error> check_choice(const std::vector<int>& sides, const PatternCh
 Result<Quadrangulation> realise(const std::vector<int>& sides, const PatternChoice& choice,
                                 const QuadrangulateOptions& options = {});
 
-/// Default selection then mesh. Errors: those of validate_sides and boundary_positions.
+/// Positions for a decomposition: the same Laplacian over the merged mesh.
+/// Errors: those of boundary_positions.
+Result<Quadrangulation> realise(const std::vector<int>& sides, const Decomposition& decomposition,
+                                const QuadrangulateOptions& options = {});
+
+/// Default selection then mesh; above six sides (no catalogue pattern) the best decomposition
+/// (decompose.h). Errors: those of validate_sides and boundary_positions.
 Result<Quadrangulation> quadrangulate(const std::vector<int>& sides, const QuadrangulateOptions& options = {});
 
 /// Explicit choice then mesh. Errors: those of validate_sides, check_choice, boundary_positions.
