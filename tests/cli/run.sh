@@ -65,5 +65,21 @@ check "adjust answers a result or adjustment_infeasible" test $code -eq 0 -o "$(
 echo 'not json' | "$bin" transfer >/dev/null 2>"$tmp/err"
 check "transfer with a bad body: malformed_json" test "$(jq -r .error.code "$tmp/err")" = "malformed_json"
 
+# Beyond six sides: one welded mesh from a decomposition into catalogue sub-patches.
+"$bin" 3 5 2 4 6 3 1 >"$tmp/seven.json" 2>/dev/null
+check "seven sides exit 0" test $? -eq 0
+check "seven sides: pattern key decomposition" test "$(jq -r .pattern.key "$tmp/seven.json")" = "decomposition"
+check "seven sides: side lengths as requested" test "$(jq -c '[.mesh.sides[] | length - 1]' "$tmp/seven.json")" = "[3,5,2,4,6,3,1]"
+check "seven sides: every face a quad" test "$(jq -c '[.mesh.faces[] | length] | unique' "$tmp/seven.json")" = "[4]"
+check "seven sides: sub-patches of at most six sides" test "$(jq '[.decomposition[].sides | length] | max' "$tmp/seven.json")" -le 6
+check "seven sides: singularities counted" test \
+  "$(jq '.singularities | length' "$tmp/seven.json")" = "$(jq .pattern.irregular_vertices "$tmp/seven.json")"
+"$bin" alternatives 3 5 2 4 6 3 1 >"$tmp/seven_alt.json" 2>/dev/null
+check "seven sides: alternatives are decompositions" test \
+  "$(jq -c '[.alternatives[].key] | unique' "$tmp/seven_alt.json")" = '["decomposition"]'
+check "seven sides: the plain fan is listed" test "$(jq '[.alternatives[] | select(.plain)] | length' "$tmp/seven_alt.json")" -ge 1
+echo '{"sides":[3,5,2,4,6,3,1],"pattern":{"id":0,"permutation":0,"variables":{}}}' | "$bin" quadrangulate >/dev/null 2>"$tmp/err"
+check "seven sides: an explicit pattern is invalid_field" test "$(jq -r .error.code "$tmp/err")" = "invalid_field"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
