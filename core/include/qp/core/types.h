@@ -44,7 +44,7 @@ struct QuadMesh {
 /// Caps on the input that keep one request from taking the machine.
 struct Limits {
   int min_sides = 2;
-  int max_sides = 6;
+  int max_sides = 16;          ///< above six sides the patch is decomposed (decompose.h)
   long long max_total = 2000;  ///< cap on the sum of the sides
 };
 
