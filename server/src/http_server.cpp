@@ -168,6 +168,9 @@ struct HttpServer::Impl {
     const unsigned threads = config.threads;
     svr.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
     svr.set_payload_max_length(config.max_body_bytes);
+    // cpp-httplib sends headers and body in separate writes; with Nagle on, each answer
+    // waits for the client's delayed ACK (about 40 ms on Linux).
+    svr.set_tcp_nodelay(true);
     svr.set_read_timeout(config.read_timeout);
     svr.set_write_timeout(config.write_timeout);
     svr.set_keep_alive_timeout(std::max<time_t>(
