@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
+#include <nlohmann/json.hpp>
 
 #include "qp/api/errors.h"
 #include "qp/api/formats.h"
@@ -54,7 +56,78 @@ std::optional<Format> query_format(const HttpRequest& request, bool result_route
   return format;
 }
 
+// SAX pass over {"requests": [{"sides": [...]}, ...]} summing (edge total)^2 per entry. A
+// DOM is not built, so neither size nor nesting can hurt; anything odd stops the scan.
+class BatchCostScan : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  BatchCostScan(long long cap, std::size_t max_depth) : cap_(cap), max_depth_(max_depth) {}
+  long double cost() const { return cost_; }
+
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t v) override { return add(v < 0 ? 0 : v); }
+  bool number_unsigned(number_unsigned_t v) override {
+    return add(v > static_cast<number_unsigned_t>(cap_) ? cap_ : static_cast<long long>(v));
+  }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return ++depth_ <= max_depth_; }
+  bool end_object() override {
+    --depth_;
+    return true;
+  }
+  bool key(string_t& k) override {
+    if (depth_ == 1) top_key_ = k;
+    if (depth_ == 3) entry_key_ = k;
+    return true;
+  }
+  bool start_array(std::size_t) override {
+    ++depth_;
+    if (depth_ == 2 && top_key_ == "requests") in_requests_ = true;
+    if (depth_ == 4 && in_requests_ && entry_key_ == "sides") {
+      in_sides_ = true;
+      total_ = 0;
+    }
+    return depth_ <= max_depth_;
+  }
+  bool end_array() override {
+    if (depth_ == 4 && in_sides_) {
+      cost_ += static_cast<long double>(total_) * static_cast<long double>(total_);
+      in_sides_ = false;
+    }
+    if (depth_ == 2) in_requests_ = false;
+    --depth_;
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+
+ private:
+  bool add(long long v) {
+    if (in_sides_ && depth_ == 4) total_ = std::min(cap_, total_ + std::min(v, cap_));
+    return true;
+  }
+  long long cap_;
+  std::size_t max_depth_;
+  std::size_t depth_ = 0;
+  std::string top_key_, entry_key_;
+  bool in_requests_ = false, in_sides_ = false;
+  long long total_ = 0;
+  long double cost_ = 0;
+};
+
 }  // namespace
+
+double batch_cost(std::string_view body, long long max_total, std::size_t max_depth) {
+  if (max_total <= 0) return 0;
+  // Entries over the cap fail on their own (too_large) and cost little: count them at the cap.
+  BatchCostScan scan(max_total, max_depth);
+  if (!nlohmann::json::sax_parse(body.begin(), body.end(), &scan)) return 0;
+  const long double unit = static_cast<long double>(max_total) * max_total;
+  return static_cast<double>(scan.cost() / unit);
+}
 
 bool is_json_media_type(std::string_view content_type) {
   std::string_view type = trim(content_type.substr(0, content_type.find(';')));
@@ -135,7 +208,7 @@ Response Router::dispatch(const HttpRequest& request) const {
   return error_response(ErrorCode::kNotFound, "no route " + request.path);
 }
 
-Router make_api_router(const ApiConfig& config) {
+Router make_api_router(const ApiConfig& config, const RouteLimits& limits) {
   Router router;
   // Result routes accept ?format=json|obj|svg.
   using ResultHandler = Response (*)(std::string_view, const ApiConfig&, Format);
@@ -166,7 +239,23 @@ Router make_api_router(const ApiConfig& config) {
         true);
   };
   json_route("/v1/alternatives", &handle_alternatives);
-  json_route("/v1/batch", &handle_batch);
+  router.add(
+      "POST", "/v1/batch",
+      [config, limits](const HttpRequest& request) {
+        Response error;
+        if (!query_format(request, false, error)) return error;
+        const double cost = batch_cost(request.body, config.limits.max_total, config.max_depth);
+        if (cost > limits.batch_budget) {
+          char text[200];
+          std::snprintf(text, sizeof text,
+                        "this batch costs about %.1f of the largest single request (%lld edges); "
+                        "the limit is %g: split it",
+                        cost, config.limits.max_total, limits.batch_budget);
+          return error_response(ErrorCode::kTooLarge, text, "requests");
+        }
+        return handle_batch(request.body, config);
+      },
+      true);
 
   router.add("GET", "/v1/patterns", [](const HttpRequest& request) {
     Response error;

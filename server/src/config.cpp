@@ -115,6 +115,20 @@ const Setting kSettings[] = {
        if (e.empty()) c.api.batch_threads = static_cast<unsigned>(n);
        return e;
      }},
+    {"--batch-budget", "QP_BATCH_BUDGET",
+     "a batch may cost this many largest requests (cost ~ total^2; default 4)",
+     [](ServerConfig& c, const std::string& v) -> std::string {
+       try {
+         size_t used = 0;
+         const double b = std::stod(v, &used);
+         if (used == v.size() && std::isfinite(b) && b >= 1 && b <= 1e6) {
+           c.routes.batch_budget = b;
+           return {};
+         }
+       } catch (const std::exception&) {
+       }
+       return "batch-budget must be a number between 1 and 1000000, got '" + v + "'";
+     }},
     {"--read-timeout", "QP_READ_TIMEOUT",
      "seconds a client may stay silent while sending (default 5)",
      [](ServerConfig& c, const std::string& v) -> std::string {

@@ -92,7 +92,8 @@ struct HttpServer::Impl {
   std::atomic<bool> stop_requested{false};
   std::atomic<bool> in_listen{false};
 
-  explicit Impl(ServerConfig c) : config(std::move(c)), router(api::make_api_router(config.api)) {
+  explicit Impl(ServerConfig c)
+      : config(std::move(c)), router(api::make_api_router(config.api, config.routes)) {
     std::random_device rd;
     std::ostringstream prefix;
     prefix << std::hex << (rd() & 0xffffffu);

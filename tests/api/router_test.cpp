@@ -164,6 +164,38 @@ TEST(Router, fallback_serves_unmatched_gets_only) {
   EXPECT_EQ(r.dispatch(get("/healthz")).body, R"({"status":"ok"})");
 }
 
+TEST(BatchBudget, counts_squared_totals_in_units_of_the_largest_request) {
+  EXPECT_DOUBLE_EQ(qp::api::batch_cost(R"({"requests":[{"sides":[1000,1000]}]})", 2000, 32), 1.0);
+  EXPECT_DOUBLE_EQ(
+      qp::api::batch_cost(R"({"requests":[{"sides":[500,500]},{"sides":[500,500]}]})", 2000, 32),
+      0.5);
+  // Entries over the cap count at the cap; other fields and shapes are ignored.
+  // A number too large for an integer is a float: not counted (the handler rejects it).
+  EXPECT_LT(qp::api::batch_cost(R"({"requests":[{"sides":[99999999999999999999,1]}]})", 2000, 32),
+            1e-6);
+  EXPECT_DOUBLE_EQ(
+      qp::api::batch_cost(R"({"requests":[{"sides":[9000000000,1]},{"pattern":{"sides":[9]}}]})",
+                          2000, 32),
+      1.0);
+  EXPECT_DOUBLE_EQ(qp::api::batch_cost(R"({"sides":[1000,1000]})", 2000, 32), 0.0);
+  EXPECT_DOUBLE_EQ(qp::api::batch_cost("not json", 2000, 32), 0.0);
+  EXPECT_DOUBLE_EQ(qp::api::batch_cost(std::string(100000, '['), 2000, 32), 0.0);
+}
+
+TEST(BatchBudget, refuses_batches_over_budget) {
+  json requests = json::array();
+  for (int i = 0; i < 5; ++i) requests.push_back({{"sides", {1000, 1000}}});
+  const std::string body = json{{"requests", requests}}.dump();
+  Response r = router().dispatch(post("/v1/batch", body));
+  EXPECT_EQ(r.status, 413);
+  EXPECT_EQ(code_of(r), "too_large");
+  // Many small requests are nowhere near the budget.
+  json small = json::array();
+  for (int i = 0; i < 200; ++i) small.push_back({{"sides", {2, 2}}});
+  const std::string small_body = json{{"requests", small}}.dump();
+  EXPECT_EQ(router().dispatch(post("/v1/batch", small_body)).status, 200);
+}
+
 TEST(MediaType, recognises_json) {
   EXPECT_TRUE(qp::api::is_json_media_type("application/json"));
   EXPECT_TRUE(qp::api::is_json_media_type(" application/json ;charset=UTF-8"));

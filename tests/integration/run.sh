@@ -193,6 +193,8 @@ check "oversized body code" test "$(code)" = payload_too_large
 check "oversized body quick" quick
 batch=$(jq -cn '{requests: [range(300) | {sides: [2, 2]}]}')
 expect_error "batch too large" POST /v1/batch "$batch" 413 too_large
+heavy=$(jq -cn '{requests: [range(5) | {sides: [1000, 1000]}]}')
+expect_error "batch over budget" POST /v1/batch "$heavy" 413 too_large
 
 # A client that sends half a body and stalls is answered after the read timeout (0.5 s).
 start=$EPOCHREALTIME

@@ -61,9 +61,22 @@ class Router {
 /// True for `application/json` and `application/<x>+json`, with any parameters.
 bool is_json_media_type(std::string_view content_type);
 
+/// Limits the routes add on top of the handlers'.
+struct RouteLimits {
+  /// A batch may cost at most this many of the largest single requests, the cost of a
+  /// request counted as the square of its edge total (mesh size grows with it). Else 413
+  /// too_large. Keeps one batch from taking the machine for minutes.
+  double batch_budget = 4;
+};
+
+/// The cost of a /v1/batch body in units of one request of `max_total` edges (see
+/// RouteLimits). Scans without building a DOM; 0 when the body does not parse (the handler
+/// reports that).
+double batch_cost(std::string_view body, long long max_total, std::size_t max_depth);
+
 /// The API routes: /v1/* (with `?format=json|obj|svg` on result routes), /healthz and
 /// /openapi.json. The server adds /metrics and the static fallback.
-Router make_api_router(const ApiConfig& config);
+Router make_api_router(const ApiConfig& config, const RouteLimits& limits = {});
 
 /// The OpenAPI 3 document of every route the server answers, as JSON text.
 const std::string& openapi_document();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "qp/api/handlers.h"
+#include "qp/api/router.h"
 
 namespace qp::server {
 
@@ -25,6 +26,7 @@ struct ServerConfig {
   std::string static_dir;                 ///< web editor files; empty = none
   std::vector<std::string> cors_origins;  ///< allowed origins; "*" = any; empty = no CORS
   api::ApiConfig api;                     ///< limits of the API layer
+  api::RouteLimits routes;                ///< limits of the routes (batch budget)
 };
 
 /// What parsing the command line and environment gives.
@@ -36,8 +38,8 @@ struct ConfigOutcome {
 
 /// Reads the environment through `getenv` (PORT, QP_HOST, QP_THREADS, QP_MAX_BODY_BYTES,
 /// QP_MAX_TOTAL, QP_MAX_SIDES, QP_MAX_BATCH, QP_BATCH_THREADS, QP_READ_TIMEOUT,
-/// QP_WRITE_TIMEOUT, QP_STATIC_DIR, QP_CORS_ORIGINS, SPDLOG_LEVEL), then the flags in `args`
-/// (argv without the program name). Flags win over the environment. Never exits.
+/// QP_BATCH_BUDGET, QP_WRITE_TIMEOUT, QP_STATIC_DIR, QP_CORS_ORIGINS, SPDLOG_LEVEL), then the flags
+/// in `args` (argv without the program name). Flags win over the environment. Never exits.
 ConfigOutcome parse_config(const std::vector<std::string>& args,
                            const std::function<const char*(const char*)>& getenv);
 
