@@ -7,7 +7,14 @@ packages=(
   libcpp-httplib-dev nlohmann-json3-dev libopenmesh-dev libglpk-dev libeigen3-dev
   libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
   curl jq wrk clang-format
+  chromium fonts-dejavu-core
 )
+# The browser test (tests/web) needs node >= 18 and npm. Debian 12's nodejs and npm give
+# that; a machine that already has node with npm (e.g. a NodeSource nodejs, which conflicts
+# with Debian's npm package) keeps it.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 if [ "$(id -u)" -ne 0 ]; then
   echo "install-deps.sh: run as root (it calls apt-get)" >&2
   exit 1

@@ -7,3 +7,4 @@ bash scripts/install-deps.sh
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j2 -LE Benchmark
 bash tests/cli/run.sh build/bin
+bash tests/web/run.sh build/bin

@@ -96,6 +96,7 @@ function accept(result) {
   if (!state.frame || (!state.dragging && !frameContains(state.frame, b))) state.frame = frameAround(b);
   drawMesh($('mesh'), result, state.frame);
   $('mesh').classList.remove('stale');
+  $('alternatives').classList.remove('stale');
   renderInfo(result);
   renderControls(result);
   markCurrentAlternative();
@@ -298,6 +299,7 @@ function showError(error, fromServer) {
   $('error-code').textContent = error.code;
   $('error-text').textContent = error.message;
   $('mesh').classList.add('stale');
+  $('alternatives').classList.add('stale');
   $('download-obj').disabled = true;
   $('download-svg').disabled = true;
   document.querySelectorAll('#variables button, #transfers button').forEach((b) => { b.disabled = true; });

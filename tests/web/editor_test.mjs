@@ -1,0 +1,403 @@
+// Browser test of the editor: starts a freshly built quadpatch-server on a free loopback port,
+// drives Debian's headless Chromium with playwright-core through the page, and compares what
+// the page draws and shows with what the API answers for the same input.
+//
+// usage: node editor_test.mjs SERVER_BINARY WEB_DIR SCREENSHOT_DIR
+// Prints one line per check and a final "N passed, N failed"; exits 1 on any failure.
+
+import {spawn} from 'node:child_process';
+import {mkdtempSync, mkdirSync, readFileSync, rmSync} from 'node:fs';
+import {tmpdir} from 'node:os';
+import path from 'node:path';
+import {chromium} from 'playwright-core';
+
+const [serverBinary, webDir, outDir] = process.argv.slice(2);
+if (!serverBinary || !webDir || !outDir) {
+  console.error('usage: node editor_test.mjs SERVER_BINARY WEB_DIR SCREENSHOT_DIR');
+  process.exit(2);
+}
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+const WAIT_MS = 20000;
+const TOTAL_MS = 240000;  // the whole run stops by itself after this
+
+mkdirSync(outDir, {recursive: true});
+
+let passed = 0, failed = 0;
+const results = [];
+function record(name, ok, detail = '') {
+  if (ok) passed++; else failed++;
+  results.push({name, ok});
+  console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? `: ${detail}` : ''}`);
+}
+async function check(name, fn) {
+  try {
+    const detail = await fn();
+    record(name, true, typeof detail === 'string' ? detail : '');
+  } catch (e) {
+    record(name, false, e && e.message ? e.message.split('\n')[0] : String(e));
+  }
+}
+function assert(cond, message) {
+  if (!cond) throw new Error(message);
+}
+function assertEqual(actual, expected, what) {
+  const a = JSON.stringify(actual), b = JSON.stringify(expected);
+  if (a !== b) throw new Error(`${what}: got ${a}, expected ${b}`);
+}
+
+// ---------- server ----------
+
+function startServer() {
+  return new Promise((resolve, reject) => {
+    const child = spawn(serverBinary, ['--host', '127.0.0.1', '--port', '0', '--static-dir', webDir, '--log-level', 'info'],
+        {stdio: ['ignore', 'pipe', 'pipe']});
+    let log = '';
+    const timer = setTimeout(() => {
+      child.kill('SIGTERM');
+      reject(new Error(`the server did not report its port within 20 s; log:\n${log}`));
+    }, 20000);
+    const onData = (chunk) => {
+      log += chunk.toString();
+      const m = /listening on http:\/\/127\.0\.0\.1:(\d+)/.exec(log);
+      if (m) {
+        clearTimeout(timer);
+        resolve({child, port: Number(m[1]), log: () => log});
+      }
+    };
+    child.stdout.on('data', onData);
+    child.stderr.on('data', onData);
+    child.on('exit', (code) => {
+      clearTimeout(timer);
+      reject(new Error(`the server exited with ${code} before listening; log:\n${log}`));
+    });
+  });
+}
+
+function stopServer(server) {
+  return new Promise((resolve) => {
+    if (server.child.exitCode !== null) return resolve(server.child.exitCode);
+    const timer = setTimeout(() => server.child.kill('SIGKILL'), 5000);
+    server.child.once('exit', (code) => {
+      clearTimeout(timer);
+      resolve(code);
+    });
+    server.child.kill('SIGTERM');
+  });
+}
+
+// ---------- the API, asked directly for the expected answers ----------
+
+let base = '';
+async function api(route, body) {
+  const r = await fetch(`${base}${route}`, {method: 'POST', headers: {'Content-Type': 'application/json'}, body: JSON.stringify(body)});
+  return {status: r.status, body: await r.json()};
+}
+const choiceOf = (p) => ({id: p.id, permutation: p.permutation, variables: p.variables});
+
+// ---------- page helpers ----------
+
+const faceCount = (page) => page.locator('#mesh polygon.face').count();
+
+async function waitForFaces(page, n) {
+  await page.waitForFunction((k) => document.querySelectorAll('#mesh polygon.face').length === k &&
+      !document.getElementById('mesh').classList.contains('stale'), n, {timeout: WAIT_MS});
+}
+
+async function readVariables(page) {
+  return page.$$eval('#variables tr', (rows) => Object.fromEntries(rows.map((r) => [r.dataset.variable, Number(r.querySelector('td.value').textContent)])));
+}
+
+async function setSides(page, sides) {
+  await page.fill('#side-count', String(sides.length));
+  await page.waitForFunction((n) => document.querySelectorAll('#side-inputs input').length === n, sides.length, {timeout: WAIT_MS});
+  for (let i = 0; i < sides.length; ++i) await page.fill(`#side-inputs input[data-side="${i}"]`, String(sides[i]));
+}
+
+async function shot(page, name) {
+  await page.screenshot({path: path.join(outDir, name), fullPage: true});
+}
+
+// ---------- the run ----------
+
+let liveServer = null;  // stopped by the time guard too
+
+async function run() {
+  const server = await startServer();
+  liveServer = server;
+  base = `http://127.0.0.1:${server.port}`;
+  const profile = mkdtempSync(path.join(tmpdir(), 'qp-chromium-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-quic',
+      '--no-first-run', '--disable-component-update', '--disable-sync'],
+    viewport: {width: 1280, height: 800},
+    acceptDownloads: true,
+  });
+  const consoleErrors = [];
+  const badResponses = [];
+  try {
+    const page = context.pages()[0] || await context.newPage();
+    page.on('console', (m) => {
+      if (m.type() === 'error' || m.type() === 'warning') consoleErrors.push(`${m.type()}: ${m.text()}`);
+    });
+    page.on('pageerror', (e) => consoleErrors.push(`pageerror: ${e.message}`));
+    page.on('response', (r) => {
+      if (r.status() >= 400) badResponses.push(`${r.status()} ${r.request().method()} ${r.url()}`);
+    });
+
+    await check('page loads at / and draws the default patch', async () => {
+      const response = await page.goto(`${base}/`, {waitUntil: 'load'});
+      assertEqual(response.status(), 200, 'status of GET /');
+      assertEqual(await page.title(), 'quadpatch editor', 'title');
+      const sides = await page.$$eval('#side-inputs input', (xs) => xs.map((x) => Number(x.value)));
+      const expected = await api('/v1/quadrangulate', {sides});
+      await waitForFaces(page, expected.body.mesh.faces.length);
+      await shot(page, '01-loaded.png');
+      return `sides ${sides.join(',')}, ${expected.body.mesh.faces.length} faces`;
+    });
+
+    const sides = [8, 6, 4, 10, 2];
+    let current = null;
+    await check('entering sides draws the mesh the API answers', async () => {
+      await setSides(page, sides);
+      current = (await api('/v1/quadrangulate', {sides})).body;
+      assert(current.mesh, 'the API gave no mesh');
+      await waitForFaces(page, current.mesh.faces.length);
+      assertEqual(await faceCount(page), current.mesh.faces.length, 'drawn faces');
+      assertEqual(await page.locator('#mesh .corner').count(), sides.length, 'drawn corners');
+      assertEqual(await page.locator('#mesh .singularity').count(), current.singularities.length, 'drawn irregular vertices');
+      const fills = await page.$$eval('#mesh .singularity', (xs) => xs.map((x) => [Number(x.dataset.valence), x.getAttribute('fill')]));
+      for (const [valence, fill] of fills) {
+        if (valence === 3) assertEqual(fill, '#2f6fdf', 'valence 3 colour');
+        if (valence === 5) assertEqual(fill, '#f2c400', 'valence 5 colour');
+      }
+      assertEqual(await page.textContent('#info-faces'), String(current.mesh.faces.length), 'shown face count');
+      assert((await page.textContent('#info-pattern')).startsWith(current.pattern.key), 'shown pattern key');
+      assertEqual(await page.textContent('#info-permutation').then((t) => parseInt(t, 10)), current.pattern.permutation, 'shown permutation');
+      assertEqual(await readVariables(page), current.pattern.variables, 'shown variables');
+      assert((await page.textContent('#info-irregular')).startsWith(String(current.singularities.length)), 'shown irregular count');
+      await shot(page, '02-sides-8-6-4-10-2.png');
+      return `${current.pattern.key} perm ${current.pattern.permutation}, ${current.mesh.faces.length} faces`;
+    });
+
+    await check('the alternatives list matches /v1/alternatives and picking one switches to it', async () => {
+      const alts = (await api('/v1/alternatives', {sides})).body.alternatives;
+      await page.waitForFunction((n) => document.querySelectorAll('#alternatives .alternative').length === n, alts.length, {timeout: WAIT_MS});
+      await page.waitForFunction(() => [...document.querySelectorAll('#alternatives svg.thumb')].some((s) => s.querySelector('path')), null, {timeout: WAIT_MS});
+      const pressed = await page.$$eval('#alternatives .alternative', (xs) => xs.map((x) => x.getAttribute('aria-pressed')));
+      const index = pressed.findIndex((p) => p !== 'true');
+      assert(index >= 0, `no other alternative to pick among ${alts.length}`);
+      const alt = alts[index];
+      await page.click(`#alternatives .alternative[data-index="${index}"]`);
+      await page.waitForSelector(`#alternatives .alternative[data-index="${index}"][aria-pressed="true"]`, {timeout: WAIT_MS});
+      const expected = (await api('/v1/quadrangulate', {sides, pattern: choiceOf(alt)})).body;
+      await waitForFaces(page, expected.mesh.faces.length);
+      assertEqual(alt.faces, expected.mesh.faces.length, 'alternative face count vs its mesh');
+      assertEqual(await readVariables(page), alt.variables, 'shown variables');
+      assert((await page.textContent('#info-pattern')).startsWith(alt.key), 'shown pattern key');
+      current = expected;
+      await shot(page, '03-alternative.png');
+      return `picked #${index}: ${alt.key} perm ${alt.permutation}`;
+    });
+
+    await check('+ on a variable calls /v1/adjust and shows the new variables', async () => {
+      const buttons = await page.$$('#variables button[data-action="increase"]:not([disabled])');
+      assert(buttons.length > 0, 'no enabled + button');
+      const name = await buttons[0].evaluate((b) => b.closest('tr').dataset.variable);
+      const before = await readVariables(page);
+      const expected = (await api('/v1/adjust', {sides, pattern: choiceOf(current.pattern), variable: name, direction: 'increase'})).body;
+      assert(expected.pattern, `the API refused the adjustment: ${JSON.stringify(expected)}`);
+      await buttons[0].click();
+      await page.waitForFunction((want) => {
+        const rows = [...document.querySelectorAll('#variables tr')];
+        const got = Object.fromEntries(rows.map((r) => [r.dataset.variable, Number(r.querySelector('td.value').textContent)]));
+        return JSON.stringify(got) === want;
+      }, JSON.stringify(expected.pattern.variables), {timeout: WAIT_MS});
+      await waitForFaces(page, expected.mesh.faces.length);
+      assert(JSON.stringify(before) !== JSON.stringify(expected.pattern.variables), 'the variables did not change');
+      // Controls follow the server: every disabled button is one the server says is infeasible.
+      const controls = (await api('/v1/quadrangulate', {sides, pattern: choiceOf(expected.pattern), controls: true})).body.controls;
+      const states = await page.$$eval('#variables button', (xs) => xs.map((b) => [b.closest('tr').dataset.variable, b.dataset.action, !b.disabled]));
+      for (const [v, action, enabled] of states) assertEqual(enabled, controls.variables[v][action], `${action} ${v} enabled`);
+      current = expected;
+      await shot(page, '04-adjusted.png');
+      return `${name}: ${before[name]} -> ${expected.pattern.variables[name]}`;
+    });
+
+    await check('a transfer button moves singularities through /v1/transfer', async () => {
+      const buttons = await page.$$('#transfers button.transfer');
+      if (!buttons.length) {
+        const controls = (await api('/v1/quadrangulate', {sides, pattern: choiceOf(current.pattern), controls: true})).body.controls;
+        assertEqual(controls.transfers.length, 0, 'transfers the API offers but the page does not');
+        return 'this layout has no transfers (the API agrees)';
+      }
+      const [from, to] = (await buttons[0].textContent()).split(' → ');
+      const expected = (await api('/v1/transfer', {sides, pattern: choiceOf(current.pattern), from, to})).body;
+      assert(expected.pattern, `the API refused the transfer: ${JSON.stringify(expected)}`);
+      await buttons[0].click();
+      await page.waitForFunction((want) => {
+        const rows = [...document.querySelectorAll('#variables tr')];
+        return JSON.stringify(Object.fromEntries(rows.map((r) => [r.dataset.variable, Number(r.querySelector('td.value').textContent)]))) === want;
+      }, JSON.stringify(expected.pattern.variables), {timeout: WAIT_MS});
+      current = expected;
+      return `${from} -> ${to}`;
+    });
+
+    await check('dragging a corner moves it and the server re-smooths the mesh', async () => {
+      const corner = page.locator('#mesh .corner[data-corner="0"]');
+      const box = await corner.boundingBox();
+      assert(box, 'corner 0 is not visible');
+      const x = box.x + box.width / 2, y = box.y + box.height / 2;
+      const before = await corner.evaluate((c) => [Number(c.getAttribute('cx')), Number(c.getAttribute('cy'))]);
+      const faces = await faceCount(page);
+      const waitBoundary = page.waitForRequest((r) => r.url().endsWith('/v1/batch') && (r.postData() || '').includes('"boundary"'), {timeout: WAIT_MS});
+      await page.mouse.move(x, y);
+      await page.mouse.down();
+      await page.mouse.move(x + 30, y - 20, {steps: 6});
+      await page.mouse.move(x + 60, y - 40, {steps: 6});
+      await page.mouse.up();
+      const request = await waitBoundary;
+      const sent = JSON.parse(request.postData()).requests[0];
+      await page.waitForResponse((r) => r.url().endsWith('/v1/batch'), {timeout: WAIT_MS}).catch(() => {});
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+      const after = await page.locator('#mesh .corner[data-corner="0"]').evaluate((c) => [Number(c.getAttribute('cx')), Number(c.getAttribute('cy'))]);
+      assert(Math.hypot(after[0] - before[0], after[1] - before[1]) > 1e-3, `corner 0 did not move (${before} -> ${after})`);
+      assertEqual(await faceCount(page), faces, 'face count after the drag');
+      // The redrawn mesh is the server's answer for the sent corners.
+      const expected = (await api('/v1/quadrangulate', {sides: sent.sides, pattern: sent.pattern, boundary: sent.boundary})).body;
+      const c0 = expected.mesh.vertices[expected.mesh.corners[0]];
+      assert(Math.abs(c0[0] - after[0]) < 1e-3 && Math.abs(-c0[1] - after[1]) < 1e-3, `drawn corner ${after} vs API ${c0}`);
+      const interior = await page.$$eval('#mesh polygon.face', (xs) => xs[Math.floor(xs.length / 2)].getAttribute('points'));
+      const f = expected.mesh.faces[Math.floor(expected.mesh.faces.length / 2)];
+      const v = expected.mesh.vertices[f[0]];
+      const drawn = interior.split(' ')[0].split(',').map(Number);
+      assert(Math.abs(drawn[0] - v[0]) < 1e-3 && Math.abs(drawn[1] + v[1]) < 1e-3, 'an interior face is not where the API puts it');
+      assert(!(await page.isDisabled('#reset-corners')), 'reset corners stays disabled');
+      await shot(page, '05-corner-dragged.png');
+      return `corner 0 moved to ${c0.map((t) => t.toFixed(3)).join(', ')}`;
+    });
+
+    await check('the keyboard edits sides and moves corners', async () => {
+      await page.click('#reset-corners');
+      await page.focus('#side-inputs input[data-side="4"]');
+      await page.keyboard.press('ArrowUp');
+      await page.keyboard.press('ArrowUp');
+      const next = [8, 6, 4, 10, 4];
+      const expected = (await api('/v1/quadrangulate', {sides: next})).body;
+      await waitForFaces(page, expected.mesh.faces.length);
+      assertEqual(await page.textContent('#info-faces'), String(expected.mesh.faces.length), 'faces after ArrowUp twice');
+      const corner = page.locator('#mesh .corner[data-corner="1"]');
+      const before = Number(await corner.getAttribute('cx'));
+      await corner.focus();
+      await page.keyboard.press('ArrowRight');
+      await page.waitForFunction((b) => {
+        const c = document.querySelector('#mesh .corner[data-corner="1"]');
+        return c && Math.abs(Number(c.getAttribute('cx')) - b) > 1e-6 && document.getElementById('status').textContent === '';
+      }, before, {timeout: WAIT_MS});
+      const focused = await page.evaluate(() => document.activeElement && document.activeElement.dataset.corner);
+      assertEqual(focused, '1', 'focus stays on the moved corner');
+      await page.click('#reset-corners');
+      await waitForFaces(page, expected.mesh.faces.length);
+    });
+
+    await check('downloads give the OBJ and SVG of the current mesh', async () => {
+      const faces = await faceCount(page);
+      const [obj] = await Promise.all([page.waitForEvent('download', {timeout: WAIT_MS}), page.click('#download-obj')]);
+      const objPath = path.join(outDir, obj.suggestedFilename());
+      await obj.saveAs(objPath);
+      const objText = readFileSync(objPath, 'utf8');
+      assertEqual(objText.split('\n').filter((l) => l.startsWith('f ')).length, faces, 'OBJ faces');
+      const [svg] = await Promise.all([page.waitForEvent('download', {timeout: WAIT_MS}), page.click('#download-svg')]);
+      const svgPath = path.join(outDir, svg.suggestedFilename());
+      await svg.saveAs(svgPath);
+      const svgText = readFileSync(svgPath, 'utf8');
+      assert(svgText.startsWith('<svg'), 'the SVG file is not SVG');
+      assertEqual((svgText.match(/<polygon/g) || []).length, faces, 'SVG faces');
+      return `${obj.suggestedFilename()}, ${svg.suggestedFilename()}`;
+    });
+
+    await check('an odd total shows the server message inline with valid suggestions', async () => {
+      const odd = [8, 6, 4, 10, 3];
+      const expected = await api('/v1/quadrangulate', {sides: odd});
+      assertEqual(expected.status, 422, 'API status for an odd total');
+      await page.fill('#side-inputs input[data-side="4"]', '3');
+      await page.waitForSelector('#error:not([hidden])', {timeout: WAIT_MS});
+      assertEqual(await page.textContent('#error-code'), 'odd_total', 'shown error code');
+      assertEqual(await page.textContent('#error-text'), expected.body.error.message, 'shown message');
+      await page.waitForSelector('#suggestions:not([hidden]) .suggestion', {timeout: WAIT_MS});
+      const suggested = await page.$$eval('.suggestion strong', (xs) => xs.map((x) => x.textContent.split(', ').map(Number)));
+      assert(suggested.length > 0, 'no suggestion');
+      for (const s of suggested) {
+        assertEqual(s.reduce((a, b) => a + b, 0) % 2, 0, `parity of suggestion ${s}`);
+        assertEqual(s.reduce((d, v, i) => d + Math.abs(v - odd[i]), 0), 1, `distance of suggestion ${s}`);
+        assertEqual((await api('/v1/quadrangulate', {sides: s})).status, 200, `API status of suggestion ${s}`);
+      }
+      assert(await page.locator('#mesh').evaluate((m) => m.classList.contains('stale')), 'the old mesh is not marked stale');
+      assert(await page.isDisabled('#download-obj'), 'downloads stay enabled on an error');
+      await shot(page, '06-odd-total-error.png');
+      await page.click('.suggestion');
+      await page.waitForSelector('#error[hidden]', {state: 'attached', timeout: WAIT_MS});
+      const fixed = (await api('/v1/quadrangulate', {sides: suggested[0]})).body;
+      await waitForFaces(page, fixed.mesh.faces.length);
+      return `suggested ${suggested.map((s) => s.join(',')).join(' | ')}`;
+    });
+
+    await check('too few edges shows the server message and suggests valid patches', async () => {
+      await setSides(page, [1, 1]);
+      const expected = await api('/v1/quadrangulate', {sides: [1, 1]});
+      await page.waitForFunction((m) => document.getElementById('error-text').textContent === m && !document.getElementById('error').hidden,
+          expected.body.error.message, {timeout: WAIT_MS});
+      assertEqual(await page.textContent('#error-code'), expected.body.error.code, 'shown code');
+      await page.waitForSelector('#suggestions:not([hidden]) .suggestion', {timeout: WAIT_MS});
+      const suggested = await page.$$eval('.suggestion strong', (xs) => xs.map((x) => x.textContent));
+      assert(suggested.includes('2, 2'), `suggestions ${suggested} lack 2, 2`);
+      await page.fill('#side-inputs input[data-side="0"]', '');
+      await page.waitForFunction(() => document.getElementById('error-text').textContent.includes('whole number'), null, {timeout: WAIT_MS});
+      await setSides(page, [2, 2]);
+      await page.waitForSelector('#error[hidden]', {state: 'attached', timeout: WAIT_MS});
+      return `${expected.body.error.code}; suggested ${suggested.join(' | ')}`;
+    });
+
+    await check('readable on a narrow screen', async () => {
+      await setSides(page, [3, 5, 2, 4]);
+      const expected = (await api('/v1/quadrangulate', {sides: [3, 5, 2, 4]})).body;
+      await waitForFaces(page, expected.mesh.faces.length);
+      await page.setViewportSize({width: 390, height: 844});
+      const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+      assert(overflow <= 0, `the page is ${overflow}px wider than the screen`);
+      const svgBox = await page.locator('#mesh').boundingBox();
+      assert(svgBox.width >= 300, `the mesh is only ${svgBox.width}px wide`);
+      await shot(page, '07-narrow.png');
+      await page.setViewportSize({width: 1280, height: 800});
+    });
+
+    await check('no console errors, page errors or failed API calls', async () => {
+      assert(consoleErrors.length === 0, consoleErrors.join(' | '));
+      assert(badResponses.length === 0, badResponses.join(' | '));
+      return '0 console errors';
+    });
+  } finally {
+    await context.close();
+    rmSync(profile, {recursive: true, force: true});
+    const code = await stopServer(server);
+    if (code !== 0) record('the server stops cleanly on SIGTERM', false, `exit ${code}\n${server.log()}`);
+  }
+}
+
+const guard = setTimeout(() => {
+  console.log('FAIL the run took over the time limit');
+  if (liveServer && liveServer.child.exitCode === null) liveServer.child.kill('SIGKILL');
+  console.log(`${passed} passed, ${failed + 1} failed`);
+  process.exit(1);
+}, TOTAL_MS);
+
+try {
+  await run();
+} catch (e) {
+  record('setup', false, e && e.stack ? e.stack : String(e));
+}
+clearTimeout(guard);
+console.log(`screenshots in ${outDir}`);
+console.log(`${passed} passed, ${failed} failed`);
+process.exit(failed === 0 && passed > 0 ? 0 : 1);
