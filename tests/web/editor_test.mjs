@@ -150,11 +150,26 @@ async function run() {
       const response = await page.goto(`${base}/`, {waitUntil: 'load'});
       assertEqual(response.status(), 200, 'status of GET /');
       assertEqual(await page.title(), 'quadpatch editor', 'title');
+      await page.waitForSelector('#side-inputs input', {timeout: WAIT_MS});
       const sides = await page.$$eval('#side-inputs input', (xs) => xs.map((x) => Number(x.value)));
       const expected = await api('/v1/quadrangulate', {sides});
       await waitForFaces(page, expected.body.mesh.faces.length);
       await shot(page, '01-loaded.png');
       return `sides ${sides.join(',')}, ${expected.body.mesh.faces.length} faces`;
+    });
+
+    await check('the side-count range is the one the server accepts', async () => {
+      const max = Number(await page.getAttribute('#side-count', 'max'));
+      const min = Number(await page.getAttribute('#side-count', 'min'));
+      assertEqual(min, 2, 'min sides');
+      assertEqual((await api('/v1/quadrangulate', {sides: new Array(max).fill(2)})).status, 200, `API status for ${max} sides`);
+      const over = await api('/v1/quadrangulate', {sides: new Array(max + 1).fill(2)});
+      assertEqual(over.body.error && over.body.error.code, 'unsupported_sides', `API code for ${max + 1} sides`);
+      await page.fill('#side-count', String(max + 1));
+      await page.dispatchEvent('#side-count', 'change');
+      assertEqual(await page.inputValue('#side-count'), String(max), 'side count clamped');
+      assertEqual(await page.locator('#side-inputs input').count(), max, 'side inputs after clamping');
+      return `${min} to ${max}`;
     });
 
     const sides = [8, 6, 4, 10, 2];

@@ -53,7 +53,7 @@ export function postJson(path, body, {signal} = {}) {
 
 /**
  * Runs quadrangulate requests through POST /v1/batch: one entry per request, in order, each
- * {ok: true, body} or {ok: false, error}. The editor sends the user's edits this way because a
+ * {ok: true, body} or {ok: false, entry: true, error} (a typed error of that request). The editor sends the user's edits this way because a
  * batch answers 200 with a typed error per entry, so an invalid input (odd total, ...) is
  * shown from the server's own message without the browser logging a failed request.
  */
@@ -66,7 +66,7 @@ export async function quadrangulateBatch(requests, {signal} = {}) {
   }
   return {
     ok: true,
-    entries: results.map((r) => (r && r.error ? {ok: false, status: 0, error: r.error} : {ok: true, body: r})),
+    entries: results.map((r) => (r && r.error ? {ok: false, entry: true, error: r.error} : {ok: true, body: r})),
   };
 }
 

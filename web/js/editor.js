@@ -1,13 +1,13 @@
 // The quadpatch editor: side inputs -> server -> SVG mesh, alternatives, variable and
 // singularity controls, corner dragging and downloads. It talks only to the public API:
-//   GET  /v1/patterns        which side counts the server supports
-//   POST /v1/batch           the edited patch (with "controls"), thumbnails, suggestion checks
+//   POST /v1/batch           the edited patch (with "controls"), thumbnails, suggestion checks,
+//                            which side counts the server accepts
 //   POST /v1/alternatives    every feasible layout for the sides
 //   POST /v1/adjust          + / - on a variable
 //   POST /v1/transfer        move a singularity between variables
 //   POST /v1/quadrangulate?format=obj|svg   downloads
 
-import {fetchFormat, getJson, postJson, quadrangulate, quadrangulateBatch} from './api.js';
+import {fetchFormat, postJson, quadrangulate, quadrangulateBatch} from './api.js';
 import {bounds, drawMesh, drawThumbnail, frameAround, frameContains, placeCorner, pointerToWorld} from './mesh_svg.js';
 import {meetsInputRules, nearestValidSides} from './suggest.js';
 
@@ -15,6 +15,7 @@ const EDIT_DELAY_MS = 250;  // debounce of typed side values
 const DRAG_DELAY_MS = 60;   // re-smoothing while a corner is dragged
 const THUMBNAIL_FACE_LIMIT = 4000;  // larger alternatives are listed without a picture
 const SUGGESTION_CHECK_TOTAL = 400; // above this, suggestions are not computed by the server
+const PROBE_MAX_SIDES = 64;         // the largest side count asked of the server
 
 const $ = (id) => document.getElementById(id);
 
@@ -512,13 +513,34 @@ function readHash() {
 
 // ---------- start ----------
 
-async function start() {
-  const patterns = await getJson('/v1/patterns');
-  if (patterns.ok && Array.isArray(patterns.body.patterns) && patterns.body.patterns.length) {
-    const counts = patterns.body.patterns.map((p) => p.sides);
-    state.minSides = Math.min(...counts);
-    state.maxSides = Math.max(...counts);
+/**
+ * The side counts the server accepts, asked of the server itself: its limit is a runtime
+ * setting (--max-sides, and above six sides the patch may be decomposed), so no catalogue
+ * or document states it. One-entry batches of patches with two edges per side, binary search
+ * on the typed unsupported_sides error; a batch answers 200, so probing logs nothing.
+ */
+async function probeSideRange() {
+  // true: accepted; false: unsupported_sides; null: no answer (keep the defaults)
+  const accepts = async (n) => {
+    const answer = await quadrangulate({sides: new Array(n).fill(2)});
+    if (answer.ok) return true;
+    if (!answer.entry) return null;
+    return answer.error.code !== 'unsupported_sides';
+  };
+  let lo = state.minSides, hi = PROBE_MAX_SIDES;
+  const low = await accepts(lo);
+  if (low !== true) return;  // keep the defaults; the first update shows what is wrong
+  while (lo < hi) {
+    const mid = Math.ceil((lo + hi) / 2);
+    const ok = await accepts(mid);
+    if (ok === null) return;
+    if (ok) lo = mid; else hi = mid - 1;
   }
+  state.maxSides = lo;
+}
+
+async function start() {
+  await probeSideRange();
   const count = $('side-count');
   count.min = String(state.minSides);
   count.max = String(state.maxSides);
