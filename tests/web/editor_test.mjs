@@ -266,16 +266,21 @@ async function run() {
       const x = box.x + box.width / 2, y = box.y + box.height / 2;
       const before = await corner.evaluate((c) => [Number(c.getAttribute('cx')), Number(c.getAttribute('cy'))]);
       const faces = await faceCount(page);
-      const waitBoundary = page.waitForRequest((r) => r.url().endsWith('/v1/batch') && (r.postData() || '').includes('"boundary"'), {timeout: WAIT_MS});
+      // Every re-smoothing request of the drag; the last one is what the page finally shows.
+      const sentBodies = [];
+      const onRequest = (r) => {
+        if (r.url().endsWith('/v1/batch') && (r.postData() || '').includes('"boundary"')) sentBodies.push(JSON.parse(r.postData()).requests[0]);
+      };
+      page.on('request', onRequest);
       await page.mouse.move(x, y);
       await page.mouse.down();
       await page.mouse.move(x + 30, y - 20, {steps: 6});
       await page.mouse.move(x + 60, y - 40, {steps: 6});
       await page.mouse.up();
-      const request = await waitBoundary;
-      const sent = JSON.parse(request.postData()).requests[0];
-      await page.waitForResponse((r) => r.url().endsWith('/v1/batch'), {timeout: WAIT_MS}).catch(() => {});
       await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+      page.off('request', onRequest);
+      assert(sentBodies.length > 0, 'no request carried the moved corners');
+      const sent = sentBodies[sentBodies.length - 1];
       const after = await page.locator('#mesh .corner[data-corner="0"]').evaluate((c) => [Number(c.getAttribute('cx')), Number(c.getAttribute('cy'))]);
       assert(Math.hypot(after[0] - before[0], after[1] - before[1]) > 1e-3, `corner 0 did not move (${before} -> ${after})`);
       assertEqual(await faceCount(page), faces, 'face count after the drag');

@@ -14,6 +14,7 @@ import {meetsInputRules, nearestValidSides} from './suggest.js';
 const EDIT_DELAY_MS = 250;  // debounce of typed side values
 const DRAG_DELAY_MS = 60;   // re-smoothing while a corner is dragged
 const THUMBNAIL_FACE_LIMIT = 4000;  // larger alternatives are listed without a picture
+const THUMBNAIL_BATCH = 32;         // well under the server's batch limit
 const SUGGESTION_CHECK_TOTAL = 400; // above this, suggestions are not computed by the server
 const PROBE_MAX_SIDES = 64;         // the largest side count asked of the server
 
@@ -156,15 +157,17 @@ async function loadAlternatives(sides) {
   list.replaceChildren(...items);
   markCurrentAlternative();
 
-  // Thumbnails: one batch for every alternative small enough to draw.
+  // Thumbnails: batches of THUMBNAIL_BATCH for every alternative small enough to draw.
   const wanted = state.alternatives.map((alt, i) => ({alt, i})).filter(({alt}) => alt.faces <= THUMBNAIL_FACE_LIMIT);
-  if (!wanted.length) return;
-  const thumbs = await quadrangulateBatch(wanted.map(({alt}) => ({sides, pattern: choiceOf(alt)})), {signal});
-  if (thumbs.aborted || state.alternativesFor !== key || !thumbs.ok) return;
-  thumbs.entries.forEach((entry, k) => {
-    const svg = items[wanted[k].i].querySelector('svg');
-    if (entry.ok) drawThumbnail(svg, entry.body);
-  });
+  for (let start = 0; start < wanted.length; start += THUMBNAIL_BATCH) {
+    const chunk = wanted.slice(start, start + THUMBNAIL_BATCH);
+    const thumbs = await quadrangulateBatch(chunk.map(({alt}) => ({sides, pattern: choiceOf(alt)})), {signal});
+    if (thumbs.aborted || state.alternativesFor !== key || !thumbs.ok) return;
+    thumbs.entries.forEach((entry, k) => {
+      const svg = items[chunk[k].i].querySelector('svg');
+      if (entry.ok) drawThumbnail(svg, entry.body);
+    });
+  }
 }
 
 function alternativeItem(alt, index) {
