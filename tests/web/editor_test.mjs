@@ -401,7 +401,8 @@ async function run() {
     await context.close();
     rmSync(profile, {recursive: true, force: true});
     const code = await stopServer(server);
-    if (code !== 0) record('the server stops cleanly on SIGTERM', false, `exit ${code}\n${server.log()}`);
+    if (code !== 0) record('the server stops cleanly on SIGTERM', false, `exit ${code}`);
+    if (failed) console.log(`server log (last lines):\n${server.log().split('\n').slice(-25).join('\n')}`);
   }
 }
 

@@ -60,14 +60,15 @@ function scheduleUpdate(delay = EDIT_DELAY_MS) {
 /** Sends the current patch and shows the answer; stale answers are dropped. */
 async function update() {
   clearTimeout(editTimer);
+  editController?.abort();
+  const seq = ++editSeq;
   const local = checkLocally();
   if (local) {
+    setStatus('');
     showError(local, false);
     return;
   }
-  editController?.abort();
   editController = new AbortController();
-  const seq = ++editSeq;
   setStatus('computing…');
   const answer = await quadrangulate({...baseRequest(), controls: true}, {signal: editController.signal});
   if (answer.aborted || seq !== editSeq) return;
