@@ -3,6 +3,7 @@
 // the page draws and shows with what the API answers for the same input.
 //
 // usage: node editor_test.mjs SERVER_BINARY WEB_DIR SCREENSHOT_DIR
+// QP_WEB_JITTER_MS=400 delays every API answer by up to that much (races between edits).
 // Prints one line per check and a final "N passed, N failed"; exits 1 on any failure.
 
 import {spawn} from 'node:child_process';
@@ -10,6 +11,8 @@ import {mkdtempSync, mkdirSync, readFileSync, rmSync} from 'node:fs';
 import {tmpdir} from 'node:os';
 import path from 'node:path';
 import {chromium} from 'playwright-core';
+
+import {meetsInputRules, nearestValidSides} from '../../web/js/suggest.js';
 
 const [serverBinary, webDir, outDir] = process.argv.slice(2);
 if (!serverBinary || !webDir || !outDir) {
@@ -19,6 +22,7 @@ if (!serverBinary || !webDir || !outDir) {
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 const WAIT_MS = 20000;
 const TOTAL_MS = 240000;  // the whole run stops by itself after this
+const JITTER_MS = Number(process.env.QP_WEB_JITTER_MS || 0);  // see the stress mode below
 
 mkdirSync(outDir, {recursive: true});
 
@@ -119,6 +123,35 @@ async function shot(page, name) {
 
 // ---------- the run ----------
 
+// The page's suggestion module on its own (no browser needed).
+function suggestionChecks() {
+  const distance = (a, b) => a.reduce((d, v, i) => d + Math.abs(v - b[i]), 0);
+  const cases = [
+    {sides: [3, 5, 2, 5], distance: 1},
+    {sides: [1, 1], distance: 2, includes: [2, 2]},
+    {sides: [0, 4], distance: 2, includes: [2, 4]},
+    {sides: [2, 2, 2, 2, 2, 1], distance: 1},
+  ];
+  for (const c of cases) {
+    const found = nearestValidSides(c.sides, c.sides.length + 2);
+    const name = `suggestions for ${c.sides.join(',')} are valid and ${c.distance} edit(s) away`;
+    try {
+      assert(found.length > 0, 'none found');
+      for (const f of found) {
+        assert(meetsInputRules(f.sides), `${f.sides} breaks the input rules`);
+        assertEqual(distance(f.sides, c.sides), c.distance, `distance of ${f.sides}`);
+        assert(f.description.length > 0, 'no description');
+      }
+      if (c.includes) assert(found.some((f) => JSON.stringify(f.sides) === JSON.stringify(c.includes)), `${c.includes} missing`);
+      record(name, true, found.map((f) => f.sides.join(',')).join(' | '));
+    } catch (e) {
+      record(name, false, e.message);
+    }
+  }
+  record('already valid sides meet the input rules', meetsInputRules([3, 5, 2, 4]) && !meetsInputRules([3, 5, 2, 5]) &&
+      !meetsInputRules([1, 1]) && !meetsInputRules([0, 4]) && !meetsInputRules([2.5, 1.5]));
+}
+
 let liveServer = null;  // stopped by the time guard too
 
 async function run() {
@@ -138,6 +171,14 @@ async function run() {
   const badResponses = [];
   try {
     const page = context.pages()[0] || await context.newPage();
+    if (JITTER_MS > 0) {
+      // Stress mode: every API answer is held back by a random delay, so answers overtake
+      // each other and edits land while requests are in flight.
+      await page.route('**/v1/**', async (route) => {
+        await new Promise((r) => setTimeout(r, Math.random() * JITTER_MS));
+        await route.continue();
+      });
+    }
     page.on('console', (m) => {
       if (m.type() === 'error' || m.type() === 'warning') consoleErrors.push(`${m.type()}: ${m.text()}`);
     });
@@ -413,6 +454,7 @@ const guard = setTimeout(() => {
   process.exit(1);
 }, TOTAL_MS);
 
+suggestionChecks();
 try {
   await run();
 } catch (e) {

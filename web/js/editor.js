@@ -52,8 +52,15 @@ function choiceOf(pattern) {
   return {id: pattern.id, permutation: pattern.permutation, variables: {...pattern.variables}};
 }
 
+/**
+ * After an edit: the answer in flight (if any) is for the state before it and would undo it
+ * (e.g. bring back the old pattern), so it is dropped; the new state is sent after `delay`.
+ */
 function scheduleUpdate(delay = EDIT_DELAY_MS) {
   clearTimeout(editTimer);
+  editController?.abort();
+  ++editSeq;
+  setStatus('computing…');
   editTimer = setTimeout(update, delay);
 }
 

@@ -12,7 +12,7 @@ export function meetsInputRules(sides) {
 function describe(steps) {
   const bySide = new Map();
   for (const [side, delta] of steps) bySide.set(side, (bySide.get(side) || 0) + delta);
-  return [...bySide]
+  return [...bySide].sort((a, b) => a[0] - b[0])
     .map(([side, delta]) => {
       const count = Math.abs(delta) === 1 ? 'one edge' : `${Math.abs(delta)} edges`;
       return delta > 0 ? `add ${count} to side ${side}` : `remove ${count} from side ${side}`;
