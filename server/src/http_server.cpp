@@ -92,7 +92,8 @@ struct HttpServer::Impl {
   std::atomic<bool> stop_requested{false};
   std::atomic<bool> in_listen{false};
 
-  explicit Impl(ServerConfig c) : config(std::move(c)), router(api::make_api_router(config.api)) {
+  explicit Impl(ServerConfig c)
+      : config(std::move(c)), router(api::make_api_router(config.api, config.routes)) {
     std::random_device rd;
     std::ostringstream prefix;
     prefix << std::hex << (rd() & 0xffffffu);
@@ -168,6 +169,9 @@ struct HttpServer::Impl {
     const unsigned threads = config.threads;
     svr.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
     svr.set_payload_max_length(config.max_body_bytes);
+    // cpp-httplib sends headers and body in separate writes; with Nagle on, each answer
+    // waits for the client's delayed ACK (about 40 ms on Linux).
+    svr.set_tcp_nodelay(true);
     svr.set_read_timeout(config.read_timeout);
     svr.set_write_timeout(config.write_timeout);
     svr.set_keep_alive_timeout(std::max<time_t>(
@@ -214,6 +218,8 @@ struct HttpServer::Impl {
               return true;
             });
             if (!ok && !too_large) {
+              // The stream is out of step now: close the connection after answering.
+              res.set_header("Connection", "close");
               reply(res, api::error_response(ErrorCode::kMalformedJson,
                                              "the request body could not be read (bad framing, "
                                              "or the client stalled)"));
@@ -221,6 +227,8 @@ struct HttpServer::Impl {
             }
           }
           if (too_large) {
+            // The unread rest of the body must not be taken for the next request.
+            res.set_header("Connection", "close");
             reply(res, api::error_response(ErrorCode::kPayloadTooLarge,
                                            "the request body is over the limit of " +
                                                std::to_string(config.max_body_bytes) + " bytes"));
