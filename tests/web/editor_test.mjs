@@ -420,6 +420,21 @@ async function run() {
       return `${expected.body.error.code}; suggested ${suggested.join(' | ')}`;
     });
 
+    await check('a patch over the server limits shows its too_large message', async () => {
+      const huge = [5000, 4];
+      const expected = await api('/v1/quadrangulate', {sides: huge});
+      assertEqual(expected.status, 413, 'API status');
+      const before = {console: consoleErrors.length, responses: badResponses.length};
+      await setSides(page, huge);
+      await page.waitForFunction((m) => document.getElementById('error-text').textContent === m && !document.getElementById('error').hidden,
+          expected.body.error.message, {timeout: WAIT_MS});
+      assertEqual(await page.textContent('#error-code'), 'too_large', 'shown code');
+      assert(await page.locator('#suggestions').isHidden(), 'suggestions shown for a size limit');
+      // A one-entry batch is within any budget: the error arrives as the entry's, with no 4xx.
+      assertEqual(badResponses.length, before.responses, 'failed answers');
+      assertEqual(consoleErrors.length, before.console, 'console errors');
+    });
+
     await check('readable on a narrow screen', async () => {
       await setSides(page, [3, 5, 2, 4]);
       const expected = (await api('/v1/quadrangulate', {sides: [3, 5, 2, 4]})).body;
