@@ -200,6 +200,7 @@ async function run() {
     });
 
     await check('the side-count range is the one the server accepts', async () => {
+      await page.waitForSelector('#side-count[data-probed]', {state: 'attached', timeout: WAIT_MS});
       const max = Number(await page.getAttribute('#side-count', 'max'));
       const min = Number(await page.getAttribute('#side-count', 'min'));
       assertEqual(min, 2, 'min sides');

@@ -13,7 +13,7 @@ import {meetsInputRules, nearestValidSides} from './suggest.js';
 
 const EDIT_DELAY_MS = 250;  // debounce of typed side values
 const DRAG_DELAY_MS = 60;   // re-smoothing while a corner is dragged
-const THUMBNAIL_FACE_LIMIT = 4000;  // larger alternatives are listed without a picture
+const THUMBNAIL_FACE_LIMIT = 1500;  // larger alternatives are listed without a picture
 const THUMBNAIL_BATCH = 32;         // well under the server's batch limit
 const SUGGESTION_CHECK_TOTAL = 400; // above this, suggestions are not computed by the server
 const PROBE_MAX_SIDES = 64;         // the largest side count asked of the server
@@ -519,7 +519,7 @@ function readHash() {
   const m = /sides=([0-9,]+)/.exec(location.hash);
   if (!m) return null;
   const sides = m[1].split(',').filter(Boolean).map(Number);
-  return sides.length >= 2 ? sides : null;
+  return sides.length >= 2 && sides.length <= PROBE_MAX_SIDES ? sides : null;
 }
 
 // ---------- start ----------
@@ -550,14 +550,24 @@ async function probeSideRange() {
   state.maxSides = lo;
 }
 
-async function start() {
-  await probeSideRange();
+function showSideRange() {
   const count = $('side-count');
   count.min = String(state.minSides);
   count.max = String(state.maxSides);
   $('side-count-hint').textContent = `${state.minSides} to ${state.maxSides}`;
+}
+
+async function start() {
+  // The first patch is drawn while the side range is asked for; a count the server does not
+  // take from the URL is answered with its unsupported_sides message.
+  const probing = probeSideRange().then(() => {
+    showSideRange();
+    $('side-count').dataset.probed = 'true';
+  });
+  showSideRange();
+  const count = $('side-count');
   const fromHash = readHash();
-  if (fromHash && fromHash.length >= state.minSides && fromHash.length <= state.maxSides) state.sides = fromHash;
+  if (fromHash) state.sides = fromHash;
   renderSideInputs();
   count.addEventListener('input', onSideCount);
   count.addEventListener('change', () => {
@@ -572,7 +582,7 @@ async function start() {
   $('download-obj').addEventListener('click', () => download('obj'));
   $('download-svg').addEventListener('click', () => download('svg'));
   setupCornerDragging();
-  await update();
+  await Promise.all([update(), probing]);
 }
 
 window.addEventListener('unhandledrejection', (event) => {
