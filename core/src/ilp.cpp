@@ -15,14 +15,17 @@ struct ProblemDeleter {
   void operator()(glp_prob* p) const { glp_delete_prob(p); }
 };
 
-void silence_glpk() {
-  // Terminal output is a per-thread GLPK setting; do it once per thread.
-  thread_local bool silenced = false;
-  if (!silenced) {
-    glp_term_out(GLP_OFF);
-    silenced = true;
-  }
-}
+// GLPK keeps one environment per thread (terminal setting, memory pools). Set it up once per
+// thread and free it when the thread ends: without glp_free_env every short-lived thread
+// (e.g. a batch worker) leaks its environment, about 5 KB each.
+struct GlpkThreadEnvironment {
+  GlpkThreadEnvironment() { glp_term_out(GLP_OFF); }
+  ~GlpkThreadEnvironment() { glp_free_env(); }
+  GlpkThreadEnvironment(const GlpkThreadEnvironment&) = delete;
+  GlpkThreadEnvironment& operator=(const GlpkThreadEnvironment&) = delete;
+};
+
+void silence_glpk() { thread_local GlpkThreadEnvironment environment; }
 
 }  // namespace
 
