@@ -1,3 +1,7 @@
 include(GoogleTest)
 add_subdirectory(core)
+add_subdirectory(api)
+if(TARGET qp_server)
+  add_subdirectory(server)
+endif()
 add_subdirectory(reliability)
