@@ -7,6 +7,7 @@ packages=(
   libcpp-httplib-dev nlohmann-json3-dev libopenmesh-dev libglpk-dev libeigen3-dev
   libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
   curl jq wrk clang-format
+  clang libclang-rt-14-dev nginx
 )
 if [ "$(id -u)" -ne 0 ]; then
   echo "install-deps.sh: run as root (it calls apt-get)" >&2

@@ -123,7 +123,9 @@ cat "$out"
 # Requests that reached nginx while replica 2 was down, and those nginx had to retry.
 in_window=$(awk -v a="$kill_ms" -v b="$restart_ms" '{ t = $1 * 1000; if (t >= a && t <= b) n++ } END { print n + 0 }' "$tmp/access.log")
 retried=$(grep -c 'up=[^ ]*, ' "$tmp/access.log")
-non_200=$(awk '$2 != 200' "$tmp/access.log" | wc -l)
+# 499 is wrk closing its connections at the end of the run with requests in flight; a client
+# that gave up earlier would show as a wrk timeout above.
+non_200=$(awk '$2 != 200 && $2 != 499' "$tmp/access.log" | wc -l)
 # Requests replica 2 served after its restart: its access-log lines for /v1 routes.
 served_after=$(tail -n +"$((lines_before + 1))" "$tmp/replica2.log" | grep -c ' /v1/')
 
@@ -134,6 +136,7 @@ for e in connect read write timeout; do
   check "no $e errors at the client" test "$(value "errors_$e" "$out")" -eq 0
 done
 check "nginx logged no failed request" test "$non_200" -eq 0
+[ "$non_200" -eq 0 ] || awk '$2 != 200 && $2 != 499' "$tmp/access.log" | head -5
 check "requests arrived while a replica was down" test "$in_window" -gt 0
 check "traffic returned to the restarted replica" test "$served_after" -gt 0
 check "replica 1 kept running" kill -0 "${pids[0]}"

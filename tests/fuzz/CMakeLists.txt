@@ -11,8 +11,6 @@ foreach(endpoint quadrangulate alternatives adjust transfer batch)
 endforeach()
 
 # The request layer: method, path, query and Content-Type through the API router.
-if(EXISTS ${PROJECT_SOURCE_DIR}/api/include/qp/api/router.h)
-  add_executable(fuzz_request request_fuzz.cpp)
-  target_link_libraries(fuzz_request PRIVATE qp_fuzz_support qp_flags)
-  target_link_options(fuzz_request PRIVATE -fsanitize=fuzzer)
-endif()
+add_executable(fuzz_request request_fuzz.cpp)
+target_link_libraries(fuzz_request PRIVATE qp_fuzz_support qp_flags)
+target_link_options(fuzz_request PRIVATE -fsanitize=fuzzer)

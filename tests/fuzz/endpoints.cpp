@@ -57,6 +57,24 @@ std::string check_success(std::string_view endpoint, const json& body) {
   return check_mesh(body.value("mesh", json()));
 }
 
+std::string_view next_line(std::string_view& rest) {
+  const size_t end = rest.find('\n');
+  std::string_view line = rest.substr(0, end);
+  rest = end == std::string_view::npos ? std::string_view() : rest.substr(end + 1);
+  return line;
+}
+
+// The endpoint name check_response expects for a path, "" when it is not a body endpoint.
+std::string endpoint_of(std::string_view path) {
+  constexpr std::string_view kPrefix = "/v1/";
+  if (path.substr(0, kPrefix.size()) != kPrefix) return {};
+  const std::string name(path.substr(kPrefix.size()));
+  for (const auto& e : endpoint_names()) {
+    if (e == name) return name;
+  }
+  return {};
+}
+
 }  // namespace
 
 const std::vector<std::string>& endpoint_names() {
@@ -103,6 +121,47 @@ std::string check_response(std::string_view endpoint, const api::Response& respo
            std::to_string(response.status);
   }
   return {};
+}
+
+api::HttpRequest decode_request(std::string_view bytes) {
+  std::string_view rest = bytes;
+  api::HttpRequest request;
+  request.method = std::string(next_line(rest));
+  std::string_view target = next_line(rest);
+  request.content_type = std::string(next_line(rest));
+  request.body = rest;
+  const size_t q = target.find('?');
+  request.path = std::string(target.substr(0, q));
+  if (q == std::string_view::npos) return request;
+  std::string_view query = target.substr(q + 1);
+  while (!query.empty()) {
+    const size_t amp = query.find('&');
+    std::string_view item = query.substr(0, amp);
+    const size_t eq = item.find('=');
+    request.query.emplace(std::string(item.substr(0, eq)),
+                          eq == std::string_view::npos ? "" : std::string(item.substr(eq + 1)));
+    query = amp == std::string_view::npos ? std::string_view() : query.substr(amp + 1);
+  }
+  return request;
+}
+
+std::string check_dispatch(const api::HttpRequest& request, const api::Response& response) {
+  if (response.status >= 500 || response.status < 200)
+    return "status " + std::to_string(response.status);
+  if (response.status == 204) return response.body.empty() ? "" : "a 204 with a body";
+  const bool is_json = response.content_type.rfind("application/json", 0) == 0;
+  if (!is_json) return response.status == 200 ? "" : "an error that is not JSON";
+  const std::string endpoint = endpoint_of(request.path);
+  if (response.status >= 400 || !endpoint.empty()) {
+    return check_response(endpoint.empty() ? "quadrangulate" : endpoint, response);
+  }
+  if (!json::accept(response.body)) return "a body that is not JSON";
+  return {};
+}
+
+const api::Router& fuzz_router() {
+  static const api::Router router = api::make_api_router(fuzz_config());
+  return router;
 }
 
 }  // namespace qp::fuzz

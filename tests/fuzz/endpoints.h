@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "qp/api/handlers.h"
+#include "qp/api/router.h"
 
 namespace qp::fuzz {
 
@@ -25,5 +26,18 @@ api::ApiConfig fuzz_config();
 /// body, an error body whose code is in the error table with that status, and for a
 /// successful result a mesh of quads whose indices are in range. Otherwise what is wrong.
 std::string check_response(std::string_view endpoint, const api::Response& response);
+
+/// Reads fuzz bytes as a request for the router: line 1 method, line 2 path with an optional
+/// ?query (split on & and =, not decoded), line 3 Content-Type, the rest the body (a view
+/// into `bytes`).
+api::HttpRequest decode_request(std::string_view bytes);
+
+/// Empty when the router's answer to `request` is clean: never 5xx; errors and body-endpoint
+/// results pass check_response; other JSON parses; a non-JSON answer is a 200 rendering or
+/// an empty 204.
+std::string check_dispatch(const api::HttpRequest& request, const api::Response& response);
+
+/// The router the request fuzzer and its replay use (API routes under fuzz_config()).
+const api::Router& fuzz_router();
 
 }  // namespace qp::fuzz

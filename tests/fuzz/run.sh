@@ -8,8 +8,7 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 seconds="${1:-${QP_FUZZ_SECONDS:-30}}"
 build="${QP_FUZZ_BUILD_DIR:-build-fuzz}"
-endpoints=(quadrangulate alternatives adjust transfer batch)
-[ -f api/include/qp/api/router.h ] && endpoints+=(request)  # fuzz_request: the router
+endpoints=(quadrangulate alternatives adjust transfer batch request)  # request: the API router
 targets=()
 for e in "${endpoints[@]}"; do targets+=("fuzz_$e"); done
 

@@ -74,10 +74,12 @@ check "no other statuses" test "$(value status_other "$out")" -eq 0
 for e in connect read write timeout; do
   check "no $e errors" test "$(value "errors_$e" "$out")" -eq 0
 done
-# Memory: the second half of the soak may not sit above the start by more than 16 MB + 10 %.
+# Memory: the second half of the soak may not sit above the start by more than 8 MB + 10 %
+# (steady state here moves by a few hundred KB; LeakSanitizer in the ASan run catches the
+# small leaks this cannot).
 half=$(($(wc -l <"$tmp/rss") / 2))
 rss_late=$(tail -n +"$((half + 1))" "$tmp/rss" | sort -n | tail -1)
-limit=$((rss_start + rss_start / 10 + 16384))
+limit=$((rss_start + rss_start / 10 + 8192))
 echo "rss_kb start $rss_start late_max ${rss_late:-0} end $rss_end limit $limit"
 check "resident memory does not grow" test "${rss_late:-0}" -le "$limit" -a "$rss_end" -le "$limit"
 check "server still healthy" curl -sf "$url/healthz" -o /dev/null

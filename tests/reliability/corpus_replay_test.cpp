@@ -62,6 +62,26 @@ TEST(FuzzCorpus, seeds_cover_success_and_errors_on_every_endpoint) {
   }
 }
 
+// fuzz_request's seeds and findings: requests for the router.
+int replay_requests(const fs::path& dir) {
+  int count = 0;
+  if (!fs::is_directory(dir)) return count;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string bytes = read_file(entry.path());
+    const auto request = qp::fuzz::decode_request(bytes);
+    const auto response = qp::fuzz::fuzz_router().dispatch(request);
+    EXPECT_EQ(qp::fuzz::check_dispatch(request, response), "")
+        << entry.path() << " -> " << response.status << " " << response.body.substr(0, 300);
+    ++count;
+  }
+  return count;
+}
+
+TEST(FuzzCorpus, every_request_seed_and_finding_gets_a_clean_answer) {
+  EXPECT_GE(replay_requests(QP_FUZZ_DIR "/corpus/request"), 10);
+  replay_requests(QP_FUZZ_DIR "/regressions/request");
+}
+
 TEST(FuzzChecks, reject_a_server_error_and_a_mismatched_status) {
   qp::api::Response internal{500, R"({"error":{"code":"internal","message":"x"}})"};
   EXPECT_NE(qp::fuzz::check_response("quadrangulate", internal), "");
@@ -69,6 +89,13 @@ TEST(FuzzChecks, reject_a_server_error_and_a_mismatched_status) {
   EXPECT_NE(qp::fuzz::check_response("quadrangulate", mismatch), "");
   qp::api::Response bad_face{200, R"({"mesh":{"vertices":[[0,0,0]],"faces":[[0,0,0,1]]}})"};
   EXPECT_NE(qp::fuzz::check_response("quadrangulate", bad_face), "");
+  qp::api::HttpRequest get = qp::fuzz::decode_request("GET\n/v1/patterns?format=svg&x\n\n");
+  EXPECT_EQ(get.method, "GET");
+  EXPECT_EQ(get.path, "/v1/patterns");
+  EXPECT_EQ(get.query.count("format"), 1u);
+  EXPECT_EQ(get.query.count("x"), 1u);
+  qp::api::Response text_error{404, "not found", "text/plain"};
+  EXPECT_NE(qp::fuzz::check_dispatch(get, text_error), "");
   qp::api::Response fine{422, R"({"error":{"code":"odd_total","message":"x"}})"};
   EXPECT_EQ(qp::fuzz::check_response("quadrangulate", fine), "");
 }
