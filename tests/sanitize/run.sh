@@ -35,7 +35,7 @@ case "$mode" in
     # timeout, which TSan's slowdown overruns on a busy machine; its threads are exercised by
     # the other server tests.
     ctest --test-dir "$build" --output-on-failure -j"$jobs" -R "$pattern" \
-      -E 'Server\.stop_drains_requests_in_progress
+      -E 'Server\.stop_drains_requests_in_progress'
     ;;
   *)
     echo "unknown mode $mode: use asan or tsan" >&2
