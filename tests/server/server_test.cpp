@@ -421,7 +421,20 @@ TEST_F(Server, metrics_count_routes_and_statuses) {
   s.client().Get("/healthz");
   s.client().Post("/v1/quadrangulate", R"({"sides":[3,5,2,3]})", kJson);
   s.client().Get("/some/random/path");
+  // cpp-httplib runs the logger (which counts) after the answer is written, and every
+  // client() call is a new connection on another worker: wait until the last request is in.
+  auto all_counted = [](const std::string& t) {
+    return t.find(R"(route="/healthz",method="GET",status="200"} 2)") != std::string::npos &&
+           t.find(R"(route="/v1/quadrangulate",method="POST",status="422"} 1)") !=
+               std::string::npos &&
+           t.find(R"(route="static",method="GET",status="404"} 1)") != std::string::npos;
+  };
   auto m = s.client().Get("/metrics");
+  for (int i = 0; i < 100 && m && !all_counted(m->body); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    m = s.client().Get("/metrics");
+  }
+  ASSERT_TRUE(m);
   ASSERT_EQ(m->status, 200);
   EXPECT_EQ(m->get_header_value("Content-Type").rfind("text/plain; version=0.0.4", 0), 0u);
   const std::string& t = m->body;
