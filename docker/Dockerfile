@@ -7,7 +7,7 @@ FROM debian:12 AS build
 RUN apt-get update && apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config ca-certificates \
       libcpp-httplib-dev nlohmann-json3-dev libopenmesh-dev libglpk-dev libeigen3-dev \
-      libspdlog-dev libgtest-dev \
+      libspdlog-dev \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
@@ -18,9 +18,10 @@ RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DQP_BUILD_TESTS=OFF -DQP_BU
     && if [ -d web ]; then cp -r web/. /out/web/; fi
 
 FROM debian:12-slim AS runtime
-# Shared libraries of the binaries (OpenMesh, GLPK, spdlog/fmt) and curl for HEALTHCHECK.
+# The binaries' shared libraries (as ldd lists them; their own dependencies come along) and
+# curl for the HEALTHCHECK.
 RUN apt-get update && apt-get install -y --no-install-recommends \
-      libopenmesh1 libglpk40 libspdlog1.10 libfmt9 curl \
+      libcpp-httplib0.11 libopenmesh1 libglpk40 libspdlog1.10 libfmt9 curl \
     && rm -rf /var/lib/apt/lists/* \
     && useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin quadpatch
 COPY --from=build /out/quadpatch-server /out/quadpatch /usr/local/bin/
