@@ -8,6 +8,7 @@ packages=(
   libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
   curl jq wrk clang-format
   chromium fonts-dejavu-core
+  clang libclang-rt-14-dev nginx
 )
 # The browser test (tests/web) needs node >= 18 and npm. Debian 12's nodejs and npm give
 # that; a machine that already has node with npm (e.g. a NodeSource nodejs, which conflicts
