@@ -452,9 +452,14 @@ class ChainSearch {
     for (int k = std::max(1, mean - 3); k <= mean + 3; ++k) counts_.push_back(k);
     const int p = static_cast<int>(points_.size());
     arcs_.resize(static_cast<size_t>(p) * p);
+    arc_pieces_.assign(static_cast<size_t>(p) * p, 0);
     for (int i = 0; i < p; ++i) {
       for (int j = 0; j < p; ++j) {
-        if (i != j) arcs_[i * p + j] = pieces(i, j);
+        if (i == j) continue;
+        arcs_[i * p + j] = pieces(i, j);
+        int count = 1;  // pieces = corners strictly inside + 1
+        for (int t = (i + 1) % p; t != j; t = (t + 1) % p) count += points_[t].corner ? 1 : 0;
+        arc_pieces_[i * p + j] = count;
       }
     }
   }
@@ -491,8 +496,9 @@ class ChainSearch {
       for (size_t b = 0; b < bucket[len].size(); ++b) {
         const int s = bucket[len][b];
         const int cost = best_[s];
-        if (static_cast<int>(kept.size()) >= wanted && cost >= kept.top()) continue;
         const int i = s / (p * kc), j = (s / kc) % p, k = s % kc;
+        if (static_cast<int>(kept.size()) >= wanted && cost + rest_bound(j, i) >= kept.top())
+          continue;
         // Close the chain: the last region is the chord and the arc j -> i.
         const Region& rest = arc_of(j, i);
         if (rest.size >= 2 && rest.size <= 5) {
@@ -516,6 +522,7 @@ class ChainSearch {
             if (left.size + right.size > 4) break;
             const int len2 = ccw_distance(points_[i2].pos, points_[j2].pos, total_);
             const int base = cost + penalty(i2) + penalty(j2);
+            const int bound2 = rest_bound(j2, i2);
             Region region = left;
             region.push(counts_[k]);
             region.append(right);
@@ -525,6 +532,7 @@ class ChainSearch {
               region.len[region.size - 1] = counts_[k2];
               const int c = base + estimate_(region);
               const int s2 = state(i2, j2, k2);
+              if (static_cast<int>(kept.size()) >= wanted && c + bound2 >= kept.top()) continue;
               if (c < best_[s2]) {
                 if (best_[s2] == inf) bucket[len2].push_back(s2);
                 best_[s2] = c;
@@ -554,6 +562,12 @@ class ChainSearch {
     return (i * static_cast<int>(points_.size()) + j) * static_cast<int>(counts_.size()) + k;
   }
   int penalty(int i) const { return points_[i].corner ? 1 : 0; }
+  // Least estimate for the part still to cut, bounded by chord (i, j) and the arc j -> i:
+  // every region scores at least (its sides - 4) and every chord adds four sides (two per
+  // end, or one side and one corner penalty), so m sides score at least m - 4.
+  int rest_bound(int j, int i) const {
+    return std::max(0, arc_pieces_[j * points_.size() + i] + 1 - 4);
+  }
   const Region& arc_of(int i, int j) const { return arcs_[i * points_.size() + j]; }
 
   // Side lengths of the boundary from point i to point j (CCW), split at corners; size 6
@@ -580,6 +594,7 @@ class ChainSearch {
   std::vector<int> counts_;
   int total_ = 0;
   std::vector<Region> arcs_;
+  std::vector<int> arc_pieces_;  // uncapped piece counts
   std::vector<int> best_;
   std::vector<int> parent_;
 };
