@@ -689,14 +689,30 @@ std::vector<Decomposition> decomposition_candidates(const std::vector<int>& side
     for (const auto& [s, t] : spread) head.push_back(std::move(built[t]));
     std::move(head.begin(), head.end(), built.begin());
   }
-  // Distinct meshes only.
-  std::set<std::vector<int>> keys;
-  std::vector<Decomposition> out;
-  for (auto& d : built) {
+  // Distinct meshes only. The canonical key is costly on large meshes, so it is computed only
+  // for candidates whose counts coincide with an earlier one's.
+  auto key_of = [](const Decomposition& d) {
     const auto& t = d.topology;
-    if (keys.insert(canonical_key(t.num_vertices, t.faces, t.corners, t.sides)).second) {
-      out.push_back(std::move(d));
+    return canonical_key(t.num_vertices, t.faces, t.corners, t.sides);
+  };
+  std::vector<Decomposition> out;
+  std::vector<std::vector<int>> keys;  // parallel to out, computed on demand
+  for (auto& d : built) {
+    bool duplicate = false;
+    std::vector<int> key;
+    for (size_t e = 0; e < out.size() && !duplicate; ++e) {
+      if (out[e].irregular_count != d.irregular_count ||
+          out[e].topology.num_vertices != d.topology.num_vertices ||
+          out[e].topology.faces.size() != d.topology.faces.size()) {
+        continue;
+      }
+      if (keys[e].empty()) keys[e] = key_of(out[e]);
+      if (key.empty()) key = key_of(d);
+      duplicate = keys[e] == key;
     }
+    if (duplicate) continue;
+    out.push_back(std::move(d));
+    keys.push_back(std::move(key));
   }
   return out;
 }
