@@ -3,8 +3,9 @@
 //     chords, fills each region with a catalogue pattern and welds the sub-meshes (boundary
 //     vertex p of the N-gon is vertex id p; chord vertices are shared by construction).
 //  2. A chain search: chords between corners and side midpoints, each region touching at
-//     most two chords, scored by a fast estimate (is the region's lowest-count pattern
-//     feasible? solved by elimination, no ILP) plus one per chord end on a corner.
+//     most two chords (which may share a corner), scored by a fast estimate (does the
+//     region's lowest-count pattern fit? solved by elimination, no ILP) plus one per corner
+//     that a chord ends on.
 //  3. Ranking: the best few chains and the plain fan are built and ordered by the irregular
 //     count of the merged mesh, then faces, then evenness of the quad areas.
 #include "qp/core/decompose.h"
@@ -452,14 +453,10 @@ class ChainSearch {
     for (int k = std::max(1, mean - 3); k <= mean + 3; ++k) counts_.push_back(k);
     const int p = static_cast<int>(points_.size());
     arcs_.resize(static_cast<size_t>(p) * p);
-    arc_pieces_.assign(static_cast<size_t>(p) * p, 0);
     for (int i = 0; i < p; ++i) {
       for (int j = 0; j < p; ++j) {
         if (i == j) continue;
         arcs_[i * p + j] = pieces(i, j);
-        int count = 1;  // pieces = corners strictly inside + 1
-        for (int t = (i + 1) % p; t != j; t = (t + 1) % p) count += points_[t].corner ? 1 : 0;
-        arc_pieces_[i * p + j] = count;
       }
     }
   }
@@ -497,8 +494,7 @@ class ChainSearch {
         const int s = bucket[len][b];
         const int cost = best_[s];
         const int i = s / (p * kc), j = (s / kc) % p, k = s % kc;
-        if (static_cast<int>(kept.size()) >= wanted && cost + rest_bound(j, i) >= kept.top())
-          continue;
+        if (static_cast<int>(kept.size()) >= wanted && cost >= kept.top()) continue;
         // Close the chain: the last region is the chord and the arc j -> i.
         const Region& rest = arc_of(j, i);
         if (rest.size >= 2 && rest.size <= 5) {
@@ -510,19 +506,22 @@ class ChainSearch {
           kept.push(c);
           if (static_cast<int>(kept.size()) > wanted) kept.pop();
         }
-        for (int di = 1; di < p; ++di) {
+        // A chord end on a corner may be shared by the next chord (a fan around the corner):
+        // then that side of the new region is empty and the corner pays no new penalty.
+        const Region none;
+        for (int di = points_[i].corner ? 0 : 1; di < p; ++di) {
           const int i2 = (i - di + p) % p;
           if (i2 == j) break;
-          const Region& left = arc_of(i2, i);
+          const Region& left = di == 0 ? none : arc_of(i2, i);
           if (left.size > 3) break;
-          for (int dj = 1; dj < p; ++dj) {
+          for (int dj = points_[j].corner ? 0 : 1; dj < p; ++dj) {
+            if (di == 0 && dj == 0) continue;
             const int j2 = (j + dj) % p;
             if (j2 == i2) break;
-            const Region& right = arc_of(j, j2);
+            const Region& right = dj == 0 ? none : arc_of(j, j2);
             if (left.size + right.size > 4) break;
             const int len2 = ccw_distance(points_[i2].pos, points_[j2].pos, total_);
-            const int base = cost + penalty(i2) + penalty(j2);
-            const int bound2 = rest_bound(j2, i2);
+            const int base = cost + (di == 0 ? 0 : penalty(i2)) + (dj == 0 ? 0 : penalty(j2));
             Region region = left;
             region.push(counts_[k]);
             region.append(right);
@@ -532,7 +531,7 @@ class ChainSearch {
               region.len[region.size - 1] = counts_[k2];
               const int c = base + estimate_(region);
               const int s2 = state(i2, j2, k2);
-              if (static_cast<int>(kept.size()) >= wanted && c + bound2 >= kept.top()) continue;
+              if (static_cast<int>(kept.size()) >= wanted && c >= kept.top()) continue;
               if (c < best_[s2]) {
                 if (best_[s2] == inf) bucket[len2].push_back(s2);
                 best_[s2] = c;
@@ -562,12 +561,6 @@ class ChainSearch {
     return (i * static_cast<int>(points_.size()) + j) * static_cast<int>(counts_.size()) + k;
   }
   int penalty(int i) const { return points_[i].corner ? 1 : 0; }
-  // Least estimate for the part still to cut, bounded by chord (i, j) and the arc j -> i:
-  // every region scores at least (its sides - 4) and every chord adds four sides (two per
-  // end, or one side and one corner penalty), so m sides score at least m - 4.
-  int rest_bound(int j, int i) const {
-    return std::max(0, arc_pieces_[j * points_.size() + i] + 1 - 4);
-  }
   const Region& arc_of(int i, int j) const { return arcs_[i * points_.size() + j]; }
 
   // Side lengths of the boundary from point i to point j (CCW), split at corners; size 6
@@ -594,7 +587,6 @@ class ChainSearch {
   std::vector<int> counts_;
   int total_ = 0;
   std::vector<Region> arcs_;
-  std::vector<int> arc_pieces_;  // uncapped piece counts
   std::vector<int> best_;
   std::vector<int> parent_;
 };

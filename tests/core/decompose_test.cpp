@@ -150,6 +150,16 @@ TEST(Decompose, quadrangulate_fills_seven_to_sixteen_sides_with_positions) {
     for (const auto& v : m.vertices) {
       for (double c : v) EXPECT_TRUE(std::isfinite(c));
     }
+    // The Laplacian over the merged mesh keeps every quad counter-clockwise (positive area).
+    for (const auto& f : m.faces) {
+      double area = 0;
+      for (int k = 0; k < 4; ++k) {
+        const auto& a = m.vertices[f[k]];
+        const auto& b = m.vertices[f[(k + 1) % 4]];
+        area += a[0] * b[1] - b[0] * a[1];
+      }
+      EXPECT_GT(area, 0) << ::testing::PrintToString(l);
+    }
     // The boundary sits on the regular N-gon: corner i at angle 2 pi i / N - pi/2 - pi/N.
     const double theta = -std::numbers::pi / 2 - std::numbers::pi / n;
     EXPECT_NEAR(m.vertices[m.corners[0]][0], std::cos(theta), 1e-12);

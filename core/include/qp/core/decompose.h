@@ -6,8 +6,9 @@
 // A chord runs between two points of the original boundary (a corner or a point inside a
 // side) and carries its own edge count, chosen so that every sub-patch has an even total.
 // The search is a dynamic programme over chains of chords (each sub-patch touches at most
-// two chords), scored by a fast estimate; the best few chains and the plain corner-to-corner
-// fan are then built and ranked by the irregular count recomputed from the merged mesh.
+// two chords; consecutive chords may share a corner, a fan), scored by a fast estimate; the best
+// few chains and the plain corner-to-corner fan are then built and ranked by the irregular count
+// recomputed from the merged mesh.
 
 #include <compare>
 #include <vector>
