@@ -80,6 +80,12 @@ check "seven sides: alternatives are decompositions" test \
 check "seven sides: the plain fan is listed" test "$(jq '[.alternatives[] | select(.plain)] | length' "$tmp/seven_alt.json")" -ge 1
 echo '{"sides":[3,5,2,4,6,3,1],"pattern":{"id":0,"permutation":0,"variables":{}}}' | "$bin" quadrangulate >/dev/null 2>"$tmp/err"
 check "seven sides: an explicit pattern is invalid_field" test "$(jq -r .error.code "$tmp/err")" = "invalid_field"
+# Six sides where a decomposition beats every pattern: offered as a marked alternative, while
+# the default stays the paper's pattern.
+"$bin" 1 1 1 1 1 3 >"$tmp/six.json" 2>/dev/null
+check "six sides: default stays a catalogue pattern" test "$(jq -r .pattern.key "$tmp/six.json" | cut -c1-2)" = "6_"
+"$bin" alternatives 1 1 1 1 1 3 >"$tmp/six_alt.json" 2>/dev/null
+check "six sides: a strictly better decomposition is listed" test "$(jq '([.alternatives[] | select(.key == "decomposition") | .irregular_vertices] | max) < ([.alternatives[] | select(.key != "decomposition") | .irregular_vertices] | min)' "$tmp/six_alt.json")" = "true"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

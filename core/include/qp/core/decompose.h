@@ -47,22 +47,23 @@ struct Decomposition {
 
 /// How the search runs.
 struct DecomposeOptions {
-  int candidates = 6;  ///< chains built and ranked exactly (besides the plain fan)
+  int candidates = 6;  ///< chains built and ranked exactly per search run (besides the plain fan)
 };
 
 /// The plain decomposition: chords from corner 0 to corners 3, 5, 7, ... cut off 4-gons until
 /// at most six sides remain; each chord's count is the side opposite it in its 4-gon (plus one
-/// for parity). Needs N >= 7... works for any N >= 5. \pre sides valid (validate_sides).
+/// for parity). For N <= 6 there is no chord (one region). \pre sides valid (validate_sides).
 Decomposition plain_decomposition(const std::vector<int>& sides);
 
 /// Every decomposition the search built, best first: irregular count of the merged mesh,
-/// then fewer faces, then more even sub-patch sizes. Always holds the plain fan for N >= 5
-/// (so the first entry is never worse than it); distinct meshes only. Empty for N < 5.
-/// \pre sides valid.
+/// then fewer faces, then more even quad areas. Holds the plain fan for N >= 7 (so the first
+/// entry is never worse than it); distinct meshes only. For N <= 6 only chains (possibly
+/// none, always none for N < 3). \pre sides valid.
 std::vector<Decomposition> decomposition_candidates(const std::vector<int>& sides,
                                                     const DecomposeOptions& options = {});
 
-/// The best decomposition. Errors: those of validate_sides; kUnsupportedSides for N < 5.
+/// The best decomposition. Errors: those of validate_sides; kUnsupportedSides for N < 3;
+/// kNoPattern when the search finds none (never for N >= 7).
 Result<Decomposition> decompose(const std::vector<int>& sides, const Limits& limits = {},
                                 const DecomposeOptions& options = {});
 
