@@ -1,6 +1,7 @@
 #include "qp/api/formats.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -36,6 +37,101 @@ nlohmann::ordered_json result_json(const Quadrangulation& q) {
           {"pattern", choice_json(n, q.choice)},
           {"mesh", {{"vertices", verts}, {"faces", faces}, {"corners", q.mesh.corners}, {"sides", q.mesh.sides}}},
           {"singularities", sing}};
+}
+
+namespace {
+
+// Writers producing exactly what nlohmann's dump() writes for the same values (numbers with
+// its own shortest round-trip formatting, non-finite numbers as null).
+void put_int(std::string& out, long long v) {
+  char buf[24];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  out.append(buf, end);
+}
+
+void put_double(std::string& out, double v) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  char buf[64];
+  char* end = nlohmann::detail::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, end);
+}
+
+template <class Ints>
+void put_int_array(std::string& out, const Ints& values) {
+  out += '[';
+  bool first = true;
+  for (auto v : values) {
+    if (!first) out += ',';
+    first = false;
+    put_int(out, v);
+  }
+  out += ']';
+}
+
+}  // namespace
+
+std::string result_json_text(const Quadrangulation& q, const nlohmann::ordered_json* extra_fields) {
+  const int n = static_cast<int>(q.sides.size());
+  std::string out;
+  out.reserve(128 + q.mesh.vertices.size() * 64 + q.mesh.faces.size() * 24);
+  out += "{\"sides\":";
+  put_int_array(out, q.sides);
+  out += ",\"pattern\":";
+  out += dump(choice_json(n, q.choice));
+  out += ",\"mesh\":{\"vertices\":[";
+  for (size_t i = 0; i < q.mesh.vertices.size(); ++i) {
+    if (i) out += ',';
+    const auto& v = q.mesh.vertices[i];
+    out += '[';
+    put_double(out, v[0]);
+    out += ',';
+    put_double(out, v[1]);
+    out += ',';
+    put_double(out, v[2]);
+    out += ']';
+  }
+  out += "],\"faces\":[";
+  for (size_t i = 0; i < q.mesh.faces.size(); ++i) {
+    if (i) out += ',';
+    put_int_array(out, q.mesh.faces[i]);
+  }
+  out += "],\"corners\":";
+  put_int_array(out, q.mesh.corners);
+  out += ",\"sides\":[";
+  for (size_t i = 0; i < q.mesh.sides.size(); ++i) {
+    if (i) out += ',';
+    put_int_array(out, q.mesh.sides[i]);
+  }
+  out += "]},\"singularities\":[";
+  for (size_t i = 0; i < q.singularities.size(); ++i) {
+    if (i) out += ',';
+    out += "{\"vertex\":";
+    put_int(out, q.singularities[i].vertex);
+    out += ",\"valence\":";
+    put_int(out, q.singularities[i].valence);
+    out += '}';
+  }
+  out += ']';
+  if (extra_fields) {
+    static const char* const kOwn[] = {"sides", "pattern", "mesh", "singularities"};
+    for (const auto& item : extra_fields->items()) {
+      if (std::find(std::begin(kOwn), std::end(kOwn), item.key()) != std::end(kOwn)) {
+        // Replacing one of our own fields: fall back to the tree (never done by the handlers).
+        nlohmann::ordered_json body = result_json(q);
+        for (const auto& e : extra_fields->items()) body[e.key()] = e.value();
+        return dump(body);
+      }
+      out += ',';
+      out += dump(nlohmann::ordered_json(item.key()));
+      out += ':';
+      out += dump(item.value());
+    }
+  }
+  out += '}';
+  return out;
 }
 
 nlohmann::ordered_json alternative_json(int num_sides, const Alternative& a) {

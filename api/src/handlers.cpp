@@ -252,11 +252,7 @@ Response render(const Quadrangulation& q, Format format, const ojson* extra_fiel
       return r;
     case Format::kJson: break;
   }
-  ojson body = result_json(q);
-  if (extra_fields) {
-    for (const auto& item : extra_fields->items()) body[item.key()] = item.value();
-  }
-  r.body = dump(body);
+  r.body = result_json_text(q, extra_fields);
   return r;
 }
 

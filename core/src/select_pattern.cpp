@@ -57,6 +57,20 @@ EqualityChecks derive_checks(const Pattern& p) {
     }
     c.farkas.push_back(y);
   });
+  // y is implied by any y1 <= y in the list (y^T b = y1^T b + (y - y1)^T b and b >= 0).
+  std::vector<std::vector<int>> kept;
+  for (const auto& y : c.farkas) {
+    const bool implied =
+        std::any_of(c.farkas.begin(), c.farkas.end(), [&](const std::vector<int>& y1) {
+          if (y1 == y) return false;
+          for (int s = 0; s < n; ++s) {
+            if (y1[s] > y[s]) return false;
+          }
+          return true;
+        });
+    if (!implied) kept.push_back(y);
+  }
+  c.farkas = std::move(kept);
   for (int d : {2, 3, 4}) {
     for_each_vector(n, 0, d - 1, [&](const std::vector<int>& y) {
       for (int j = 0; j < m; ++j) {

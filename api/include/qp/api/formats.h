@@ -14,6 +14,10 @@ namespace qp::api {
 nlohmann::ordered_json choice_json(int num_sides, const PatternChoice& choice);
 /// The result body: sides, pattern, mesh, singularities.
 nlohmann::ordered_json result_json(const Quadrangulation& q);
+/// The same text as dump(result_json(q)) with `extra_fields` appended, written straight into
+/// one string (no JSON tree for the mesh arrays).
+std::string result_json_text(const Quadrangulation& q,
+                             const nlohmann::ordered_json* extra_fields = nullptr);
 /// One alternatives entry.
 nlohmann::ordered_json alternative_json(int num_sides, const Alternative& a);
 /// `{"variables": {name: {"increase", "decrease"}}, "transfers": [{"from","to"}]}`.

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# HTTP load measurement on loopback only (bounded in time and requests):
+#  1. wrk, POST /v1/quadrangulate (8,6,4,10) with positions, 64 connections, DURATION s;
+#  2. a 200-patch /v1/batch of the random set (bench_inputs.txt), timed REPS times;
+#  3. the server's peak resident memory (VmHWM) after both.
+# Usage: bench/http_load.sh [BIN_DIR] [extra server flags...]
+# Env: PORT (default 18473), DURATION (default 10), CONNECTIONS (64), WRK_THREADS (2), REPS (20).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin="${1:-build/bin}"
+shift || true
+port="${PORT:-18473}"
+duration="${DURATION:-10}"
+connections="${CONNECTIONS:-64}"
+wrk_threads="${WRK_THREADS:-2}"
+reps="${REPS:-20}"
+host=127.0.0.1
+tmp=$(mktemp -d)
+server_pid=""
+cleanup() {
+  if [ -n "$server_pid" ]; then kill "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true; fi
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+
+SPDLOG_LEVEL=warn "$bin/quadpatch-server" --host "$host" --port "$port" "$@" >"$tmp/server.log" 2>&1 &
+server_pid=$!
+for _ in $(seq 1 100); do
+  curl -fsS "http://$host:$port/healthz" >/dev/null 2>&1 && break
+  sleep 0.1
+done
+curl -fsS "http://$host:$port/healthz" >/dev/null
+
+cat >"$tmp/post.lua" <<'EOF'
+wrk.method = "POST"
+wrk.body = '{"sides":[8,6,4,10]}'
+wrk.headers["Content-Type"] = "application/json"
+EOF
+echo "== wrk: POST /v1/quadrangulate (8,6,4,10), $connections connections, ${duration}s"
+wrk -t"$wrk_threads" -c"$connections" -d"${duration}s" --latency -s "$tmp/post.lua" \
+  "http://$host:$port/v1/quadrangulate" | tee "$tmp/wrk.txt"
+
+# The random set as one batch body.
+awk '/^# random200/{on=1; next} /^#/{on=0} on && NF {line=$0; gsub(/ +/, ",", line); printf "%s{\"sides\":[%s]}", (n++ ? "," : ""), line}' \
+  bench/bench_inputs.txt | sed 's/^/{"requests":[/; s/$/]}/' >"$tmp/batch.json"
+count=$(jq '.requests | length' "$tmp/batch.json")
+echo "== /v1/batch of $count patches, $reps times (seconds per request)"
+for _ in $(seq 1 "$reps"); do
+  curl -sS -o "$tmp/batch.out" -w '%{time_total}\n' -H 'Content-Type: application/json' \
+    --data-binary @"$tmp/batch.json" "http://$host:$port/v1/batch"
+done | sort -n >"$tmp/batch_times.txt"
+results=$(jq '.results | length' "$tmp/batch.out")
+errors=$(jq '[.results[] | select(has("error"))] | length' "$tmp/batch.out")
+echo "results $results, errors $errors"
+echo "batch min $(head -1 "$tmp/batch_times.txt") s, median $(sed -n "$(((reps + 1) / 2))p" "$tmp/batch_times.txt") s, max $(tail -1 "$tmp/batch_times.txt") s"
+echo "== server memory"
+grep -E 'VmHWM|VmRSS' "/proc/$server_pid/status"

@@ -1,0 +1,57 @@
+// The direct result writer produces byte for byte what the JSON tree dump produced, with and
+// without extra fields, for every valid input in a box and for large patches.
+#include <gtest/gtest.h>
+
+#include "qp/api/formats.h"
+#include "qp/core/explore.h"
+#include "qp/core/quadrangulate.h"
+
+namespace {
+
+std::string tree_text(const qp::Quadrangulation& q, const nlohmann::ordered_json* extra) {
+  nlohmann::ordered_json body = qp::api::result_json(q);
+  if (extra) {
+    for (const auto& item : extra->items()) body[item.key()] = item.value();
+  }
+  return qp::api::dump(body);
+}
+
+TEST(ResultText, equals_the_tree_dump_for_every_input_in_a_box) {
+  long long checked = 0;
+  for (int n = 2; n <= 6; ++n) {
+    const int max_side = n == 2 ? 12 : n == 3 ? 8 : n == 4 ? 6 : 4;
+    std::vector<int> l(n, 1);
+    while (true) {
+      auto q = qp::quadrangulate(l);
+      if (q.ok()) {
+        ++checked;
+        ASSERT_EQ(qp::api::result_json_text(*q), tree_text(*q, nullptr))
+            << ::testing::PrintToString(l);
+      }
+      int i = 0;
+      while (i < n && l[i] == max_side) l[i++] = 1;
+      if (i == n) break;
+      ++l[i];
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+TEST(ResultText, equals_the_tree_dump_with_extras_and_odd_coordinates) {
+  qp::QuadrangulateOptions opts;
+  opts.boundary.kind = qp::BoundarySpec::Kind::kCorners;
+  opts.boundary.points = {{-1e-7, 0, 1e20}, {2.5, -0.0, 1}, {2, 3.25e-5, 3}, {0, 2, 123456789.125}};
+  auto q = qp::quadrangulate({8, 6, 4, 10}, opts);
+  ASSERT_TRUE(q.ok());
+  nlohmann::ordered_json extra = nlohmann::ordered_json::object();
+  extra["alternatives"] = nlohmann::ordered_json::array({{{"id", 1}, {"key", "4_1"}}});
+  extra["controls"] = {{"variables", nlohmann::ordered_json::object()}, {"note", "caf\xc3\xa9"}};
+  EXPECT_EQ(qp::api::result_json_text(*q, &extra), tree_text(*q, &extra));
+  nlohmann::ordered_json empty = nlohmann::ordered_json::object();
+  EXPECT_EQ(qp::api::result_json_text(*q, &empty), tree_text(*q, &empty));
+  auto large = qp::quadrangulate({100, 100, 100, 100});
+  ASSERT_TRUE(large.ok());
+  EXPECT_EQ(qp::api::result_json_text(*large), tree_text(*large, nullptr));
+}
+
+}  // namespace
