@@ -31,14 +31,26 @@ for _ in $(seq 1 100); do
 done
 curl -fsS "http://$host:$port/healthz" >/dev/null
 
+# CPU seconds (user + system) the server has used so far.
+server_cpu() {
+  awk -v hz="$(getconf CLK_TCK)" '{printf "%.3f", ($14 + $15) / hz}' "/proc/$server_pid/stat"
+}
+
 cat >"$tmp/post.lua" <<'EOF'
 wrk.method = "POST"
 wrk.body = '{"sides":[8,6,4,10]}'
 wrk.headers["Content-Type"] = "application/json"
 EOF
 echo "== wrk: POST /v1/quadrangulate (8,6,4,10), $connections connections, ${duration}s"
+cpu0=$(server_cpu)
 wrk -t"$wrk_threads" -c"$connections" -d"${duration}s" --latency -s "$tmp/post.lua" \
   "http://$host:$port/v1/quadrangulate" | tee "$tmp/wrk.txt"
+cpu1=$(server_cpu)
+requests=$(awk '/requests in/ {print $1}' "$tmp/wrk.txt")
+# Server CPU per request, and the rate two fully available cores would sustain at that cost
+# (the machine is shared, so the measured rate depends on what else runs).
+awk -v a="$cpu0" -v b="$cpu1" -v r="$requests" 'BEGIN {
+  c = (b - a) / r; printf "server CPU per request %.1f us; 2 cores at that cost: %.0f requests/s\n", c * 1e6, 2 / c }'
 
 # The random set as one batch body.
 awk '/^# random200/{on=1; next} /^#/{on=0} on && NF {line=$0; gsub(/ +/, ",", line); printf "%s{\"sides\":[%s]}", (n++ ? "," : ""), line}' \
@@ -49,9 +61,12 @@ for _ in $(seq 1 "$reps"); do
   curl -sS -o "$tmp/batch.out" -w '%{time_total}\n' -H 'Content-Type: application/json' \
     --data-binary @"$tmp/batch.json" "http://$host:$port/v1/batch"
 done | sort -n >"$tmp/batch_times.txt"
+cpu2=$(server_cpu)
+awk -v a="$cpu1" -v b="$cpu2" -v r="$reps" 'BEGIN { printf "server CPU per batch %.1f ms\n", (b - a) / r * 1e3 }'
 results=$(jq '.results | length' "$tmp/batch.out")
 errors=$(jq '[.results[] | select(has("error"))] | length' "$tmp/batch.out")
 echo "results $results, errors $errors"
 echo "batch min $(head -1 "$tmp/batch_times.txt") s, median $(sed -n "$(((reps + 1) / 2))p" "$tmp/batch_times.txt") s, max $(tail -1 "$tmp/batch_times.txt") s"
+echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "== server memory"
 grep -E 'VmHWM|VmRSS' "/proc/$server_pid/status"

@@ -113,23 +113,25 @@ class NestedDissection {
     for (int v : vs) level_[v] = -1;
   }
 
-  void dissect(std::vector<int> vs, int depth) {
+  // `hint` >= 0: a vertex of `vs` already known to be peripheral (an end of the parent's
+  // separator front), used as the BFS root directly.
+  void dissect(std::vector<int> vs, int depth, int hint = -1) {
     if (static_cast<int>(vs.size()) <= kLeafSize || depth > 40) {
       for (int v : vs) order_[v] = next_++;
       return;
     }
     const int id = ++next_id_;
     for (int v : vs) part_[v] = id;
-    // Pseudo-peripheral root: restart from the last vertex reached while that deepens the BFS.
     std::vector<int> sizes;
-    std::vector<int> reached = bfs(vs.front(), id, sizes);
-    for (int tries = 0; tries < 1; ++tries) {
+    std::vector<int> reached;
+    if (hint >= 0) {
+      reached = bfs(hint, id, sizes);
+    } else {
+      // Pseudo-peripheral root: the last vertex a BFS from anywhere reaches.
+      reached = bfs(vs.front(), id, sizes);
       const int far = reached.back();
-      const size_t depth_before = sizes.size();
       clear_levels(reached);
-      std::vector<int> again = bfs(far, id, sizes);
-      reached.swap(again);
-      if (sizes.size() <= depth_before) break;
+      reached = bfs(far, id, sizes);
     }
     if (reached.size() < vs.size()) {
       // Several components: each is dissected on its own.
@@ -161,13 +163,19 @@ class NestedDissection {
       return;
     }
     std::vector<int> low, high, separator;
+    // Roots for the halves: the last vertex the BFS reached on either side next to the
+    // separator, an end of the front (this saves a BFS per part; checked by instruction
+    // counts to cost less overall than a fresh pseudo-peripheral search).
+    int low_hint = -1, high_hint = -1;
     for (int v : reached) {
       const int l = level_[v];
       (l < cut ? low : l > cut ? high : separator).push_back(v);
+      if (l == cut - 1) low_hint = v;
+      if (l == cut + 1) high_hint = v;
     }
     clear_levels(reached);
-    dissect(std::move(low), depth + 1);
-    dissect(std::move(high), depth + 1);
+    dissect(std::move(low), depth + 1, low_hint);
+    dissect(std::move(high), depth + 1, high_hint);
     for (int v : separator) order_[v] = next_++;
   }
 
