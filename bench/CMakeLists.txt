@@ -9,3 +9,13 @@ if(QP_BUILD_TESTS)
   add_test(NAME bench_core_smoke COMMAND qp_bench_core --benchmark_min_time=0.01 --benchmark_filter=8,6,4,10)
   set_tests_properties(bench_core_smoke PROPERTIES LABELS Benchmark)
 endif()
+
+# bench_inputs.txt is a copy of the shared input lists; say so when the two drift apart.
+set(QP_SHARED_BENCH_INPUTS ${PROJECT_SOURCE_DIR}/../shared/bench/bench_inputs.txt)
+if(EXISTS ${QP_SHARED_BENCH_INPUTS})
+  file(READ ${QP_SHARED_BENCH_INPUTS} qp_shared_inputs)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/bench_inputs.txt qp_local_inputs)
+  if(NOT qp_shared_inputs STREQUAL qp_local_inputs)
+    message(WARNING "bench/bench_inputs.txt differs from ${QP_SHARED_BENCH_INPUTS}")
+  endif()
+endif()

@@ -2,7 +2,7 @@
 // (random200, large20 and the specific inputs), single thread. Every benchmark times each
 // patch separately and reports the median over patches of each patch's median time
 // ("median_us") and the mean per patch ("mean_us"); the reference implementation's figures
-// are medians per patch too.
+// are medians per patch too. Benchmarks without "_cached" run with no selection cache.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -22,6 +22,7 @@
 #include "qp/core/place_vertices.h"
 #include "qp/core/quadrangulate.h"
 #include "qp/core/select_pattern.h"
+#include "qp/core/selection_cache.h"
 
 namespace {
 
@@ -150,6 +151,18 @@ void register_all(const std::string& set, const std::vector<Sides>& inputs) {
   });
   add("quadrangulate", [](const Prepared& p) {
     benchmark::DoNotOptimize(qp::quadrangulate(p.sides));
+    return 1;
+  });
+  // The same with a warm selection cache (the API's default): the first pass fills it.
+  static qp::SelectionCache cache(qp::SelectionCache::kDefaultCapacity);
+  add("select_default_cached", [](const Prepared& p) {
+    benchmark::DoNotOptimize(qp::select_default(p.sides, {}, &cache));
+    return 1;
+  });
+  add("quadrangulate_cached", [](const Prepared& p) {
+    qp::QuadrangulateOptions opts;
+    opts.selection_cache = &cache;
+    benchmark::DoNotOptimize(qp::quadrangulate(p.sides, opts));
     return 1;
   });
   add("adjust", [](const Prepared& p) {
