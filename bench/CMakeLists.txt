@@ -3,6 +3,8 @@
 add_executable(qp_bench_core bench_core.cpp)
 target_link_libraries(qp_bench_core PRIVATE qp::core benchmark::benchmark qp_flags)
 target_compile_definitions(qp_bench_core PRIVATE QP_BENCH_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bench_inputs.txt")
+add_executable(qp_decompose_bench decompose_bench.cpp)
+target_link_libraries(qp_decompose_bench PRIVATE qp::core benchmark::benchmark qp_flags)
 
 if(QP_BUILD_TESTS)
   # A short smoke run so a broken benchmark is noticed; excluded from the default test run.

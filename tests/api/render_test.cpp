@@ -49,6 +49,17 @@ TEST(ResultText, equals_the_tree_dump_with_extras_and_odd_coordinates) {
   EXPECT_EQ(qp::api::result_json_text(*q, &extra), tree_text(*q, &extra));
   nlohmann::ordered_json empty = nlohmann::ordered_json::object();
   EXPECT_EQ(qp::api::result_json_text(*q, &empty), tree_text(*q, &empty));
+  // Decomposed results (above six sides) carry decomposition and chords.
+  for (const std::vector<int>& sides :
+       std::vector<std::vector<int>>{{1, 1, 1, 1, 1, 1, 2},
+                                     {3, 5, 2, 4, 6, 1, 3},
+                                     {2, 2, 2, 2, 2, 2, 2, 2},
+                                     {5, 4, 3, 6, 2, 7, 1, 8, 4, 2}}) {
+    auto d = qp::quadrangulate(sides);
+    ASSERT_TRUE(d.ok()) << ::testing::PrintToString(sides);
+    EXPECT_EQ(qp::api::result_json_text(*d, &extra), tree_text(*d, &extra))
+        << ::testing::PrintToString(sides);
+  }
   auto large = qp::quadrangulate({100, 100, 100, 100});
   ASSERT_TRUE(large.ok());
   EXPECT_EQ(qp::api::result_json_text(*large), tree_text(*large, nullptr));
