@@ -15,14 +15,14 @@ struct ProblemDeleter {
   void operator()(glp_prob* p) const { glp_delete_prob(p); }
 };
 
-void silence_glpk() {
-  // Terminal output is a per-thread GLPK setting; do it once per thread.
-  thread_local bool silenced = false;
-  if (!silenced) {
-    glp_term_out(GLP_OFF);
-    silenced = true;
-  }
-}
+// GLPK keeps one environment per thread and frees it only on glp_free_env(); without this,
+// every short-lived thread that solves (e.g. the /v1/batch workers) leaks about 20 KB.
+struct ThreadEnvironment {
+  ThreadEnvironment() { glp_term_out(GLP_OFF); }  // terminal output is per thread too
+  ~ThreadEnvironment() { glp_free_env(); }
+};
+
+void silence_glpk() { thread_local ThreadEnvironment environment; }
 
 }  // namespace
 
