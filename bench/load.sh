@@ -55,7 +55,8 @@ echo "POST /v1/quadrangulate {\"sides\":[8,6,4,10]}, ${duration}s per row, $(npr
 echo
 echo "| connections | server threads | requests/s | p50 | p99 | requests | non-200 | socket errors |"
 echo "|---|---|---|---|---|---|---|---|"
-for server_threads in 8 64; do
+# 32 is the default; 8 shows what happens with fewer workers than connections.
+for server_threads in 8 32 64; do
   start "$server_threads"
   curl -fsS -o /dev/null -H 'Content-Type: application/json' -d '{"sides":[8,6,4,10]}' "$url/v1/quadrangulate"
   run 1 1

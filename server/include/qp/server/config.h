@@ -15,8 +15,8 @@ namespace qp::server {
 /// Everything the server can be told. Defaults are safe for a loopback deployment.
 struct ServerConfig {
   std::string host = "127.0.0.1";
-  int port = 8080;       ///< 0 = any free port
-  unsigned threads = 8;  ///< HTTP worker threads (one per open connection)
+  int port = 8080;        ///< 0 = any free port
+  unsigned threads = 32;  ///< HTTP worker threads (one per open connection)
   std::size_t max_body_bytes = 1 << 20;
   std::chrono::milliseconds read_timeout{5000};
   std::chrono::milliseconds write_timeout{5000};
