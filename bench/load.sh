@@ -52,6 +52,7 @@ run() {
 }
 
 echo "POST /v1/quadrangulate {\"sides\":[8,6,4,10]}, ${duration}s per row, $(nproc) cores, commit $(git rev-parse --short HEAD 2>/dev/null || echo '?')"
+echo "load average before: $(cut -d" " -f1-3 /proc/loadavg)"
 echo
 echo "| connections | server threads | requests/s | p50 | p99 | requests | non-200 | socket errors |"
 echo "|---|---|---|---|---|---|---|---|"
@@ -63,3 +64,4 @@ for server_threads in 8 32 64; do
   run 64 2
   stop
 done
+echo; echo "load average after: $(cut -d" " -f1-3 /proc/loadavg)"
