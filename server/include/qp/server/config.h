@@ -8,14 +8,15 @@
 #include <vector>
 
 #include "qp/api/handlers.h"
+#include "qp/api/router.h"
 
 namespace qp::server {
 
 /// Everything the server can be told. Defaults are safe for a loopback deployment.
 struct ServerConfig {
   std::string host = "127.0.0.1";
-  int port = 8080;       ///< 0 = any free port
-  unsigned threads = 8;  ///< HTTP worker threads (one per open connection)
+  int port = 8080;        ///< 0 = any free port
+  unsigned threads = 32;  ///< HTTP worker threads (one per open connection)
   std::size_t max_body_bytes = 1 << 20;
   std::chrono::milliseconds read_timeout{5000};
   std::chrono::milliseconds write_timeout{5000};
@@ -25,6 +26,7 @@ struct ServerConfig {
   std::string static_dir;                 ///< web editor files; empty = none
   std::vector<std::string> cors_origins;  ///< allowed origins; "*" = any; empty = no CORS
   api::ApiConfig api;                     ///< limits of the API layer
+  api::RouteLimits routes;                ///< limits of the routes (batch budget)
 };
 
 /// What parsing the command line and environment gives.
@@ -36,8 +38,8 @@ struct ConfigOutcome {
 
 /// Reads the environment through `getenv` (PORT, QP_HOST, QP_THREADS, QP_MAX_BODY_BYTES,
 /// QP_MAX_TOTAL, QP_MAX_SIDES, QP_MAX_BATCH, QP_BATCH_THREADS, QP_READ_TIMEOUT,
-/// QP_WRITE_TIMEOUT, QP_STATIC_DIR, QP_CORS_ORIGINS, SPDLOG_LEVEL), then the flags in `args`
-/// (argv without the program name). Flags win over the environment. Never exits.
+/// QP_BATCH_BUDGET, QP_WRITE_TIMEOUT, QP_STATIC_DIR, QP_CORS_ORIGINS, SPDLOG_LEVEL), then the flags
+/// in `args` (argv without the program name). Flags win over the environment. Never exits.
 ConfigOutcome parse_config(const std::vector<std::string>& args,
                            const std::function<const char*(const char*)>& getenv);
 
