@@ -16,6 +16,10 @@ nlohmann::ordered_json choice_json(int num_sides, const PatternChoice& choice);
 /// The result body: sides, pattern, (decomposition, chords when decomposed,) mesh,
 /// singularities.
 nlohmann::ordered_json result_json(const Quadrangulation& q);
+/// The same text as dump(result_json(q)) with `extra_fields` appended, written straight into
+/// one string (no JSON tree for the mesh arrays).
+std::string result_json_text(const Quadrangulation& q,
+                             const nlohmann::ordered_json* extra_fields = nullptr);
 /// The "pattern" of a decomposed result: `{"id": null, "key": "decomposition",
 /// "permutation": null, "variables": {}, "irregular_vertices"}`.
 nlohmann::ordered_json decomposition_pattern_json(int irregular_count);
