@@ -61,7 +61,7 @@ expect_post() {  # expect_post NAME PATH BODY "STATUS CODE"
 head -c 70000 /dev/zero | tr '\0' ' ' >"$tmp/big"
 check "body over the limit is 413 payload_too_large" test "$(post /v1/quadrangulate "$tmp/big")" = "413 payload_too_large"
 # API caps.
-expect_post "seven sides" /v1/quadrangulate '{"sides":[1,1,1,1,1,1,2]}' "422 unsupported_sides"
+expect_post "seventeen sides (over the cap of 16)" /v1/quadrangulate '{"sides":[1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,2]}' "422 unsupported_sides"
 expect_post "total over the cap" /v1/quadrangulate '{"sides":[1500,1502]}' "413 too_large"
 expect_post "one huge side" /v1/quadrangulate '{"sides":[99999999999,1]}' "413 too_large"
 batch='{"requests":['$(printf '{"sides":[2,2]},%.0s' $(seq 9))'{"sides":[2,2]}]}'
