@@ -404,9 +404,12 @@ function setSides(sides) {
   renderSideInputs();
 }
 
-function onSideCount() {
+/** While typing (`clamp` false) only counts in range apply, so typing "12" does not pass
+ * through 1 side; on change (blur, Enter) an out-of-range count is clamped. */
+function onSideCount(clamp) {
   const raw = Number($('side-count').value);
   if (!Number.isInteger(raw)) return;
+  if (!clamp && (raw < state.minSides || raw > state.maxSides)) return;
   const n = Math.min(state.maxSides, Math.max(state.minSides, raw));
   if (n === state.sides.length) return;
   const sides = state.sides.slice(0, n);
@@ -569,9 +572,9 @@ async function start() {
   const fromHash = readHash();
   if (fromHash) state.sides = fromHash;
   renderSideInputs();
-  count.addEventListener('input', onSideCount);
+  count.addEventListener('input', () => onSideCount(false));
   count.addEventListener('change', () => {
-    onSideCount();
+    onSideCount(true);
     count.value = String(state.sides.length);
   });
   $('reset-corners').addEventListener('click', () => {
