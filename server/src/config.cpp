@@ -83,6 +83,13 @@ const Setting kSettings[] = {
        if (e.empty()) c.threads = static_cast<unsigned>(n);
        return e;
      }},
+    {"--max-compute", "QP_MAX_COMPUTE", "/v1 requests computing at once; others wait (default 4)",
+     [](ServerConfig& c, const std::string& v) {
+       long long n = 0;
+       auto e = set_int(n, v, 1, 1024, "max-compute");
+       if (e.empty()) c.max_compute = static_cast<unsigned>(n);
+       return e;
+     }},
     {"--max-body-bytes", "QP_MAX_BODY_BYTES", "largest request body, else 413 (default 1048576)",
      [](ServerConfig& c, const std::string& v) {
        long long n = 0;

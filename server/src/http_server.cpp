@@ -8,7 +8,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <fstream>
+#include <mutex>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -80,12 +83,47 @@ api::Response transport_error(int status, bool headers_read, const std::string& 
   return api::error_response(ErrorCode::kInternal, "internal error");
 }
 
+// Counts the requests computing now; acquire() waits for a free slot.
+class ComputeSlots {
+ public:
+  explicit ComputeSlots(unsigned n) : free_(n) {}
+  void acquire() {
+    std::unique_lock lock(mutex_);
+    freed_.wait(lock, [this] { return free_ > 0; });
+    --free_;
+  }
+  void release() {
+    {
+      std::lock_guard lock(mutex_);
+      ++free_;
+    }
+    freed_.notify_one();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable freed_;
+  unsigned free_;
+};
+
+class SlotGuard {
+ public:
+  explicit SlotGuard(ComputeSlots& slots) : slots_(slots) { slots_.acquire(); }
+  ~SlotGuard() { slots_.release(); }
+  SlotGuard(const SlotGuard&) = delete;
+  SlotGuard& operator=(const SlotGuard&) = delete;
+
+ private:
+  ComputeSlots& slots_;
+};
+
 }  // namespace
 
 struct HttpServer::Impl {
   ServerConfig config;
   api::Router router;
   Metrics metrics;
+  ComputeSlots compute_slots;
   httplib::Server svr;
   std::string id_prefix;
   std::atomic<std::uint64_t> next_id{0};
@@ -93,7 +131,9 @@ struct HttpServer::Impl {
   std::atomic<bool> in_listen{false};
 
   explicit Impl(ServerConfig c)
-      : config(std::move(c)), router(api::make_api_router(config.api, config.routes)) {
+      : config(std::move(c)),
+        router(api::make_api_router(config.api, config.routes)),
+        compute_slots(config.max_compute) {
     std::random_device rd;
     std::ostringstream prefix;
     prefix << std::hex << (rd() & 0xffffffu);
@@ -145,7 +185,11 @@ struct HttpServer::Impl {
     for (const auto& [k, v] : req.params) request.query.emplace(k, v);
     request.content_type = req.get_header_value("Content-Type");
     request.body = body;
+    // The geometry routes wait for a compute slot; health, metrics and files never do.
+    std::optional<SlotGuard> slot;
+    if (req.method == "POST" && req.path.rfind("/v1/", 0) == 0) slot.emplace(compute_slots);
     api::Response out = router.dispatch(request);
+    slot.reset();
     res.status = out.status;
     if (out.status != 204) res.set_content(out.body, out.content_type);
     if (out.status == 405 || req.method == "OPTIONS") {

@@ -276,14 +276,18 @@ TEST_F(Server, oversized_bodies_get_413_before_parsing) {
   EXPECT_EQ(c.status(), 413) << c.text.substr(0, 200);
 }
 
+// These tests tell "answered" from "waited for a timeout": the bounds are far from the
+// typical times and well below the timeouts, not speed measurements.
 TEST_F(Server, empty_and_bodiless_posts_are_answered_at_once) {
-  RunningServer s(config());
+  ServerConfig c = config();
+  c.read_timeout = std::chrono::seconds(6);
+  RunningServer s(c);
   // No Content-Length and no chunking: the body is empty by definition; no waiting for it.
   RawReply r = raw(s.port(), {"POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Type: "
                               "application/json\r\n\r\n"});
   EXPECT_EQ(r.status(), 400) << r.text;
   EXPECT_EQ(r.body()["error"]["code"], "malformed_json");
-  EXPECT_LT(r.seconds, 0.3);
+  EXPECT_LT(r.seconds, 3) << "waited for a body that cannot come";
   auto empty = s.client().Post("/v1/quadrangulate", "", kJson);
   EXPECT_EQ(empty->status, 400);
   EXPECT_EQ(code_of(empty->body), "malformed_json");
@@ -312,10 +316,12 @@ TEST_F(Server, hostile_bodies_get_quick_4xx) {
 }
 
 TEST_F(Server, slow_clients_are_cut_off_without_blocking_others) {
-  RunningServer s(config());  // read timeout 0.4 s
+  ServerConfig c = config();
+  c.read_timeout = std::chrono::seconds(3);
+  RunningServer s(c);
   std::thread slow_headers([&] {
-    RawReply r = raw(s.port(), {"POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Ty"}, 5);
-    EXPECT_LT(r.seconds, 2.5) << r.text;
+    RawReply r = raw(s.port(), {"POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Ty"}, 12);
+    EXPECT_LT(r.seconds, 8) << r.text;
     if (!r.text.empty()) {
       EXPECT_EQ(r.status(), 400) << r.text;
     }
@@ -324,16 +330,17 @@ TEST_F(Server, slow_clients_are_cut_off_without_blocking_others) {
     RawReply r = raw(s.port(),
                      {"POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Type: "
                       "application/json\r\nContent-Length: 100\r\n\r\n{\"sides\":"},
-                     5);
+                     12);
     EXPECT_EQ(r.status(), 400) << r.text;
     EXPECT_EQ(r.body()["error"]["code"], "malformed_json");
-    EXPECT_LT(r.seconds, 2.5);
+    EXPECT_GT(r.seconds, 2.5);  // held for the read timeout, not longer
+    EXPECT_LT(r.seconds, 8);
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   const auto start = Clock::now();
   auto res = s.client().Get("/healthz");
   EXPECT_EQ(res->status, 200);
-  EXPECT_LT(seconds_since(start), 0.3);
+  EXPECT_LT(seconds_since(start), 2) << "blocked behind the slow clients";
   slow_headers.join();
   slow_body.join();
 }
@@ -477,6 +484,32 @@ TEST_F(Server, stop_drains_requests_in_progress) {
   EXPECT_EQ(status, 200);
   EXPECT_EQ(results, 40u);
   EXPECT_FALSE(s.server().is_running());
+}
+
+TEST_F(Server, compute_limit_leaves_health_and_files_free) {
+  ServerConfig c = config();
+  c.max_compute = 1;
+  RunningServer s(c);
+  json requests = json::array();
+  for (int i = 0; i < 40; ++i) requests.push_back({{"sides", {40 + i % 7, 36, 44, 30 + i % 7}}});
+  const std::string body = json{{"requests", requests}}.dump();
+  std::vector<int> statuses(2, 0);
+  std::vector<std::thread> clients;
+  for (int k = 0; k < 2; ++k) {
+    clients.emplace_back([&, k] {
+      auto res = s.client().Post("/v1/batch", body, kJson);
+      statuses[k] = res ? res->status : -1;
+    });
+  }
+  const auto start = Clock::now();
+  while (s.server().metrics().in_flight() < 2 && seconds_since(start) < 5) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  // Both batches are in flight, at most one computing: /healthz and / still answer.
+  EXPECT_EQ(s.client().Get("/healthz")->status, 200);
+  EXPECT_EQ(s.client().Get("/")->status, 200);
+  for (auto& t : clients) t.join();
+  EXPECT_EQ(statuses, (std::vector<int>{200, 200}));
 }
 
 // Runs last in this file: every input above left the last-resort handler untouched except

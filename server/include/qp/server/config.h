@@ -17,6 +17,9 @@ struct ServerConfig {
   std::string host = "127.0.0.1";
   int port = 8080;        ///< 0 = any free port
   unsigned threads = 32;  ///< HTTP worker threads (one per open connection)
+  /// Requests computing at once (/v1/* POSTs); the others wait. Bounds CPU and memory (a
+  /// request of 2000 edges peaks near 200 MB) independently of the connection count.
+  unsigned max_compute = 4;
   std::size_t max_body_bytes = 1 << 20;
   std::chrono::milliseconds read_timeout{5000};
   std::chrono::milliseconds write_timeout{5000};
@@ -36,8 +39,8 @@ struct ConfigOutcome {
   std::string error;  ///< non-empty: print it and usage(), exit 2
 };
 
-/// Reads the environment through `getenv` (PORT, QP_HOST, QP_THREADS, QP_MAX_BODY_BYTES,
-/// QP_MAX_TOTAL, QP_MAX_SIDES, QP_MAX_BATCH, QP_BATCH_THREADS, QP_READ_TIMEOUT,
+/// Reads the environment through `getenv` (PORT, QP_HOST, QP_THREADS, QP_MAX_COMPUTE,
+/// QP_MAX_BODY_BYTES, QP_MAX_TOTAL, QP_MAX_SIDES, QP_MAX_BATCH, QP_BATCH_THREADS, QP_READ_TIMEOUT,
 /// QP_BATCH_BUDGET, QP_WRITE_TIMEOUT, QP_STATIC_DIR, QP_CORS_ORIGINS, SPDLOG_LEVEL), then the flags
 /// in `args` (argv without the program name). Flags win over the environment. Never exits.
 ConfigOutcome parse_config(const std::vector<std::string>& args,
