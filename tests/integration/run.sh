@@ -256,6 +256,13 @@ check "access log line with id" grep -Eq 'GET /healthz 200 [0-9.]+ms id=[0-9a-f]
 check "SIGTERM exits 0" stop_server
 check "drain logged" grep -q 'draining' "$tmp/server.log"
 
+# SIGINT stops it the same way.
+start_server "$tmp/server2.log"
+kill -INT "$server_pid"
+wait "$server_pid"
+check "SIGINT exits 0" test $? -eq 0
+server_pid=""
+
 # --- configuration errors ---
 "$bin" --port 70000 >/dev/null 2>"$tmp/err"
 check "bad port exits 2" test $? -eq 2
