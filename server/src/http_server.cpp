@@ -31,6 +31,8 @@ struct RequestContext {
   bool started = false;
   Clock::time_point start;
   std::string id;
+  bool counted = false;  // metrics recorded (before the answer is written)
+  double seconds = 0;
 };
 thread_local RequestContext t_request;
 
@@ -320,19 +322,29 @@ struct HttpServer::Impl {
         if (!any_origin()) res.set_header("Vary", "Origin");
         res.set_header("Access-Control-Expose-Headers", "X-Request-Id");
       }
+      // Count here, before the answer is written, so that a client that has its answer
+      // finds it in /metrics (the logger runs only after the write).
+      count(req, res);
     });
 
     svr.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
-      const bool started = t_request.started;
-      const double seconds =
-          started ? std::chrono::duration<double>(Clock::now() - t_request.start).count() : 0.0;
+      count(req, res);
       const std::string id = t_request.id.empty() ? "-" : t_request.id;
-      metrics.request_finished(router.label(req.method, req.path), req.method, res.status, seconds,
-                               started);
       spdlog::info("{} {} {} {:.3f}ms id={} remote={}", req.method, req.path, res.status,
-                   seconds * 1e3, id, req.remote_addr);
+                   t_request.seconds * 1e3, id, req.remote_addr);
       t_request = RequestContext{};
     });
+  }
+
+  // Records the request in the metrics once (latency up to now).
+  void count(const httplib::Request& req, const httplib::Response& res) {
+    if (t_request.counted) return;
+    t_request.counted = true;
+    t_request.seconds = t_request.started
+                            ? std::chrono::duration<double>(Clock::now() - t_request.start).count()
+                            : 0.0;
+    metrics.request_finished(router.label(req.method, req.path), req.method, res.status,
+                             t_request.seconds, t_request.started);
   }
 };
 
