@@ -15,10 +15,12 @@ add_library(qp_core
   src/catalogue.cpp
   src/ilp.cpp
   src/select_pattern.cpp
+  src/selection_cache.cpp
   src/build_topology.cpp
   src/place_vertices.cpp
   src/quadrangulate.cpp
   src/explore.cpp
+  src/decompose.cpp
   ${QP_CATALOGUE_CPP})
 add_library(qp::core ALIAS qp_core)
 target_include_directories(qp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
