@@ -3,8 +3,9 @@
 //     chords, fills each region with a catalogue pattern and welds the sub-meshes (boundary
 //     vertex p of the N-gon is vertex id p; chord vertices are shared by construction).
 //  2. A chain search: chords between corners and side midpoints, each region touching at
-//     most two chords, scored by a fast estimate (is the region's lowest-count pattern
-//     feasible? solved by elimination, no ILP) plus one per chord end on a corner.
+//     most two chords (which may share a corner), scored by a fast estimate (does the
+//     region's lowest-count pattern fit? solved by elimination, no ILP) plus one per corner
+//     that a chord ends on.
 //  3. Ranking: the best few chains and the plain fan are built and ordered by the irregular
 //     count of the merged mesh, then faces, then evenness of the quad areas.
 #include "qp/core/decompose.h"
@@ -454,7 +455,8 @@ class ChainSearch {
     arcs_.resize(static_cast<size_t>(p) * p);
     for (int i = 0; i < p; ++i) {
       for (int j = 0; j < p; ++j) {
-        if (i != j) arcs_[i * p + j] = pieces(i, j);
+        if (i == j) continue;
+        arcs_[i * p + j] = pieces(i, j);
       }
     }
   }
@@ -491,8 +493,8 @@ class ChainSearch {
       for (size_t b = 0; b < bucket[len].size(); ++b) {
         const int s = bucket[len][b];
         const int cost = best_[s];
-        if (static_cast<int>(kept.size()) >= wanted && cost >= kept.top()) continue;
         const int i = s / (p * kc), j = (s / kc) % p, k = s % kc;
+        if (static_cast<int>(kept.size()) >= wanted && cost >= kept.top()) continue;
         // Close the chain: the last region is the chord and the arc j -> i.
         const Region& rest = arc_of(j, i);
         if (rest.size >= 2 && rest.size <= 5) {
@@ -504,18 +506,22 @@ class ChainSearch {
           kept.push(c);
           if (static_cast<int>(kept.size()) > wanted) kept.pop();
         }
-        for (int di = 1; di < p; ++di) {
+        // A chord end on a corner may be shared by the next chord (a fan around the corner):
+        // then that side of the new region is empty and the corner pays no new penalty.
+        const Region none;
+        for (int di = points_[i].corner ? 0 : 1; di < p; ++di) {
           const int i2 = (i - di + p) % p;
           if (i2 == j) break;
-          const Region& left = arc_of(i2, i);
+          const Region& left = di == 0 ? none : arc_of(i2, i);
           if (left.size > 3) break;
-          for (int dj = 1; dj < p; ++dj) {
+          for (int dj = points_[j].corner ? 0 : 1; dj < p; ++dj) {
+            if (di == 0 && dj == 0) continue;
             const int j2 = (j + dj) % p;
             if (j2 == i2) break;
-            const Region& right = arc_of(j, j2);
+            const Region& right = dj == 0 ? none : arc_of(j, j2);
             if (left.size + right.size > 4) break;
             const int len2 = ccw_distance(points_[i2].pos, points_[j2].pos, total_);
-            const int base = cost + penalty(i2) + penalty(j2);
+            const int base = cost + (di == 0 ? 0 : penalty(i2)) + (dj == 0 ? 0 : penalty(j2));
             Region region = left;
             region.push(counts_[k]);
             region.append(right);
@@ -525,6 +531,7 @@ class ChainSearch {
               region.len[region.size - 1] = counts_[k2];
               const int c = base + estimate_(region);
               const int s2 = state(i2, j2, k2);
+              if (static_cast<int>(kept.size()) >= wanted && c >= kept.top()) continue;
               if (c < best_[s2]) {
                 if (best_[s2] == inf) bucket[len2].push_back(s2);
                 best_[s2] = c;
@@ -674,14 +681,30 @@ std::vector<Decomposition> decomposition_candidates(const std::vector<int>& side
     for (const auto& [s, t] : spread) head.push_back(std::move(built[t]));
     std::move(head.begin(), head.end(), built.begin());
   }
-  // Distinct meshes only.
-  std::set<std::vector<int>> keys;
-  std::vector<Decomposition> out;
-  for (auto& d : built) {
+  // Distinct meshes only. The canonical key is costly on large meshes, so it is computed only
+  // for candidates whose counts coincide with an earlier one's.
+  auto key_of = [](const Decomposition& d) {
     const auto& t = d.topology;
-    if (keys.insert(canonical_key(t.num_vertices, t.faces, t.corners, t.sides)).second) {
-      out.push_back(std::move(d));
+    return canonical_key(t.num_vertices, t.faces, t.corners, t.sides);
+  };
+  std::vector<Decomposition> out;
+  std::vector<std::vector<int>> keys;  // parallel to out, computed on demand
+  for (auto& d : built) {
+    bool duplicate = false;
+    std::vector<int> key;
+    for (size_t e = 0; e < out.size() && !duplicate; ++e) {
+      if (out[e].irregular_count != d.irregular_count ||
+          out[e].topology.num_vertices != d.topology.num_vertices ||
+          out[e].topology.faces.size() != d.topology.faces.size()) {
+        continue;
+      }
+      if (keys[e].empty()) keys[e] = key_of(out[e]);
+      if (key.empty()) key = key_of(d);
+      duplicate = keys[e] == key;
     }
+    if (duplicate) continue;
+    out.push_back(std::move(d));
+    keys.push_back(std::move(key));
   }
   return out;
 }
