@@ -69,7 +69,8 @@ nlohmann::ordered_json result_json(const Quadrangulation& q) {
   nlohmann::ordered_json faces = nlohmann::ordered_json::array();
   for (const auto& f : q.mesh.faces) faces.push_back({f[0], f[1], f[2], f[3]});
   nlohmann::ordered_json sing = nlohmann::ordered_json::array();
-  for (const auto& s : q.singularities) sing.push_back({{"vertex", s.vertex}, {"valence", s.valence}});
+  for (const auto& s : q.singularities)
+    sing.push_back({{"vertex", s.vertex}, {"valence", s.valence}});
   nlohmann::ordered_json out = {{"sides", q.sides}};
   if (q.pattern) {
     out["pattern"] = choice_json(n, q.choice);

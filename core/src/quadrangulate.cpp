@@ -12,24 +12,28 @@ std::optional<Error> check_choice(const std::vector<int>& sides, const PatternCh
   const int n = static_cast<int>(sides.size());
   const Pattern* p = find_pattern(n, choice.id);
   if (!p) {
-    return make_error(ErrorCode::kInvalidField,
-                      "there is no pattern " + std::to_string(choice.id) + " for " + std::to_string(n) + " sides",
-                      "pattern.id");
+    return make_error(
+        ErrorCode::kInvalidField,
+        "there is no pattern " + std::to_string(choice.id) + " for " + std::to_string(n) + " sides",
+        "pattern.id");
   }
   if (choice.permutation < 0 || choice.permutation >= 2 * n) {
     return make_error(ErrorCode::kInvalidField,
-                      "permutation must be between 0 and " + std::to_string(2 * n - 1), "pattern.permutation");
+                      "permutation must be between 0 and " + std::to_string(2 * n - 1),
+                      "pattern.permutation");
   }
   if (static_cast<int>(choice.variables.size()) != p->num_params) {
-    return make_error(ErrorCode::kInvalidField,
-                      "pattern " + p->key() + " has " + std::to_string(p->num_params) + " variables",
-                      "pattern.variables");
+    return make_error(
+        ErrorCode::kInvalidField,
+        "pattern " + p->key() + " has " + std::to_string(p->num_params) + " variables",
+        "pattern.variables");
   }
   for (int j = 0; j < p->num_params; ++j) {
     if (choice.variables[j] < 0) {
-      return make_error(ErrorCode::kInfeasibleChoice,
-                        "variable " + p->data.parameters[j] + " is negative; variables are non-negative integers",
-                        "pattern.variables." + p->data.parameters[j]);
+      return make_error(
+          ErrorCode::kInfeasibleChoice,
+          "variable " + p->data.parameters[j] + " is negative; variables are non-negative integers",
+          "pattern.variables." + p->data.parameters[j]);
     }
   }
   if (!satisfies_equations(*p, permute_sides(sides, choice.permutation), choice.variables)) {
@@ -86,7 +90,8 @@ Result<Quadrangulation> realise(const std::vector<int>& sides, const Decompositi
   return out;
 }
 
-Result<Quadrangulation> quadrangulate(const std::vector<int>& sides, const QuadrangulateOptions& options) {
+Result<Quadrangulation> quadrangulate(const std::vector<int>& sides,
+                                      const QuadrangulateOptions& options) {
   if (patterns_for(static_cast<int>(sides.size())).empty()) {
     auto d = decompose(sides, options.limits);
     if (!d) return d.error();

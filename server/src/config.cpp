@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -101,7 +102,7 @@ const Setting kSettings[] = {
      [](ServerConfig& c, const std::string& v) {
        return set_int(c.api.limits.max_total, v, 4, 1'000'000, "max-total");
      }},
-    {"--max-sides", "QP_MAX_SIDES", "most sides of a patch (default 6)",
+    {"--max-sides", "QP_MAX_SIDES", "most sides of a patch (default 16)",
      [](ServerConfig& c, const std::string& v) {
        long long n = 0;
        auto e = set_int(n, v, c.api.limits.min_sides, 64, "max-sides");
@@ -113,6 +114,17 @@ const Setting kSettings[] = {
        long long n = 0;
        auto e = set_int(n, v, 1, 100000, "max-batch");
        if (e.empty()) c.api.max_batch = static_cast<size_t>(n);
+       return e;
+     }},
+    {"--cache-size", "QP_CACHE_SIZE",
+     "entries of the default-selection cache, 0 turns it off (default 4096)",
+     [](ServerConfig& c, const std::string& v) {
+       long long n = 0;
+       auto e = set_int(n, v, 0, 1 << 24, "cache-size");
+       if (e.empty()) {
+         c.api.selection_cache =
+             n > 0 ? std::make_shared<SelectionCache>(static_cast<size_t>(n)) : nullptr;
+       }
        return e;
      }},
     {"--batch-threads", "QP_BATCH_THREADS", "threads computing one batch (default 2)",

@@ -160,7 +160,7 @@ struct HttpServer::Impl {
   void add_server_routes() {
     router.add("GET", "/metrics", [this](const api::HttpRequest&) {
       api::Response r;
-      r.body = metrics.render();
+      r.body = metrics.render() + render_cache_metrics(config.api.selection_cache.get());
       r.content_type = "text/plain; version=0.0.4; charset=utf-8";
       return r;
     });
@@ -193,7 +193,7 @@ struct HttpServer::Impl {
     api::Response out = router.dispatch(request);
     slot.reset();
     res.status = out.status;
-    if (out.status != 204) res.set_content(out.body, out.content_type);
+    if (out.status != 204) set_body(res, out);
     if (out.status == 405 || req.method == "OPTIONS") {
       res.set_header("Allow", join(router.allowed_methods(req.path)));
     }
@@ -208,7 +208,20 @@ struct HttpServer::Impl {
 
   static void reply(httplib::Response& res, const api::Response& out) {
     res.status = out.status;
-    res.set_content(out.body, out.content_type);
+    set_body(res, out);
+  }
+
+  // Debian's cpp-httplib is built with Brotli and compresses (at quality 11) every body whose
+  // type is exactly application/json or image/svg+xml when the client accepts br, which every
+  // browser does: a 10,000-face result then takes seconds to compress. The same types with
+  // their (standard) charset parameter are not compressed.
+  static void set_body(httplib::Response& res, const api::Response& out) {
+    const std::string& type = out.content_type;
+    if (type == "application/json" || type == "image/svg+xml") {
+      res.set_content(out.body, type + "; charset=utf-8");
+    } else {
+      res.set_content(out.body, type);
+    }
   }
 
   void configure() {
@@ -292,7 +305,7 @@ struct HttpServer::Impl {
       if (!res.body.empty()) return;
       api::Response out = transport_error(res.status, t_request.started, req.method);
       res.status = out.status;
-      res.set_content(out.body, out.content_type);
+      set_body(res, out);
     });
 
     // Last resort: no tested input reaches it (tests check qp_http_internal_errors_total).
@@ -310,7 +323,7 @@ struct HttpServer::Impl {
                         what);
           api::Response out = api::error_response(ErrorCode::kInternal, "internal error");
           res.status = out.status;
-          res.set_content(out.body, out.content_type);
+          set_body(res, out);
         });
 
     svr.set_post_routing_handler([this](const httplib::Request& req, httplib::Response& res) {

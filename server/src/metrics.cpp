@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "qp/core/selection_cache.h"
+
 namespace qp::server {
 namespace {
 
@@ -98,6 +100,24 @@ std::string Metrics::render() const {
       "# HELP qp_http_internal_errors_total Requests answered by the last-resort handler (500).\n";
   out += "# TYPE qp_http_internal_errors_total counter\n";
   out += "qp_http_internal_errors_total " + std::to_string(internal_errors_) + "\n";
+  return out;
+}
+
+std::string render_cache_metrics(const SelectionCache* cache) {
+  const SelectionCacheStats st = cache ? cache->stats() : SelectionCacheStats{};
+  std::string out;
+  auto metric = [&out](const char* name, const char* type, const char* help, std::uint64_t value) {
+    out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n" +
+           name + " " + std::to_string(value) + "\n";
+  };
+  metric("qp_selection_cache_hits_total", "counter", "Default selections answered from the cache.",
+         st.hits);
+  metric("qp_selection_cache_misses_total", "counter",
+         "Default selections computed (cache on, not found).", st.misses);
+  metric("qp_selection_cache_evictions_total", "counter",
+         "Entries dropped to stay within the capacity.", st.evictions);
+  metric("qp_selection_cache_entries", "gauge", "Entries held now.", st.size);
+  metric("qp_selection_cache_capacity", "gauge", "Capacity of the cache; 0 = off.", st.capacity);
   return out;
 }
 

@@ -98,7 +98,7 @@ check "request id header" test -n "$(header X-Request-Id)"
 
 req POST /v1/quadrangulate '{"sides":[8,6,4,10]}'
 check "quadrangulate 200" test "$status" = 200
-check "quadrangulate json type" test "$(header Content-Type)" = application/json
+check "quadrangulate json type" test "$(header Content-Type)" = "application/json; charset=utf-8"
 check "sides echoed" test "$(jq -c .sides "$tmp/body")" = '[8,6,4,10]'
 check "every face a quad" test "$(jq -c '[.mesh.faces[] | length] | unique' "$tmp/body")" = '[4]'
 check "side lengths as requested" test "$(jq -c '[.mesh.sides[] | length - 1]' "$tmp/body")" = '[8,6,4,10]'
@@ -115,7 +115,7 @@ check "obj face count" test "$(grep -c '^f ' "$tmp/body")" = "$faces"
 
 req POST '/v1/quadrangulate?format=svg' '{"sides":[8,6,4,10]}'
 check "svg 200" test "$status" = 200
-check "svg type" test "$(header Content-Type)" = image/svg+xml
+check "svg type" test "$(header Content-Type)" = "image/svg+xml; charset=utf-8"
 check "svg picture" grep -q '<svg' "$tmp/body"
 check "svg marks valence 3 and 5" test "$(grep -o 'data-valence="[35]"' "$tmp/body" | sort -u | wc -l)" = 2
 

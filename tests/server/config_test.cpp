@@ -82,3 +82,22 @@ TEST(ServerConfig, help_lists_every_flag) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ServerConfig, cache_size_sets_or_turns_off_the_selection_cache) {
+  auto def = parse_config({}, env({}));
+  ASSERT_TRUE(def.config.api.selection_cache);
+  EXPECT_EQ(def.config.api.selection_cache->stats().capacity, qp::SelectionCache::kDefaultCapacity);
+  auto small = parse_config({"--cache-size", "10"}, env({}));
+  ASSERT_TRUE(small.error.empty()) << small.error;
+  ASSERT_TRUE(small.config.api.selection_cache);
+  EXPECT_EQ(small.config.api.selection_cache->stats().capacity, 10u);
+  auto off = parse_config({}, env({{"QP_CACHE_SIZE", "0"}}));
+  ASSERT_TRUE(off.error.empty()) << off.error;
+  EXPECT_FALSE(off.config.api.selection_cache);
+  EXPECT_FALSE(parse_config({"--cache-size", "-1"}, env({})).error.empty());
+  EXPECT_FALSE(parse_config({"--cache-size", "lots"}, env({})).error.empty());
+}
+
+}  // namespace

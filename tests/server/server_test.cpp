@@ -157,7 +157,7 @@ TEST_F(Server, answers_health_with_a_request_id) {
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 200);
   EXPECT_EQ(res->body, R"({"status":"ok"})");
-  EXPECT_EQ(res->get_header_value("Content-Type"), kJson);
+  EXPECT_EQ(res->get_header_value("Content-Type"), "application/json; charset=utf-8");
   const std::string id = res->get_header_value("X-Request-Id");
   EXPECT_FALSE(id.empty());
   auto again = s.client().Get("/healthz");
@@ -215,7 +215,7 @@ TEST_F(Server, renders_results_in_three_formats) {
       "/v1/adjust?format=svg",
       R"({"sides":[8,6,4,10],)" + kChoice + R"(,"variable":"p0","direction":"increase"})", kJson);
   EXPECT_EQ(svg->status, 200);
-  EXPECT_EQ(svg->get_header_value("Content-Type"), "image/svg+xml");
+  EXPECT_EQ(svg->get_header_value("Content-Type"), "image/svg+xml; charset=utf-8");
   auto bad = s.client().Post("/v1/quadrangulate?format=stl", body, kJson);
   EXPECT_EQ(bad->status, 400);
   EXPECT_EQ(code_of(bad->body), "invalid_field");
@@ -387,7 +387,7 @@ TEST_F(Server, serves_static_files_with_types) {
       {"/index.html", "text/html; charset=utf-8"},
       {"/app.js", "text/javascript; charset=utf-8"},
       {"/css/style.css", "text/css; charset=utf-8"},
-      {"/logo.svg", "image/svg+xml"},
+      {"/logo.svg", "image/svg+xml; charset=utf-8"},
       {"/logo.png", "image/png"}};
   for (const auto& [path, type] : files) {
     auto res = s.client().Get(path.c_str());
@@ -545,6 +545,38 @@ TEST_F(Server, no_tested_input_reaches_the_internal_handler) {
     EXPECT_LT(res->status, 500) << path << " " << res->body;
   }
   EXPECT_EQ(s.server().metrics().internal_errors(), 0u);
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(Server, metrics_report_the_selection_cache) {
+  ServerConfig c = config();
+  c.api.selection_cache = std::make_shared<qp::SelectionCache>(8);
+  RunningServer s(c);
+  for (int i = 0; i < 3; ++i) {
+    auto r = s.client().Post("/v1/quadrangulate", R"({"sides":[8,6,4,10]})", kJson);
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200);
+  }
+  auto m = s.client().Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_NE(m->body.find("qp_selection_cache_misses_total 1\n"), std::string::npos) << m->body;
+  EXPECT_NE(m->body.find("qp_selection_cache_hits_total 2\n"), std::string::npos) << m->body;
+  EXPECT_NE(m->body.find("qp_selection_cache_entries 1\n"), std::string::npos);
+  EXPECT_NE(m->body.find("qp_selection_cache_capacity 8\n"), std::string::npos);
+
+  ServerConfig off = config();
+  off.api.selection_cache = nullptr;
+  RunningServer s2(off);
+  auto r = s2.client().Post("/v1/quadrangulate", R"({"sides":[8,6,4,10]})", kJson);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  auto m2 = s2.client().Get("/metrics");
+  ASSERT_TRUE(m2);
+  EXPECT_NE(m2->body.find("qp_selection_cache_capacity 0\n"), std::string::npos);
+  EXPECT_NE(m2->body.find("qp_selection_cache_hits_total 0\n"), std::string::npos);
 }
 
 }  // namespace

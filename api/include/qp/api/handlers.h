@@ -30,22 +30,25 @@ std::optional<Format> parse_format(std::string_view name);
 /// Limits of the API layer.
 struct ApiConfig {
   Limits limits;
-  std::size_t max_batch = 1000;    ///< requests in one /v1/batch
-  unsigned batch_threads = 2;      ///< workers computing one batch
-  std::size_t max_depth = 32;      ///< JSON nesting depth
+  std::size_t max_batch = 1000;  ///< requests in one /v1/batch
+  unsigned batch_threads = 2;    ///< workers computing one batch
+  std::size_t max_depth = 32;    ///< JSON nesting depth
   /// Default selections shared by every copy of this config (bounded LRU, thread-safe);
   /// nullptr, or a capacity of 0, turns caching off. Its stats() feed the server's metrics.
   std::shared_ptr<SelectionCache> selection_cache = std::make_shared<SelectionCache>();
 };
 
 /// POST /v1/quadrangulate. Errors: every code of the core and of request decoding.
-Response handle_quadrangulate(std::string_view body, const ApiConfig& config, Format format = Format::kJson);
+Response handle_quadrangulate(std::string_view body, const ApiConfig& config,
+                              Format format = Format::kJson);
 /// POST /v1/alternatives: {"sides"} -> {"sides", "alternatives"}.
 Response handle_alternatives(std::string_view body, const ApiConfig& config);
 /// POST /v1/adjust: {"sides", "pattern", "variable", "direction"} -> result body.
-Response handle_adjust(std::string_view body, const ApiConfig& config, Format format = Format::kJson);
+Response handle_adjust(std::string_view body, const ApiConfig& config,
+                       Format format = Format::kJson);
 /// POST /v1/transfer: {"sides", "pattern", "from", "to"} -> result body.
-Response handle_transfer(std::string_view body, const ApiConfig& config, Format format = Format::kJson);
+Response handle_transfer(std::string_view body, const ApiConfig& config,
+                         Format format = Format::kJson);
 /// POST /v1/batch: {"requests": [...]} -> {"results": [...]}, order kept, computed in parallel.
 Response handle_batch(std::string_view body, const ApiConfig& config);
 /// GET /v1/patterns: the catalogue summary.

@@ -49,7 +49,8 @@ Result<Quadrangulation> realise(const std::vector<int>& sides, const Decompositi
 
 /// Default selection then mesh; above six sides (no catalogue pattern) the best decomposition
 /// (decompose.h). Errors: those of validate_sides and boundary_positions.
-Result<Quadrangulation> quadrangulate(const std::vector<int>& sides, const QuadrangulateOptions& options = {});
+Result<Quadrangulation> quadrangulate(const std::vector<int>& sides,
+                                      const QuadrangulateOptions& options = {});
 
 /// Explicit choice then mesh. Errors: those of validate_sides, check_choice, boundary_positions.
 Result<Quadrangulation> quadrangulate(const std::vector<int>& sides, const PatternChoice& choice,

@@ -8,7 +8,15 @@
 #include <string>
 #include <tuple>
 
+namespace qp {
+class SelectionCache;
+}
+
 namespace qp::server {
+
+/// Prometheus lines for the selection cache: hits, misses, evictions, entries and capacity
+/// (capacity 0 and no other lines when there is no cache).
+std::string render_cache_metrics(const SelectionCache* cache);
 
 /// Counters by route, method and status; a latency histogram by route; in-flight requests;
 /// and how often the last-resort exception handler ran. Thread-safe.
