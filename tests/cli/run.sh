@@ -5,18 +5,7 @@ set -uo pipefail
 bin="${1:-build/bin}/quadpatch"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-check() {  # check NAME COMMAND...: passes when the command succeeds
-  local name=$1
-  shift
-  if "$@"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $name"
-  fi
-}
+source "$(dirname "$0")/../lib/check.sh"
 
 "$bin" 3 5 2 4 --obj "$tmp/a.obj" --svg "$tmp/a.svg" >"$tmp/out.json" 2>"$tmp/err"
 check "exit 0 on valid input" test $? -eq 0
@@ -87,5 +76,4 @@ check "six sides: default stays a catalogue pattern" test "$(jq -r .pattern.key 
 "$bin" alternatives 1 1 1 1 1 3 >"$tmp/six_alt.json" 2>/dev/null
 check "six sides: a strictly better decomposition is listed" test "$(jq '([.alternatives[] | select(.key == "decomposition") | .irregular_vertices] | max) < ([.alternatives[] | select(.key != "decomposition") | .irregular_vertices] | min)' "$tmp/six_alt.json")" = "true"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

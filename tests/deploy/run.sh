@@ -26,18 +26,7 @@ cleanup() {
   rm -rf "$tmp"
 }
 trap cleanup EXIT
-passed=0
-failed=0
-check() {  # check NAME COMMAND...
-  local name=$1
-  shift
-  if "$@"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $name"
-  fi
-}
+source tests/lib/check.sh
 value() { awk -v k="$1" '$1 == k {print $2}' "$2"; }
 fail_now() {
   echo "FAIL: $1"
@@ -147,5 +136,4 @@ echo "deploy: $(value requests "$out") requests through nginx, $failed_requests 
   "$in_window while replica 2 was down, $retried retried by nginx," \
   "$served_after served by replica 2 after its restart;" \
   "throughput $(value throughput "$out") req/s, p99 $(value p99_ms "$out") ms"
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

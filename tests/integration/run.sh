@@ -5,25 +5,13 @@
 set -uo pipefail
 bin="${1:-build/bin}/quadpatch-server"
 tmp=$(mktemp -d)
-passed=0
-failed=0
+source "$(dirname "$0")/../lib/check.sh"
 server_pid=""
 cleanup() {
   if [ -n "$server_pid" ] && kill -0 "$server_pid" 2>/dev/null; then kill -TERM "$server_pid"; fi
   rm -rf "$tmp"
 }
 trap cleanup EXIT
-
-check() {  # check NAME COMMAND...: passes when the command succeeds
-  local name=$1
-  shift
-  if "$@"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $name"
-  fi
-}
 
 # start_server LOG ARGS...: starts the server on port 0 and sets $base from its log line.
 start_server() {
@@ -269,5 +257,4 @@ check "bad port exits 2" test $? -eq 2
 check "bad port explained" grep -q 'port' "$tmp/err"
 check "help lists flags" bash -c "'$bin' --help | grep -q -- --max-body-bytes"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

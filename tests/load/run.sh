@@ -18,18 +18,7 @@ cleanup() {
   rm -rf "$tmp"
 }
 trap cleanup EXIT
-passed=0
-failed=0
-check() {  # check NAME COMMAND...
-  local name=$1
-  shift
-  if "$@"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $name"
-  fi
-}
+source tests/lib/check.sh
 rss_kb() { awk '/^VmRSS/ {print $2}' "/proc/$server_pid/status"; }
 value() { awk -v k="$1" '$1 == k {print $2}' "$2"; }
 
@@ -87,5 +76,4 @@ check "server still running" kill -0 "$server_pid"
 
 echo "load: throughput $(value throughput "$out") req/s, p99 $(value p99_ms "$out") ms," \
   "$(value requests "$out") requests, $connections connections, ${seconds}s"
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

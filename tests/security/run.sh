@@ -15,18 +15,7 @@ cleanup() {
   rm -rf "$tmp"
 }
 trap cleanup EXIT
-passed=0
-failed=0
-check() {  # check NAME COMMAND...
-  local name=$1
-  shift
-  if "$@"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $name"
-  fi
-}
+source tests/lib/check.sh
 url="http://127.0.0.1:$port"
 
 # A static folder with one page, and a secret beside it that must never be served.
@@ -124,5 +113,4 @@ done
 check "no path traversal with encoded .. (14 spellings)" test "$escapes" -eq 0
 check "server still running" kill -0 "$server_pid"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish
