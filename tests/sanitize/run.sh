@@ -16,7 +16,10 @@ case "$mode" in
     cmake --build "$build" -j"$jobs"
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
     export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-    ctest --test-dir "$build" --output-on-failure -j"$jobs" -LE Benchmark
+    # Everything, but only the first shard of the N = 7 / 8 exhaustive decomposition sweeps:
+    # under ASan each shard takes ~3 minutes, and the release build runs all of them.
+    ctest --test-dir "$build" --output-on-failure -j"$jobs" -LE Benchmark \
+      -E '^Decompose/(Seven|Eight)Sides\..*/[2-9]$'
     bash tests/cli/run.sh "$build/bin"
     ;;
   tsan)
