@@ -45,15 +45,11 @@ std::optional<Error> check_choice(const std::vector<int>& sides, const PatternCh
   return std::nullopt;
 }
 
-Result<Quadrangulation> realise(const std::vector<int>& sides, const PatternChoice& choice,
-                                const QuadrangulateOptions& options) {
-  const int n = static_cast<int>(sides.size());
-  Quadrangulation out;
-  out.sides = sides;
-  out.choice = choice;
-  out.pattern = find_pattern(n, choice.id);
-  out.irregular_count = out.pattern->irregular_count();
-  Topology topo = build_topology(*out.pattern, choice.variables, choice.permutation);
+namespace {
+
+// Positions (or the origin when not wanted) plus the connectivity of `topo` into `out`.
+std::optional<Error> fill_mesh(Quadrangulation& out, Topology topo, const std::vector<int>& sides,
+                               const QuadrangulateOptions& options) {
   if (options.positions) {
     auto boundary = boundary_positions(sides, options.boundary);
     if (!boundary) return boundary.error();
@@ -65,6 +61,23 @@ Result<Quadrangulation> realise(const std::vector<int>& sides, const PatternChoi
   out.mesh.corners = std::move(topo.corners);
   out.mesh.sides = std::move(topo.sides);
   out.singularities = std::move(topo.singularities);
+  return std::nullopt;
+}
+
+}  // namespace
+
+Result<Quadrangulation> realise(const std::vector<int>& sides, const PatternChoice& choice,
+                                const QuadrangulateOptions& options) {
+  const int n = static_cast<int>(sides.size());
+  Quadrangulation out;
+  out.sides = sides;
+  out.choice = choice;
+  out.pattern = find_pattern(n, choice.id);
+  out.irregular_count = out.pattern->irregular_count();
+  if (auto err = fill_mesh(out, build_topology(*out.pattern, choice.variables, choice.permutation),
+                           sides, options)) {
+    return *err;
+  }
   return out;
 }
 
@@ -75,18 +88,7 @@ Result<Quadrangulation> realise(const std::vector<int>& sides, const Decompositi
   out.irregular_count = decomposition.irregular_count;
   out.decomposition = decomposition.parts;
   out.chords = decomposition.chords;
-  const Topology& topo = decomposition.topology;
-  if (options.positions) {
-    auto boundary = boundary_positions(sides, options.boundary);
-    if (!boundary) return boundary.error();
-    out.mesh.vertices = place_vertices(topo, *boundary);
-  } else {
-    out.mesh.vertices.assign(topo.num_vertices, Vec3{0, 0, 0});
-  }
-  out.mesh.faces = topo.faces;
-  out.mesh.corners = topo.corners;
-  out.mesh.sides = topo.sides;
-  out.singularities = topo.singularities;
+  if (auto err = fill_mesh(out, decomposition.topology, sides, options)) return *err;
   return out;
 }
 
