@@ -5,17 +5,14 @@
 # restarted on its port. Passes when clients saw no failed request (every answer 200, no
 # socket error) and the restarted replica served traffic again.
 # Needs root (nginx's default temp folders). Usage: tests/deploy/run.sh [BIN_DIR]
-# Knobs: QP_DEPLOY_SECONDS (default 16), QP_DEPLOY_BASE_PORT (default 38180: nginx, then
-# the three replicas on the next ports).
+# Knob: QP_DEPLOY_SECONDS (default 16). nginx and the replicas get free loopback ports picked
+# at run time.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 root=$(pwd)
 bin="${1:-build/bin}"
 bin=$(cd "$bin" && pwd)
 seconds="${QP_DEPLOY_SECONDS:-16}"
-base="${QP_DEPLOY_BASE_PORT:-38180}"
-lb_port=$base
-ports=($((base + 1)) $((base + 2)) $((base + 3)))
 tmp=$(mktemp -d)
 pids=(0 0 0)
 nginx_pid=
@@ -27,6 +24,15 @@ cleanup() {
 }
 trap cleanup EXIT
 source tests/lib/check.sh
+source tests/lib/server.sh
+# Four distinct free ports: nginx, then the three replicas.
+picked=()
+while [ "${#picked[@]}" -lt 4 ]; do
+  p=$(free_port) || { echo "FAIL: no free port"; exit 1; }
+  [[ " ${picked[*]} " == *" $p "* ]] || picked+=("$p")
+done
+lb_port=${picked[0]}
+ports=("${picked[1]}" "${picked[2]}" "${picked[3]}")
 value() { awk -v k="$1" '$1 == k {print $2}' "$2"; }
 fail_now() {
   echo "FAIL: $1"
@@ -34,14 +40,6 @@ fail_now() {
   echo "$passed passed, $((failed + 1)) failed"
   exit 1
 }
-wait_healthy() {  # wait_healthy PORT: up to 10 s
-  for _ in $(seq 100); do
-    curl -sf "http://127.0.0.1:$1/healthz" -o /dev/null 2>/dev/null && return 0
-    sleep 0.1
-  done
-  return 1
-}
-
 # The replica command line is the ENTRYPOINT of docker/Dockerfile (which compose.yaml and
 # k8s/ run), with only the host, port and static folder moved to this machine.
 mapfile -t entry < <(sed -n '/^ENTRYPOINT/,/\]/p' docker/Dockerfile | grep -o '"[^"]*"' | tr -d '"')

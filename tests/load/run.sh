@@ -3,14 +3,13 @@
 # valid and invalid requests (mix.lua) for a bounded time, and fails on any 5xx, any socket
 # error or timeout, or resident memory that keeps growing. Reports throughput and p99.
 # Usage: tests/load/run.sh [BIN_DIR]   (default build/bin)
-# Knobs: QP_LOAD_SECONDS (soak length, default 20), QP_LOAD_CONNECTIONS (default 8),
-#        QP_LOAD_PORT (default 38090).
+# Knobs: QP_LOAD_SECONDS (soak length, default 20), QP_LOAD_CONNECTIONS (default 8).
+# The server listens on a free loopback port picked at run time.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 bin="${1:-build/bin}"
 seconds="${QP_LOAD_SECONDS:-20}"
 connections="${QP_LOAD_CONNECTIONS:-8}"
-port="${QP_LOAD_PORT:-38090}"
 tmp=$(mktemp -d)
 server_pid=
 cleanup() {
@@ -19,22 +18,16 @@ cleanup() {
 }
 trap cleanup EXIT
 source tests/lib/check.sh
+source tests/lib/server.sh
 rss_kb() { awk '/^VmRSS/ {print $2}' "/proc/$server_pid/status"; }
 value() { awk -v k="$1" '$1 == k {print $2}' "$2"; }
 
-SPDLOG_LEVEL=warn "$bin/quadpatch-server" --host 127.0.0.1 --port "$port" --threads 8 \
-  >"$tmp/server.log" 2>&1 &
-server_pid=$!
-for _ in $(seq 100); do
-  curl -sf "http://127.0.0.1:$port/healthz" >/dev/null 2>&1 && break
-  sleep 0.1
-done
-if ! curl -sf "http://127.0.0.1:$port/healthz" >/dev/null; then
-  cat "$tmp/server.log"
+if ! SPDLOG_LEVEL=warn start_server "$tmp/server.log" "$bin/quadpatch-server" \
+  --host 127.0.0.1 --threads 8; then
   echo "0 passed, 1 failed"
   exit 1
 fi
-
+port=$server_port
 url="http://127.0.0.1:$port"
 # Warm-up: worker threads, allocator arenas and the catalogue reach their steady size.
 wrk -t2 -c"$connections" -d3s --timeout 10s -s tests/load/mix.lua "$url" >"$tmp/warmup.out" 2>&1

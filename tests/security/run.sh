@@ -2,12 +2,11 @@
 # Security hygiene of a started quadpatch-server, from outside: limits on body, headers,
 # sides, total and batch; slow clients cut off by the read timeout; no stack traces or paths
 # in error bodies; static files only from their folder, whatever the spelling of "..".
-# Usage: tests/security/run.sh [BIN_DIR]   Knob: QP_SECURITY_PORT (default 38095).
+# Usage: tests/security/run.sh [BIN_DIR]   (the server gets a free loopback port at run time)
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 root=$(pwd)
 bin="${1:-build/bin}"
-port="${QP_SECURITY_PORT:-38095}"
 tmp=$(mktemp -d)
 server_pid=
 cleanup() {
@@ -16,7 +15,7 @@ cleanup() {
 }
 trap cleanup EXIT
 source tests/lib/check.sh
-url="http://127.0.0.1:$port"
+source tests/lib/server.sh
 
 # A static folder with one page, and a secret beside it that must never be served.
 mkdir -p "$tmp/site/web/sub" && echo "<p>editor</p>" >"$tmp/site/web/index.html"
@@ -24,13 +23,14 @@ echo "top secret" >"$tmp/site/secret.txt"
 echo "sub page" >"$tmp/site/web/sub/page.txt"
 ln -s "$tmp/site/secret.txt" "$tmp/site/web/link.txt"
 
-"$bin/quadpatch-server" --host 127.0.0.1 --port "$port" --max-body-bytes 65536 --max-batch 8 \
-  --read-timeout 1 --write-timeout 1 --static-dir "$tmp/site/web" >"$tmp/server.log" 2>&1 &
-server_pid=$!
-for _ in $(seq 100); do
-  curl -sf "$url/healthz" -o /dev/null 2>/dev/null && break
-  sleep 0.1
-done
+if ! start_server "$tmp/server.log" "$bin/quadpatch-server" --host 127.0.0.1 \
+  --max-body-bytes 65536 --max-batch 8 --read-timeout 1 --write-timeout 1 \
+  --static-dir "$tmp/site/web"; then
+  echo "0 passed, 1 failed"
+  exit 1
+fi
+port=$server_port
+url="http://127.0.0.1:$port"
 
 # post PATH BODY_FILE: prints "STATUS CODE" (error.code, or - for none).
 post() {

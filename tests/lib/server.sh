@@ -1,0 +1,42 @@
+# Shared by the shell suites that start servers (source it). Ports are picked at run time so
+# that two runs on one machine (or anything else listening) cannot collide.
+#   free_port                 prints a loopback TCP port nobody listens on now
+#   wait_healthy PORT [PID]   waits up to 10 s for /healthz on PORT (and PID still alive)
+#   start_server LOG CMD...   runs CMD --port P on a free port P, retrying on a lost race;
+#                             sets server_pid and server_port; returns non-zero on failure
+free_port() {
+  local p
+  for _ in $(seq 200); do
+    p=$((20000 + RANDOM % 30000))
+    if ! (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then
+      echo "$p"
+      return 0
+    fi
+  done
+  return 1
+}
+wait_healthy() {
+  for _ in $(seq 100); do
+    if [ -n "${2:-}" ] && ! kill -0 "$2" 2>/dev/null; then return 1; fi
+    curl -sf "http://127.0.0.1:$1/healthz" -o /dev/null 2>/dev/null && return 0
+    sleep 0.1
+  done
+  return 1
+}
+start_server() {
+  local log=$1
+  shift
+  local attempt
+  for attempt in 1 2 3 4 5; do
+    server_port=$(free_port) || return 1
+    "$@" --port "$server_port" >>"$log" 2>&1 &
+    server_pid=$!
+    if wait_healthy "$server_port" "$server_pid"; then return 0; fi
+    kill "$server_pid" 2>/dev/null
+    wait "$server_pid" 2>/dev/null
+    server_pid=
+    grep -q 'cannot listen' "$log" || break
+  done
+  cat "$log"
+  return 1
+}
