@@ -7,9 +7,12 @@ add_executable(qp_core_tests
   selection_cache_test.cpp
   selection_precheck_test.cpp
   positions_test.cpp
+  frontal_cholesky_test.cpp
   decompose_test.cpp)
 target_link_libraries(qp_core_tests PRIVATE qp::core nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads qp_flags)
 target_compile_definitions(qp_core_tests PRIVATE
   QP_PROJECT_CATALOGUE="${PROJECT_SOURCE_DIR}/core/data/catalogue.json"
   QP_SHARED_CATALOGUE="${PROJECT_SOURCE_DIR}/../shared/patterns/catalogue.json")
+# frontal_cholesky_test.cpp tests an internal header of the core library.
+target_include_directories(qp_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 gtest_discover_tests(qp_core_tests DISCOVERY_TIMEOUT 60)

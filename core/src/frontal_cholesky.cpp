@@ -1,0 +1,336 @@
+#include "frontal_cholesky.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace qp::detail {
+namespace {
+
+// Parts at most this big are not dissected further: one dense front eliminates them.
+constexpr int kLeafSize = 24;
+
+using Matrix = Eigen::MatrixXd;
+
+[[noreturn]] void not_positive_definite() {
+  throw std::runtime_error("Laplacian factorisation failed (not positive definite)");
+}
+
+// Fronts up to this order are factorised by the plain loops below: they are common (the
+// leaves and low separators) and too small for blocked kernels to pay for their set-up.
+constexpr int kSmallFront = 48;
+
+// Right-looking partial Cholesky of a front whose first s columns (f = s + nb rows, leading
+// dimension f) are in `lcols` and whose trailing nb x nb block is in `upd` (leading dimension
+// nb); lower triangles only. Skips the zeros a freshly assembled front is full of.
+void partial_factor_small(double* lcols, double* upd, int s, int nb) {
+  const int f = s + nb;
+  for (int c = 0; c < s; ++c) {
+    double* lc = lcols + static_cast<size_t>(c) * f;
+    if (!(lc[c] > 0.0)) not_positive_definite();
+    const double d = std::sqrt(lc[c]);
+    lc[c] = d;
+    const double inv = 1.0 / d;
+    for (int r = c + 1; r < f; ++r) lc[r] *= inv;
+    for (int j = c + 1; j < f; ++j) {
+      const double ljc = lc[j];
+      if (ljc == 0.0) continue;
+      // Column j of the front, indexed by front row minus `shift`.
+      double* dst =
+          j < s ? lcols + static_cast<size_t>(j) * f : upd + static_cast<size_t>(j - s) * nb;
+      const int shift = j < s ? 0 : s;
+      for (int i = j; i < f; ++i) dst[i - shift] -= lc[i] * ljc;
+    }
+  }
+}
+
+}  // namespace
+
+// Nested dissection by breadth-first level structures (George's automatic nested dissection):
+// a part is split by a middle level of a BFS from a pseudo-peripheral vertex; the two halves
+// are numbered first and the separator last, so every subtree of the dissection owns a
+// contiguous range of the new numbering and touches only its ancestors' separators.
+void FrontalCholesky::order(const LaplacianGraph& g) {
+  const int n = g.size();
+  part_.assign(n, 0);
+  level_.resize(n);
+  order_.assign(n, -1);
+  nodes_.clear();
+  next_ = 0;
+  next_part_ = 0;
+  std::vector<int> all(n);
+  for (int u = 0; u < n; ++u) all[u] = u;
+  if (n > 0) dissect(std::move(all), 0, -1);
+  inverse_.resize(n);
+  for (int u = 0; u < n; ++u) inverse_[order_[u]] = u;
+}
+
+void FrontalCholesky::bfs(int root, int id, std::vector<int>& queue, std::vector<int>& sizes) {
+  queue.assign(1, root);
+  sizes.assign(1, 1);
+  part_[root] = -id;
+  level_[root] = 0;
+  for (size_t h = 0; h < queue.size(); ++h) {
+    const int u = queue[h];
+    for (int k = g_->start[u]; k < g_->start[u + 1]; ++k) {
+      const int w = g_->adj[k];
+      if (part_[w] != id) continue;  // outside the part, or visited
+      part_[w] = -id;
+      level_[w] = level_[u] + 1;
+      if (level_[w] >= static_cast<int>(sizes.size())) sizes.push_back(0);
+      ++sizes[level_[w]];
+      queue.push_back(w);
+    }
+  }
+}
+
+int FrontalCholesky::add_node(int begin, int end, int c0, int c1) {
+  Node node;
+  node.begin = begin;
+  node.end = end;
+  node.child[0] = c0;
+  node.child[1] = c1;
+  nodes_.push_back(node);
+  return static_cast<int>(nodes_.size()) - 1;
+}
+
+// Numbers `vs` (one part) and returns its tree node. `hint` >= 0 is a vertex of `vs` already
+// known to be peripheral (an end of the parent's separator front), used as the BFS root.
+int FrontalCholesky::dissect(std::vector<int> vs, int depth, int hint) {
+  auto leaf = [&](const std::vector<int>& members) {
+    const int begin = next_;
+    for (int v : members) order_[v] = next_++;
+    return add_node(begin, next_, -1, -1);
+  };
+  if (static_cast<int>(vs.size()) <= kLeafSize || depth > 60) return leaf(vs);
+  // Members of the part carry its id; a BFS marks those it visits with -id.
+  const int id = ++next_part_;
+  for (int v : vs) part_[v] = id;
+  std::vector<int> sizes, reached;
+  if (hint >= 0) {
+    bfs(hint, id, reached, sizes);
+  } else {
+    // Pseudo-peripheral root: the last vertex a BFS from anywhere reaches.
+    bfs(vs.front(), id, reached, sizes);
+    const int far = reached.back();
+    for (int v : reached) part_[v] = id;
+    bfs(far, id, reached, sizes);
+  }
+  if (reached.size() < vs.size()) {
+    // Several components: each is dissected on its own, under a node with no unknowns.
+    std::vector<int> rest;
+    for (int v : vs) {
+      if (part_[v] == id) rest.push_back(v);
+    }
+    const int a = dissect(std::move(reached), depth + 1, -1);
+    const int b = dissect(std::move(rest), depth + 1, -1);
+    return add_node(next_, next_, a, b);
+  }
+  // The separator: the smallest level among those where the running count lies between 35%
+  // and 65% (balanced halves, short cut).
+  int cut = -1;
+  const long long total = static_cast<long long>(reached.size());
+  long long acc = 0;
+  for (int l = 0; l < static_cast<int>(sizes.size()); ++l) {
+    const long long before = acc;
+    acc += sizes[l];
+    const bool balanced = 100 * before <= 65 * total && 100 * acc >= 35 * total;
+    if (balanced && (cut < 0 || sizes[l] < sizes[cut])) cut = l;
+  }
+  if (cut <= 0 || cut + 1 >= static_cast<int>(sizes.size())) return leaf(reached);
+  std::vector<int> low, high, separator;
+  // Roots for the halves: the last vertex the BFS reached on either side next to the
+  // separator, an end of the front (saves a pseudo-peripheral search per part).
+  int low_hint = -1, high_hint = -1;
+  for (int v : reached) {
+    const int l = level_[v];
+    (l < cut ? low : l > cut ? high : separator).push_back(v);
+    if (l == cut - 1) low_hint = v;
+    if (l == cut + 1) high_hint = v;
+  }
+  const int a = dissect(std::move(low), depth + 1, low_hint);
+  const int b = dissect(std::move(high), depth + 1, high_hint);
+  const int begin = next_;
+  for (int v : separator) order_[v] = next_++;
+  return add_node(begin, next_, a, b);
+}
+
+void FrontalCholesky::factorize(const LaplacianGraph& g) {
+  g_ = &g;
+  order(g);
+  const int m = g.size();
+  const int num_nodes = static_cast<int>(nodes_.size());
+
+  // Boundaries: the later unknowns a node's front couples, from its own rows and its
+  // children's boundaries; and the factor storage, (s + |B|) x s per node.
+  bound_.clear();
+  local_.assign(m, -1);
+  long long factor_size = 0;
+  for (int t = 0; t < num_nodes; ++t) {
+    Node& nd = nodes_[t];
+    nd.bound_begin = static_cast<int>(bound_.size());
+    auto add = [&](int j) {
+      if (j >= nd.end && local_[j] != t) {
+        local_[j] = t;
+        bound_.push_back(j);
+      }
+    };
+    for (int c : nd.child) {
+      if (c < 0) continue;
+      for (int r = nodes_[c].bound_begin; r < nodes_[c].bound_end; ++r) add(bound_[r]);
+    }
+    for (int i = nd.begin; i < nd.end; ++i) {
+      const int u = inverse_[i];
+      for (int k = g.start[u]; k < g.start[u + 1]; ++k) add(order_[g.adj[k]]);
+    }
+    nd.bound_end = static_cast<int>(bound_.size());
+    std::sort(bound_.begin() + nd.bound_begin, bound_.end());
+    nd.factor = factor_size;
+    const long long s = nd.end - nd.begin;
+    factor_size += (s + nd.bound_end - nd.bound_begin) * s;
+  }
+  factor_.resize(static_cast<size_t>(factor_size));
+  // Fronts in postorder. A front [F11 .; F21 F22] is kept in two pieces: its first s columns
+  // [F11; F21] are assembled and factorised where the factor is stored, F22 (which becomes the
+  // update matrix for the parent) in update_. Only lower triangles are read or written. The
+  // children's update matrices are the newest entries of a stack.
+  stack_size_ = 0;
+  stack_top_.clear();
+  for (int t = 0; t < num_nodes; ++t) {
+    const Node& nd = nodes_[t];
+    const int s = nd.end - nd.begin;
+    const int nb = nd.bound_end - nd.bound_begin;
+    const int f = s + nb;
+    double* lcols = factor_.data() + nd.factor;
+    for (int c = 0; c < s; ++c) std::fill(lcols + c * f + c, lcols + (c + 1) * f, 0.0);
+    if (update_.size() < static_cast<size_t>(nb) * nb) update_.resize(static_cast<size_t>(nb) * nb);
+    double* upd = update_.data();
+    for (int c = 0; c < nb; ++c) std::fill(upd + c * nb + c, upd + (c + 1) * nb, 0.0);
+    for (int i = 0; i < s; ++i) local_[nd.begin + i] = i;
+    for (int r = 0; r < nb; ++r) local_[bound_[nd.bound_begin + r]] = s + r;
+    // The matrix's own columns.
+    for (int i = 0; i < s; ++i) {
+      const int u = inverse_[nd.begin + i];
+      lcols[static_cast<size_t>(i) * f + i] = g.diagonal[u];
+      for (int k = g.start[u]; k < g.start[u + 1]; ++k) {
+        const int j = order_[g.adj[k]];
+        if (j < nd.begin) continue;  // eliminated below, arrives through an update
+        const int l = local_[j];
+        if (l > i) lcols[static_cast<size_t>(i) * f + l] = -1.0;
+      }
+    }
+    // Extend-add the children's updates. Local positions grow with the new numbering, so
+    // lower triangles stay lower.
+    int present[2];
+    int children = 0;
+    for (int c : nd.child) {
+      if (c >= 0) present[children++] = c;
+    }
+    for (int q = 0; q < children; ++q) {
+      const Node& ch = nodes_[present[q]];
+      const int cb = ch.bound_end - ch.bound_begin;
+      const double* u = stack_.data() + stack_top_[stack_top_.size() - children + q];
+      map_.resize(cb);
+      for (int r = 0; r < cb; ++r) map_[r] = local_[bound_[ch.bound_begin + r]];
+      for (int cc = 0; cc < cb; ++cc) {
+        // Column pc of the front lives in the factor block or, past s, in update_ (whose
+        // rows start at front row s).
+        const int pc = map_[cc];
+        double* dst =
+            pc < s ? lcols + static_cast<size_t>(pc) * f : upd + static_cast<size_t>(pc - s) * nb;
+        const int shift = pc < s ? 0 : s;
+        const double* col = u + static_cast<size_t>(cc) * cb;
+        for (int rr = cc; rr < cb; ++rr) dst[map_[rr] - shift] += col[rr];
+      }
+    }
+    if (children > 0) {
+      stack_size_ = static_cast<size_t>(stack_top_[stack_top_.size() - children]);
+      stack_top_.resize(stack_top_.size() - children);
+    }
+    // Partial factorisation: L11 L11^T = F11, L21 = F21 L11^-T, update = F22 - L21 L21^T.
+    if (s > 0 && f <= kSmallFront) {
+      partial_factor_small(lcols, upd, s, nb);
+    } else if (s > 0) {
+      Eigen::Map<Matrix> front_cols(lcols, f, s);
+      Eigen::Ref<Matrix> f11 = front_cols.topRows(s);
+      Eigen::LLT<Eigen::Ref<Matrix>> llt(f11);
+      if (llt.info() != Eigen::Success) not_positive_definite();
+      if (nb > 0) {
+        auto f21 = front_cols.bottomRows(nb);
+        f11.triangularView<Eigen::Lower>().adjoint().solveInPlace<Eigen::OnTheRight>(f21);
+        Eigen::Map<Matrix>(upd, nb, nb).selfadjointView<Eigen::Lower>().rankUpdate(f21, -1.0);
+      }
+    }
+    stack_top_.push_back(static_cast<long long>(stack_size_));
+    const size_t need = stack_size_ + static_cast<size_t>(nb) * nb;
+    if (stack_.size() < need) stack_.resize(std::max(need, 2 * stack_.size()));
+    std::copy(upd, upd + static_cast<size_t>(nb) * nb, stack_.data() + stack_size_);
+    stack_size_ = need;
+  }
+}
+
+// Both sweeps run column by column over each node's stored block [L11; L21] (f x s), on a
+// small dense copy w of the front's rows (own unknowns, then boundary) for every right-hand
+// side: a handful of columns does not pay for blocked kernels.
+void FrontalCholesky::solve(double* b, int k) {
+  const int m = size();
+  rhs_.resize(static_cast<size_t>(m) * k);
+  for (int d = 0; d < k; ++d) {
+    const size_t col = static_cast<size_t>(d) * m;
+    for (int u = 0; u < m; ++u) rhs_[col + order_[u]] = b[col + u];
+  }
+  // Forward: L y = b, node by node in postorder.
+  for (const Node& nd : nodes_) {
+    const int s = nd.end - nd.begin;
+    if (s == 0) continue;
+    const int f = s + nd.bound_end - nd.bound_begin;
+    const int* bound = bound_.data() + nd.bound_begin;
+    const double* l = factor_.data() + nd.factor;
+    scratch_.resize(static_cast<size_t>(f));
+    double* w = scratch_.data();
+    for (int d = 0; d < k; ++d) {
+      double* x = rhs_.data() + static_cast<size_t>(d) * m;
+      std::copy(x + nd.begin, x + nd.end, w);
+      std::fill(w + s, w + f, 0.0);
+      for (int c = 0; c < s; ++c) {
+        const double* lc = l + static_cast<size_t>(c) * f;
+        const double v = w[c] / lc[c];
+        w[c] = v;
+        for (int r = c + 1; r < f; ++r) w[r] -= lc[r] * v;
+      }
+      std::copy(w, w + s, x + nd.begin);
+      for (int r = s; r < f; ++r) x[bound[r - s]] += w[r];
+    }
+  }
+  // Backward: L^T x = y, in reverse.
+  for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
+    const Node& nd = *it;
+    const int s = nd.end - nd.begin;
+    if (s == 0) continue;
+    const int f = s + nd.bound_end - nd.bound_begin;
+    const int* bound = bound_.data() + nd.bound_begin;
+    const double* l = factor_.data() + nd.factor;
+    scratch_.resize(static_cast<size_t>(f));
+    double* w = scratch_.data();
+    for (int d = 0; d < k; ++d) {
+      double* x = rhs_.data() + static_cast<size_t>(d) * m;
+      std::copy(x + nd.begin, x + nd.end, w);
+      for (int r = s; r < f; ++r) w[r] = x[bound[r - s]];
+      for (int c = s - 1; c >= 0; --c) {
+        const double* lc = l + static_cast<size_t>(c) * f;
+        double t = w[c];
+        for (int r = c + 1; r < f; ++r) t -= lc[r] * w[r];
+        w[c] = t / lc[c];
+      }
+      std::copy(w, w + s, x + nd.begin);
+    }
+  }
+  for (int d = 0; d < k; ++d) {
+    const size_t col = static_cast<size_t>(d) * m;
+    for (int u = 0; u < m; ++u) b[col + u] = rhs_[col + order_[u]];
+  }
+}
+
+}  // namespace qp::detail

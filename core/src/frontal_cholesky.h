@@ -1,0 +1,62 @@
+// Internal to qp_core: a multifrontal Cholesky factorisation for the graph Laplacians of the
+// positions stage. The unknowns are ordered by nested dissection; each node of the dissection
+// tree (a separator, or a small leaf part) is eliminated in one dense front, so the work runs
+// in Eigen's blocked dense kernels instead of one sparse column at a time.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace qp::detail {
+
+/// A symmetric matrix given by its graph: off-diagonal entries are -1 between the neighbours
+/// adj[start[u] .. start[u+1]) of u (each neighbour once, symmetric), the diagonal is
+/// diagonal[u]. The matrix must be positive definite.
+struct LaplacianGraph {
+  std::vector<int> start;
+  std::vector<int> adj;
+  std::vector<double> diagonal;
+  int size() const { return static_cast<int>(diagonal.size()); }
+};
+
+class FrontalCholesky {
+ public:
+  /// Orders and factorises; throws std::runtime_error if the matrix is not positive definite.
+  void factorize(const LaplacianGraph& g);
+
+  /// Solves A X = B in place; `b` holds k columns of size() values each (column-major, in the
+  /// graph's numbering).
+  void solve(double* b, int k);
+
+  int size() const { return static_cast<int>(order_.size()); }
+
+ private:
+  struct Node {
+    int begin = 0, end = 0;   ///< its own unknowns, in the new numbering
+    int child[2] = {-1, -1};  ///< sub-parts, eliminated before it
+    int bound_begin = 0;      ///< its boundary (later unknowns it touches) in bound_
+    int bound_end = 0;
+    long long factor = 0;  ///< offset of its (s + |B|) x s block [L11; L21] in factor_
+  };
+
+  void order(const LaplacianGraph& g);
+  int dissect(std::vector<int> vs, int depth, int hint);
+  void bfs(int root, int id, std::vector<int>& queue, std::vector<int>& sizes);
+  int add_node(int begin, int end, int c0, int c1);
+
+  const LaplacianGraph* g_ = nullptr;
+  std::vector<int> order_;    ///< new index of every unknown
+  std::vector<int> inverse_;  ///< unknown at every new index
+  std::vector<int> part_, level_;
+  int next_ = 0, next_part_ = 0;
+  std::vector<Node> nodes_;  ///< in postorder (children first)
+  std::vector<int> bound_;   ///< boundary index lists of all nodes, in the new numbering
+  std::vector<double> factor_;
+  std::vector<double> update_, stack_, rhs_, scratch_;
+  std::size_t stack_size_ = 0;
+  std::vector<long long> stack_top_;
+  std::vector<int> local_;  ///< position of a new index in the current front
+  std::vector<int> map_;    ///< a child's boundary as positions in its parent's front
+};
+
+}  // namespace qp::detail

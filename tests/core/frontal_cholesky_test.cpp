@@ -1,0 +1,118 @@
+// The multifrontal Cholesky behind the positions stage, on graphs the quad meshes do not all
+// reach: several components, fronts on both sides of the small/blocked switch, random
+// diagonals, several right-hand sides; and a clear failure on a matrix that is not positive
+// definite.
+#include "frontal_cholesky.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <vector>
+
+namespace {
+
+using qp::detail::FrontalCholesky;
+using qp::detail::LaplacianGraph;
+
+LaplacianGraph from_edges(int n, const std::set<std::pair<int, int>>& edges) {
+  std::vector<std::vector<int>> nbr(n);
+  for (auto [a, b] : edges) {
+    nbr[a].push_back(b);
+    nbr[b].push_back(a);
+  }
+  LaplacianGraph g;
+  g.start.push_back(0);
+  for (int u = 0; u < n; ++u) {
+    g.adj.insert(g.adj.end(), nbr[u].begin(), nbr[u].end());
+    g.start.push_back(static_cast<int>(g.adj.size()));
+    g.diagonal.push_back(static_cast<double>(nbr[u].size()));
+  }
+  return g;
+}
+
+// A rows x cols grid without the cells `holes` says to drop; `cuts` removes whole columns so
+// that the graph falls apart into components.
+LaplacianGraph grid(int rows, int cols, int cut_every) {
+  std::set<std::pair<int, int>> edges;
+  auto id = [&](int r, int c) { return r * cols + c; };
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const bool cut = cut_every > 0 && (c + 1) % cut_every == 0;
+      if (c + 1 < cols && !cut) edges.insert({id(r, c), id(r, c + 1)});
+      if (r + 1 < rows) edges.insert({id(r, c), id(r + 1, c)});
+    }
+  }
+  return from_edges(rows * cols, edges);
+}
+
+// Worst |A x - b| over all entries and columns.
+double residual(const LaplacianGraph& g, const std::vector<double>& x, const std::vector<double>& b,
+                int k) {
+  const int n = g.size();
+  double worst = 0;
+  for (int d = 0; d < k; ++d) {
+    for (int u = 0; u < n; ++u) {
+      double ax = g.diagonal[u] * x[d * n + u];
+      for (int t = g.start[u]; t < g.start[u + 1]; ++t) ax -= x[d * n + g.adj[t]];
+      worst = std::max(worst, std::abs(ax - b[d * n + u]));
+    }
+  }
+  return worst;
+}
+
+void expect_solves(LaplacianGraph g, int k, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> extra(0.05, 1.0), value(-1.0, 1.0);
+  for (double& d : g.diagonal) d += extra(rng);  // strictly diagonally dominant: SPD
+  std::vector<double> b(static_cast<size_t>(g.size()) * k);
+  for (double& v : b) v = value(rng);
+  FrontalCholesky chol;
+  chol.factorize(g);
+  std::vector<double> x = b;
+  chol.solve(x.data(), k);
+  EXPECT_LT(residual(g, x, b, k), 1e-9) << "n " << g.size() << " k " << k;
+  // A second solve with the same factor gives the same answer.
+  std::vector<double> again = b;
+  chol.solve(again.data(), k);
+  EXPECT_EQ(x, again);
+}
+
+TEST(FrontalCholesky, solves_grids_of_every_size) {
+  for (int side : {1, 2, 5, 7, 12, 30, 64, 130}) expect_solves(grid(side, side, 0), 2, side);
+  expect_solves(grid(3, 400, 0), 3, 1);  // long and thin: deep dissection
+  expect_solves(grid(200, 1, 0), 1, 2);  // a path
+}
+
+TEST(FrontalCholesky, solves_graphs_in_several_components) {
+  expect_solves(grid(40, 60, 7), 2, 3);
+  expect_solves(grid(10, 10, 1), 2, 4);  // every vertex its own column: many paths
+}
+
+TEST(FrontalCholesky, solves_random_sparse_graphs) {
+  std::mt19937 rng(7);
+  for (int n : {50, 300, 2000}) {
+    std::uniform_int_distribution<int> pick(0, n - 1);
+    std::set<std::pair<int, int>> edges;
+    while (static_cast<int>(edges.size()) < 2 * n) {
+      int a = pick(rng), b = pick(rng);
+      if (a == b) continue;
+      edges.insert({std::min(a, b), std::max(a, b)});
+    }
+    expect_solves(from_edges(n, edges), 3, n);
+  }
+}
+
+TEST(FrontalCholesky, refuses_a_matrix_that_is_not_positive_definite) {
+  for (int side : {4, 40}) {
+    LaplacianGraph g = grid(side, side, 0);
+    for (double& d : g.diagonal) d *= 0.5;  // an indefinite matrix
+    FrontalCholesky chol;
+    EXPECT_THROW(chol.factorize(g), std::runtime_error) << side;
+  }
+}
+
+}  // namespace
