@@ -24,24 +24,48 @@ constexpr int kSmallFront = 48;
 
 // Right-looking partial Cholesky of a front whose first s columns (f = s + nb rows, leading
 // dimension f) are in `lcols` and whose trailing nb x nb block is in `upd` (leading dimension
-// nb); lower triangles only. Skips the zeros a freshly assembled front is full of.
+// nb); lower triangles only. Columns are eliminated in pairs (one rank-2 update of the
+// trailing block per pair), skipping the zeros a freshly assembled front is full of.
 void partial_factor_small(double* lcols, double* upd, int s, int nb) {
   const int f = s + nb;
-  for (int c = 0; c < s; ++c) {
-    double* lc = lcols + static_cast<size_t>(c) * f;
+  // Column j of the front, indexed by front row minus shift(j).
+  auto column = [&](int j) {
+    return j < s ? lcols + static_cast<size_t>(j) * f : upd + static_cast<size_t>(j - s) * nb;
+  };
+  auto shift = [&](int j) { return j < s ? 0 : s; };
+  auto pivot = [&](double* lc, int c) {
     if (!(lc[c] > 0.0)) not_positive_definite();
     const double d = std::sqrt(lc[c]);
     lc[c] = d;
     const double inv = 1.0 / d;
     for (int r = c + 1; r < f; ++r) lc[r] *= inv;
+  };
+  int c = 0;
+  for (; c + 1 < s; c += 2) {
+    double* l0 = lcols + static_cast<size_t>(c) * f;
+    double* l1 = l0 + f;
+    pivot(l0, c);
+    if (const double a = l0[c + 1]; a != 0.0) {
+      for (int r = c + 1; r < f; ++r) l1[r] -= l0[r] * a;
+    }
+    pivot(l1, c + 1);
+    for (int j = c + 2; j < f; ++j) {
+      const double a0 = l0[j], a1 = l1[j];
+      if (a0 == 0.0 && a1 == 0.0) continue;
+      double* dst = column(j);
+      const int sh = shift(j);
+      for (int i = j; i < f; ++i) dst[i - sh] -= l0[i] * a0 + l1[i] * a1;
+    }
+  }
+  if (c < s) {
+    double* l0 = lcols + static_cast<size_t>(c) * f;
+    pivot(l0, c);
     for (int j = c + 1; j < f; ++j) {
-      const double ljc = lc[j];
-      if (ljc == 0.0) continue;
-      // Column j of the front, indexed by front row minus `shift`.
-      double* dst =
-          j < s ? lcols + static_cast<size_t>(j) * f : upd + static_cast<size_t>(j - s) * nb;
-      const int shift = j < s ? 0 : s;
-      for (int i = j; i < f; ++i) dst[i - shift] -= lc[i] * ljc;
+      const double a0 = l0[j];
+      if (a0 == 0.0) continue;
+      double* dst = column(j);
+      const int sh = shift(j);
+      for (int i = j; i < f; ++i) dst[i - sh] -= l0[i] * a0;
     }
   }
 }
@@ -57,33 +81,47 @@ void FrontalCholesky::order(const LaplacianGraph& g) {
   part_.assign(n, 0);
   level_.resize(n);
   order_.assign(n, -1);
+  members_.resize(n);
+  for (int u = 0; u < n; ++u) members_[u] = u;
+  spare_.resize(n);
+  queue_.resize(n);
   nodes_.clear();
   next_ = 0;
   next_part_ = 0;
-  std::vector<int> all(n);
-  for (int u = 0; u < n; ++u) all[u] = u;
-  if (n > 0) dissect(std::move(all), 0, -1);
+  if (n > 0) dissect(0, n, 0, -1);
   inverse_.resize(n);
   for (int u = 0; u < n; ++u) inverse_[order_[u]] = u;
 }
 
-void FrontalCholesky::bfs(int root, int id, std::vector<int>& queue, std::vector<int>& sizes) {
-  queue.assign(1, root);
-  sizes.assign(1, 1);
+// BFS from `root` within the part marked `id`; leaves the visiting order in queue_, the
+// number of vertices per level in sizes_, and marks the visited vertices with -id.
+void FrontalCholesky::bfs(int root, int id) {
+  int* queue = queue_.data();  // sized to the whole graph by order()
+  int tail = 0;
+  queue[tail++] = root;
+  sizes_.assign(1, 1);
   part_[root] = -id;
   level_[root] = 0;
-  for (size_t h = 0; h < queue.size(); ++h) {
+  const int* start = g_->start.data();
+  const int* adj = g_->adj.data();
+  for (int h = 0; h < tail; ++h) {
     const int u = queue[h];
-    for (int k = g_->start[u]; k < g_->start[u + 1]; ++k) {
-      const int w = g_->adj[k];
+    const int next_level = level_[u] + 1;
+    int found = 0;
+    for (int k = start[u]; k < start[u + 1]; ++k) {
+      const int w = adj[k];
       if (part_[w] != id) continue;  // outside the part, or visited
       part_[w] = -id;
-      level_[w] = level_[u] + 1;
-      if (level_[w] >= static_cast<int>(sizes.size())) sizes.push_back(0);
-      ++sizes[level_[w]];
-      queue.push_back(w);
+      level_[w] = next_level;
+      queue[tail++] = w;
+      ++found;
+    }
+    if (found > 0) {
+      if (next_level >= static_cast<int>(sizes_.size())) sizes_.push_back(0);
+      sizes_[next_level] += found;
     }
   }
+  reached_ = tail;
 }
 
 int FrontalCholesky::add_node(int begin, int end, int c0, int c1) {
@@ -96,64 +134,76 @@ int FrontalCholesky::add_node(int begin, int end, int c0, int c1) {
   return static_cast<int>(nodes_.size()) - 1;
 }
 
-// Numbers `vs` (one part) and returns its tree node. `hint` >= 0 is a vertex of `vs` already
-// known to be peripheral (an end of the parent's separator front), used as the BFS root.
-int FrontalCholesky::dissect(std::vector<int> vs, int depth, int hint) {
-  auto leaf = [&](const std::vector<int>& members) {
+// Numbers the part members_[lo, hi) and returns its tree node; the range is rearranged in
+// place into its sub-parts. `hint` >= 0 is a vertex of the part already known to be
+// peripheral (an end of the parent's separator front), used as the BFS root.
+int FrontalCholesky::dissect(int lo, int hi, int depth, int hint) {
+  auto leaf = [&] {
     const int begin = next_;
-    for (int v : members) order_[v] = next_++;
+    for (int i = lo; i < hi; ++i) order_[members_[i]] = next_++;
     return add_node(begin, next_, -1, -1);
   };
-  if (static_cast<int>(vs.size()) <= kLeafSize || depth > 60) return leaf(vs);
+  if (hi - lo <= kLeafSize || depth > 60) return leaf();
   // Members of the part carry its id; a BFS marks those it visits with -id.
   const int id = ++next_part_;
-  for (int v : vs) part_[v] = id;
-  std::vector<int> sizes, reached;
+  for (int i = lo; i < hi; ++i) part_[members_[i]] = id;
   if (hint >= 0) {
-    bfs(hint, id, reached, sizes);
+    bfs(hint, id);
   } else {
     // Pseudo-peripheral root: the last vertex a BFS from anywhere reaches.
-    bfs(vs.front(), id, reached, sizes);
-    const int far = reached.back();
-    for (int v : reached) part_[v] = id;
-    bfs(far, id, reached, sizes);
+    bfs(members_[lo], id);
+    const int far = queue_[reached_ - 1];
+    for (int i = 0; i < reached_; ++i) part_[queue_[i]] = id;
+    bfs(far, id);
   }
-  if (reached.size() < vs.size()) {
-    // Several components: each is dissected on its own, under a node with no unknowns.
-    std::vector<int> rest;
-    for (int v : vs) {
-      if (part_[v] == id) rest.push_back(v);
+  const int reached = reached_;
+  if (lo + reached < hi) {
+    // Several components: the reached one first, then the rest, each dissected on its own
+    // under a node with no unknowns.
+    int w = lo + reached;
+    for (int i = lo; i < hi; ++i) {
+      if (part_[members_[i]] == id) spare_[w++] = members_[i];
     }
-    const int a = dissect(std::move(reached), depth + 1, -1);
-    const int b = dissect(std::move(rest), depth + 1, -1);
+    std::copy(queue_.begin(), queue_.begin() + reached, members_.begin() + lo);
+    std::copy(spare_.begin() + lo + reached, spare_.begin() + hi, members_.begin() + lo + reached);
+    const int a = dissect(lo, lo + reached, depth + 1, -1);
+    const int b = dissect(lo + reached, hi, depth + 1, -1);
     return add_node(next_, next_, a, b);
   }
   // The separator: the smallest level among those where the running count lies between 35%
   // and 65% (balanced halves, short cut).
   int cut = -1;
-  const long long total = static_cast<long long>(reached.size());
+  const long long total = reached;
   long long acc = 0;
-  for (int l = 0; l < static_cast<int>(sizes.size()); ++l) {
+  for (int l = 0; l < static_cast<int>(sizes_.size()); ++l) {
     const long long before = acc;
-    acc += sizes[l];
+    acc += sizes_[l];
     const bool balanced = 100 * before <= 65 * total && 100 * acc >= 35 * total;
-    if (balanced && (cut < 0 || sizes[l] < sizes[cut])) cut = l;
+    if (balanced && (cut < 0 || sizes_[l] < sizes_[cut])) cut = l;
   }
-  if (cut <= 0 || cut + 1 >= static_cast<int>(sizes.size())) return leaf(reached);
-  std::vector<int> low, high, separator;
-  // Roots for the halves: the last vertex the BFS reached on either side next to the
-  // separator, an end of the front (saves a pseudo-peripheral search per part).
-  int low_hint = -1, high_hint = -1;
-  for (int v : reached) {
-    const int l = level_[v];
-    (l < cut ? low : l > cut ? high : separator).push_back(v);
-    if (l == cut - 1) low_hint = v;
-    if (l == cut + 1) high_hint = v;
+  if (cut <= 0 || cut + 1 >= static_cast<int>(sizes_.size())) {
+    std::copy(queue_.begin(), queue_.begin() + reached, members_.begin() + lo);  // BFS order
+    return leaf();
   }
-  const int a = dissect(std::move(low), depth + 1, low_hint);
-  const int b = dissect(std::move(high), depth + 1, high_hint);
+  // BFS order is level order: levels below the cut, the cut, then above. Rearranged as low
+  // half, high half, separator. Roots for the halves: the last vertex the BFS reached on
+  // either side next to the separator, an end of the front (saves a pseudo-peripheral search
+  // per part).
+  int n_low = 0;
+  for (int l = 0; l < cut; ++l) n_low += sizes_[l];
+  const int n_sep = sizes_[cut];
+  const int n_high = reached - n_low - n_sep;
+  const int low_hint = queue_[n_low - 1];
+  const int high_hint = queue_[n_low + n_sep + sizes_[cut + 1] - 1];
+  std::copy(queue_.begin(), queue_.begin() + n_low, members_.begin() + lo);
+  std::copy(queue_.begin() + n_low + n_sep, queue_.begin() + reached,
+            members_.begin() + lo + n_low);
+  std::copy(queue_.begin() + n_low, queue_.begin() + n_low + n_sep,
+            members_.begin() + lo + n_low + n_high);
+  const int a = dissect(lo, lo + n_low, depth + 1, low_hint);
+  const int b = dissect(lo + n_low, lo + n_low + n_high, depth + 1, high_hint);
   const int begin = next_;
-  for (int v : separator) order_[v] = next_++;
+  for (int i = lo + n_low + n_high; i < hi; ++i) order_[members_[i]] = next_++;
   return add_node(begin, next_, a, b);
 }
 
@@ -271,9 +321,6 @@ void FrontalCholesky::factorize(const LaplacianGraph& g) {
   }
 }
 
-// Both sweeps run column by column over each node's stored block [L11; L21] (f x s), on a
-// small dense copy w of the front's rows (own unknowns, then boundary) for every right-hand
-// side: a handful of columns does not pay for blocked kernels.
 void FrontalCholesky::solve(double* b, int k) {
   const int m = size();
   rhs_.resize(static_cast<size_t>(m) * k);
@@ -281,6 +328,31 @@ void FrontalCholesky::solve(double* b, int k) {
     const size_t col = static_cast<size_t>(d) * m;
     for (int u = 0; u < m; ++u) rhs_[col + order_[u]] = b[col + u];
   }
+  for (int d = 0; d < k;) {
+    double* x = rhs_.data() + static_cast<size_t>(d) * m;
+    const int take = std::min(3, k - d);
+    if (take == 3) {
+      solve_columns<3>(x);
+    } else if (take == 2) {
+      solve_columns<2>(x);
+    } else {
+      solve_columns<1>(x);
+    }
+    d += take;
+  }
+  for (int d = 0; d < k; ++d) {
+    const size_t col = static_cast<size_t>(d) * m;
+    for (int u = 0; u < m; ++u) b[col + u] = rhs_[col + order_[u]];
+  }
+}
+
+// Both sweeps run column by column over each node's stored block [L11; L21] (f x s) on a
+// small dense copy w of the front's rows (own unknowns, then boundary), K right-hand sides
+// interleaved so that each pass over the factor serves all of them: a handful of columns does
+// not pay for blocked kernels.
+template <int K>
+void FrontalCholesky::solve_columns(double* x) {
+  const size_t m = order_.size();
   // Forward: L y = b, node by node in postorder.
   for (const Node& nd : nodes_) {
     const int s = nd.end - nd.begin;
@@ -288,20 +360,26 @@ void FrontalCholesky::solve(double* b, int k) {
     const int f = s + nd.bound_end - nd.bound_begin;
     const int* bound = bound_.data() + nd.bound_begin;
     const double* l = factor_.data() + nd.factor;
-    scratch_.resize(static_cast<size_t>(f));
+    scratch_.resize(static_cast<size_t>(f) * K);
     double* w = scratch_.data();
-    for (int d = 0; d < k; ++d) {
-      double* x = rhs_.data() + static_cast<size_t>(d) * m;
-      std::copy(x + nd.begin, x + nd.end, w);
-      std::fill(w + s, w + f, 0.0);
-      for (int c = 0; c < s; ++c) {
-        const double* lc = l + static_cast<size_t>(c) * f;
-        const double v = w[c] / lc[c];
-        w[c] = v;
-        for (int r = c + 1; r < f; ++r) w[r] -= lc[r] * v;
+    for (int r = 0; r < s; ++r) {
+      for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + nd.begin + r];
+    }
+    std::fill(w + s * K, w + f * K, 0.0);
+    for (int c = 0; c < s; ++c) {
+      const double* lc = l + static_cast<size_t>(c) * f;
+      double v[K];
+      for (int d = 0; d < K; ++d) v[d] = w[c * K + d] /= lc[c];
+      for (int r = c + 1; r < f; ++r) {
+        const double lr = lc[r];
+        for (int d = 0; d < K; ++d) w[r * K + d] -= lr * v[d];
       }
-      std::copy(w, w + s, x + nd.begin);
-      for (int r = s; r < f; ++r) x[bound[r - s]] += w[r];
+    }
+    for (int r = 0; r < s; ++r) {
+      for (int d = 0; d < K; ++d) x[d * m + nd.begin + r] = w[r * K + d];
+    }
+    for (int r = s; r < f; ++r) {
+      for (int d = 0; d < K; ++d) x[d * m + bound[r - s]] += w[r * K + d];
     }
   }
   // Backward: L^T x = y, in reverse.
@@ -312,24 +390,27 @@ void FrontalCholesky::solve(double* b, int k) {
     const int f = s + nd.bound_end - nd.bound_begin;
     const int* bound = bound_.data() + nd.bound_begin;
     const double* l = factor_.data() + nd.factor;
-    scratch_.resize(static_cast<size_t>(f));
+    scratch_.resize(static_cast<size_t>(f) * K);
     double* w = scratch_.data();
-    for (int d = 0; d < k; ++d) {
-      double* x = rhs_.data() + static_cast<size_t>(d) * m;
-      std::copy(x + nd.begin, x + nd.end, w);
-      for (int r = s; r < f; ++r) w[r] = x[bound[r - s]];
-      for (int c = s - 1; c >= 0; --c) {
-        const double* lc = l + static_cast<size_t>(c) * f;
-        double t = w[c];
-        for (int r = c + 1; r < f; ++r) t -= lc[r] * w[r];
-        w[c] = t / lc[c];
-      }
-      std::copy(w, w + s, x + nd.begin);
+    for (int r = 0; r < s; ++r) {
+      for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + nd.begin + r];
     }
-  }
-  for (int d = 0; d < k; ++d) {
-    const size_t col = static_cast<size_t>(d) * m;
-    for (int u = 0; u < m; ++u) b[col + u] = rhs_[col + order_[u]];
+    for (int r = s; r < f; ++r) {
+      for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + bound[r - s]];
+    }
+    for (int c = s - 1; c >= 0; --c) {
+      const double* lc = l + static_cast<size_t>(c) * f;
+      double t[K];
+      for (int d = 0; d < K; ++d) t[d] = w[c * K + d];
+      for (int r = c + 1; r < f; ++r) {
+        const double lr = lc[r];
+        for (int d = 0; d < K; ++d) t[d] -= lr * w[r * K + d];
+      }
+      for (int d = 0; d < K; ++d) w[c * K + d] = t[d] / lc[c];
+    }
+    for (int r = 0; r < s; ++r) {
+      for (int d = 0; d < K; ++d) x[d * m + nd.begin + r] = w[r * K + d];
+    }
   }
 }
 

@@ -40,14 +40,19 @@ class FrontalCholesky {
   };
 
   void order(const LaplacianGraph& g);
-  int dissect(std::vector<int> vs, int depth, int hint);
-  void bfs(int root, int id, std::vector<int>& queue, std::vector<int>& sizes);
+  template <int K>
+  void solve_columns(double* x);  ///< K columns of size() values, in the new numbering
+  int dissect(int lo, int hi, int depth, int hint);
+  void bfs(int root, int id);
   int add_node(int begin, int end, int c0, int c1);
 
   const LaplacianGraph* g_ = nullptr;
   std::vector<int> order_;    ///< new index of every unknown
   std::vector<int> inverse_;  ///< unknown at every new index
   std::vector<int> part_, level_;
+  std::vector<int> members_, spare_;  ///< the parts, as ranges; scratch of the same size
+  std::vector<int> queue_, sizes_;    ///< the last BFS: visiting order, vertices per level
+  int reached_ = 0;                   ///< how many it visited
   int next_ = 0, next_part_ = 0;
   std::vector<Node> nodes_;  ///< in postorder (children first)
   std::vector<int> bound_;   ///< boundary index lists of all nodes, in the new numbering
