@@ -510,7 +510,11 @@ Response handle_batch(std::string_view body, const ApiConfig& config) {
   work();
   for (auto& t : pool) t.join();
   // Results are already serialised; splice them instead of re-parsing.
-  std::string out = "{\"results\":[";
+  size_t size = 16;
+  for (const auto& part : parts) size += part.size() + 1;
+  std::string out;
+  out.reserve(size);
+  out += "{\"results\":[";
   for (size_t i = 0; i < parts.size(); ++i) {
     if (i) out += ',';
     out += parts[i];

@@ -206,7 +206,7 @@ struct HttpServer::Impl {
     }
   }
 
-  static void reply(httplib::Response& res, const api::Response& out) {
+  static void reply(httplib::Response& res, api::Response out) {
     res.status = out.status;
     set_body(res, out);
   }
@@ -215,12 +215,17 @@ struct HttpServer::Impl {
   // type is exactly application/json or image/svg+xml when the client accepts br, which every
   // browser does: a 10,000-face result then takes seconds to compress. The same types with
   // their (standard) charset parameter are not compressed.
-  static void set_body(httplib::Response& res, const api::Response& out) {
+  // The body is moved, not copied (this cpp-httplib has no set_content for an rvalue): a
+  // batch answer is about a megabyte.
+  static void set_body(httplib::Response& res, api::Response& out) {
     const std::string& type = out.content_type;
+    res.body = std::move(out.body);
+    auto old = res.headers.equal_range("Content-Type");
+    res.headers.erase(old.first, old.second);
     if (type == "application/json" || type == "image/svg+xml") {
-      res.set_content(out.body, type + "; charset=utf-8");
+      res.set_header("Content-Type", type + "; charset=utf-8");
     } else {
-      res.set_content(out.body, type);
+      res.set_header("Content-Type", type);
     }
   }
 
