@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -55,15 +56,59 @@ std::vector<Vec3> lens(const std::vector<int>& sides) {
   return out;
 }
 
-// Buffers of one solve, kept per thread: large patches otherwise spend much of their time
-// faulting in freshly allocated pages. Dropped after a solve above kKeepUnknowns so a rare
-// huge patch does not pin its memory.
+// Buffers of one solve. Freshly allocated pages cost about as much as the factorisation on
+// this kind of VM, so a few workspaces are kept in a process-wide pool and reused by whichever
+// thread solves next; the pool is bounded (the server runs many HTTP threads but computes on
+// a few at once), and a workspace that served a huge patch is dropped, not kept.
 struct Workspace {
-  static constexpr int kKeepUnknowns = 40000;
   std::vector<int> unknown, fill;
   detail::LaplacianGraph graph;
   std::vector<double> rhs;
   detail::FrontalCholesky solver;
+};
+
+class WorkspacePool {
+ public:
+  static constexpr size_t kMaxKept = 4;
+  static constexpr int kKeepUnknowns = 16384;  // a 128 x 128 grid: a few MB of factor
+
+  std::unique_ptr<Workspace> acquire() {
+    {
+      std::lock_guard lock(mu_);
+      if (!free_.empty()) {
+        auto ws = std::move(free_.back());
+        free_.pop_back();
+        return ws;
+      }
+    }
+    return std::make_unique<Workspace>();
+  }
+  void release(std::unique_ptr<Workspace> ws) {
+    if (ws->solver.size() > kKeepUnknowns) return;
+    std::lock_guard lock(mu_);
+    if (free_.size() < kMaxKept) free_.push_back(std::move(ws));
+  }
+
+ private:
+  std::mutex mu_;
+  std::vector<std::unique_ptr<Workspace>> free_;
+};
+
+// A workspace for the duration of one call, back to the pool on every exit path.
+class Lease {
+ public:
+  Lease() : ws_(pool().acquire()) {}
+  ~Lease() { pool().release(std::move(ws_)); }
+  Lease(const Lease&) = delete;
+  Lease& operator=(const Lease&) = delete;
+  Workspace& operator*() { return *ws_; }
+
+ private:
+  static WorkspacePool& pool() {
+    static WorkspacePool p;
+    return p;
+  }
+  std::unique_ptr<Workspace> ws_;
 };
 
 }  // namespace
@@ -104,9 +149,8 @@ Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides,
 }
 
 std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec3>& boundary) {
-  thread_local std::unique_ptr<Workspace> held;
-  if (!held) held = std::make_unique<Workspace>();
-  Workspace& ws = *held;
+  Lease lease;
+  Workspace& ws = *lease;
   const int nv = topology.num_vertices;
   std::vector<Vec3> pos(nv, Vec3{0, 0, 0});
   // unknown[v] = index among interior vertices, or -1 for boundary vertices.
@@ -175,7 +219,6 @@ std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec
     if (u < 0) continue;
     for (int d = 0; d < k; ++d) pos[v][dims[d]] = ws.rhs[static_cast<size_t>(d) * m + u];
   }
-  if (m > Workspace::kKeepUnknowns) held.reset();
   return pos;
 }
 
