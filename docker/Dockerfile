@@ -32,5 +32,5 @@ ENV SPDLOG_LEVEL=info
 HEALTHCHECK --interval=10s --timeout=2s --start-period=5s --retries=3 \
   CMD curl -fsS http://127.0.0.1:8080/healthz || exit 1
 # 0.0.0.0: reachable from the load balancer's network; the replica flags of tests/deploy.
-ENTRYPOINT ["quadpatch-server", "--host", "0.0.0.0", "--port", "8080", "--threads", "8", \
+ENTRYPOINT ["quadpatch-server", "--host", "0.0.0.0", "--port", "8080", \
             "--static-dir", "/srv/quadpatch/web"]

@@ -2,7 +2,7 @@
 # ports. From the repository root:
 #   docker compose -f docker/compose.yaml up --build
 #   curl -s localhost:8080/v1/quadrangulate -H 'Content-Type: application/json' -d '{"sides":[3,5,2,4]}'
-# The replicas keep the image's ENTRYPOINT flags (--host 0.0.0.0 --port 8080 --threads 8
+# The replicas keep the image's ENTRYPOINT flags (--host 0.0.0.0 --port 8080
 # --static-dir /srv/quadpatch/web); nginx uses docker/nginx.conf unchanged.
 
 x-replica: &replica

@@ -77,7 +77,7 @@ const Setting kSettings[] = {
        if (e.empty()) c.port = static_cast<int>(n);
        return e;
      }},
-    {"--threads", "QP_THREADS", "HTTP worker threads, one per open connection (default 32)",
+    {"--threads", "QP_THREADS", "HTTP worker threads, one per open connection (default 128)",
      [](ServerConfig& c, const std::string& v) {
        long long n = 0;
        auto e = set_int(n, v, 1, 1024, "threads");
