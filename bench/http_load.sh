@@ -4,12 +4,11 @@
 #  2. a 200-patch /v1/batch of the random set (bench_inputs.txt), timed REPS times;
 #  3. the server's peak resident memory (VmHWM) after both.
 # Usage: bench/http_load.sh [BIN_DIR] [extra server flags...]
-# Env: PORT (default 18473), DURATION (default 10), CONNECTIONS (64), WRK_THREADS (2), REPS (20).
+# Env: PORT (default: a free loopback port), DURATION (default 10), CONNECTIONS (64), WRK_THREADS (2), REPS (20).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin="${1:-build/bin}"
 shift || true
-port="${PORT:-18473}"
 duration="${DURATION:-10}"
 connections="${CONNECTIONS:-64}"
 wrk_threads="${WRK_THREADS:-2}"
@@ -23,13 +22,16 @@ cleanup() {
 }
 trap cleanup EXIT
 
-SPDLOG_LEVEL=warn "$bin/quadpatch-server" --host "$host" --port "$port" "$@" >"$tmp/server.log" 2>&1 &
-server_pid=$!
-for _ in $(seq 1 100); do
-  curl -fsS "http://$host:$port/healthz" >/dev/null 2>&1 && break
-  sleep 0.1
-done
-curl -fsS "http://$host:$port/healthz" >/dev/null
+source tests/lib/server.sh
+if [ -n "${PORT:-}" ]; then
+  SPDLOG_LEVEL=warn "$bin/quadpatch-server" --host "$host" --port "$PORT" "$@" >"$tmp/server.log" 2>&1 &
+  server_pid=$!
+  port=$PORT
+  wait_healthy "$port" "$server_pid" || { cat "$tmp/server.log"; exit 1; }
+else
+  SPDLOG_LEVEL=warn start_server "$tmp/server.log" "$bin/quadpatch-server" --host "$host" "$@"
+  port=$server_port
+fi
 
 # CPU seconds (user + system) the server has used so far.
 server_cpu() {

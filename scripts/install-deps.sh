@@ -6,7 +6,7 @@ packages=(
   build-essential cmake pkg-config git ca-certificates
   libcpp-httplib-dev nlohmann-json3-dev libopenmesh-dev libglpk-dev libeigen3-dev
   libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
-  curl jq wrk clang-format
+  curl jq wrk clang-format iproute2
   chromium fonts-dejavu-core
   clang libclang-rt-14-dev nginx
 )

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <fstream>
 #include <mutex>
 #include <optional>
@@ -86,25 +87,44 @@ api::Response transport_error(int status, bool headers_read, const std::string& 
 }
 
 // Counts the requests computing now; acquire() waits for a free slot.
+// At most n holders at once, granted in arrival order: a released slot is handed straight to
+// the longest waiter (one wake-up, no barging), so under a burst no request waits through
+// more than its share of turns (a plain condition variable lets newcomers and arbitrary
+// waiters win, which shows as a long latency tail).
+constexpr int kListenBacklog = 1024;
+
 class ComputeSlots {
  public:
   explicit ComputeSlots(unsigned n) : free_(n) {}
   void acquire() {
     std::unique_lock lock(mutex_);
-    freed_.wait(lock, [this] { return free_ > 0; });
-    --free_;
+    if (free_ > 0 && waiting_.empty()) {
+      --free_;
+      return;
+    }
+    Waiter me;
+    waiting_.push_back(&me);
+    me.turn.wait(lock, [&me] { return me.granted; });
   }
   void release() {
-    {
-      std::lock_guard lock(mutex_);
+    std::lock_guard lock(mutex_);
+    if (waiting_.empty()) {
       ++free_;
+      return;
     }
-    freed_.notify_one();
+    Waiter* next = waiting_.front();
+    waiting_.pop_front();
+    next->granted = true;
+    next->turn.notify_one();  // under the lock: `next` lives on its waiter's stack
   }
 
  private:
+  struct Waiter {
+    std::condition_variable turn;
+    bool granted = false;
+  };
   std::mutex mutex_;
-  std::condition_variable freed_;
+  std::deque<Waiter*> waiting_;
   unsigned free_;
 };
 
@@ -131,6 +151,7 @@ struct HttpServer::Impl {
   std::atomic<std::uint64_t> next_id{0};
   std::atomic<bool> stop_requested{false};
   std::atomic<bool> in_listen{false};
+  socket_t listen_socket = INVALID_SOCKET;
 
   explicit Impl(ServerConfig c)
       : config(std::move(c)),
@@ -241,6 +262,14 @@ struct HttpServer::Impl {
     svr.set_keep_alive_timeout(std::max<time_t>(
         1, std::chrono::duration_cast<std::chrono::seconds>(config.keep_alive_timeout).count()));
     svr.set_keep_alive_max_count(config.keep_alive_max);
+    // The listening socket: SO_REUSEADDR (restart at once after a crash) but not the library
+    // default SO_REUSEPORT, which would let a second server silently share the port. The
+    // socket is remembered so that bind() can lift the library's listen backlog of 5.
+    svr.set_socket_options([this](socket_t sock) {
+      int yes = 1;
+      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+      listen_socket = sock;
+    });
 
     svr.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       t_request.started = true;
@@ -376,8 +405,16 @@ void HttpServer::add_route(std::string method, std::string path, api::RouteHandl
 
 int HttpServer::bind() {
   auto& c = impl_->config;
-  if (c.port == 0) return impl_->svr.bind_to_any_port(c.host);
-  return impl_->svr.bind_to_port(c.host, c.port) ? c.port : -1;
+  const int port = c.port == 0 ? impl_->svr.bind_to_any_port(c.host)
+                               : (impl_->svr.bind_to_port(c.host, c.port) ? c.port : -1);
+  // cpp-httplib listens with a backlog of 5: a burst of new connections (clients opening
+  // their pools, keep-alive connections recycled under load) overflows it and the dropped
+  // handshakes are retried by the clients a second later. Listening again on the bound
+  // socket only raises the backlog (the kernel caps it at net.core.somaxconn).
+  if (port >= 0 && impl_->listen_socket != INVALID_SOCKET) {
+    ::listen(impl_->listen_socket, kListenBacklog);
+  }
+  return port;
 }
 
 bool HttpServer::listen() {

@@ -251,6 +251,18 @@ wait "$server_pid"
 check "SIGINT exits 0" test $? -eq 0
 server_pid=""
 
+# --- the listening socket ---
+start_server "$tmp/server3.log"
+# The listen backlog is raised above cpp-httplib's 5 (ss shows it as Send-Q of a listener).
+backlog=$(ss -Hltn "sport = :$port_number" | awk '{print $3}' | head -1)
+check "listen backlog is at least 128 (got ${backlog:-none})" test "${backlog:-0}" -ge 128
+# A second server cannot share the port (no SO_REUSEPORT): it exits 1 and says why.
+"$bin" --host 127.0.0.1 --port "$port_number" >"$tmp/second.log" 2>&1
+check "second server on a taken port exits 1" test $? -eq 1
+check "second server explains" grep -q 'cannot listen' "$tmp/second.log"
+check "first server still answers" curl -sf "$base/healthz" -o /dev/null
+stop_server
+
 # --- configuration errors ---
 "$bin" --port 70000 >/dev/null 2>"$tmp/err"
 check "bad port exits 2" test $? -eq 2
