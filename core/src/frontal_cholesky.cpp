@@ -207,11 +207,40 @@ int FrontalCholesky::dissect(int lo, int hi, int depth, int hint) {
   return add_node(begin, next_, a, b);
 }
 
-void FrontalCholesky::factorize(const LaplacianGraph& g) {
+void FrontalCholesky::factorize(const LaplacianGraph& g) { factorize_impl(g, nullptr, 0); }
+
+void FrontalCholesky::factorize_and_solve(const LaplacianGraph& g, double* b, int k) {
+  factorize_impl(g, b, k);
+  for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) sweep_node(*it, false, k);
+  unpermute(b, k);
+}
+
+void FrontalCholesky::permute(const double* b, int k) {
+  const int m = size();
+  rhs_.resize(static_cast<size_t>(m) * k);
+  for (int d = 0; d < k; ++d) {
+    const size_t col = static_cast<size_t>(d) * m;
+    for (int u = 0; u < m; ++u) rhs_[col + order_[u]] = b[col + u];
+  }
+}
+
+void FrontalCholesky::unpermute(double* b, int k) const {
+  const int m = size();
+  for (int d = 0; d < k; ++d) {
+    const size_t col = static_cast<size_t>(d) * m;
+    for (int u = 0; u < m; ++u) b[col + u] = rhs_[col + order_[u]];
+  }
+}
+
+// `b` non-null: also runs the forward sweep on those right-hand sides (permuted into rhs_ once
+// the numbering is known), node by node right after each node's factorisation, while its
+// block is still in cache.
+void FrontalCholesky::factorize_impl(const LaplacianGraph& g, const double* b, int k) {
   g_ = &g;
   order(g);
   const int m = g.size();
   const int num_nodes = static_cast<int>(nodes_.size());
+  if (b != nullptr) permute(b, k);
 
   // Boundaries: the later unknowns a node's front couples, from its own rows and its
   // children's boundaries; and the factor storage, (s + |B|) x s per node.
@@ -318,99 +347,96 @@ void FrontalCholesky::factorize(const LaplacianGraph& g) {
     if (stack_.size() < need) stack_.resize(std::max(need, 2 * stack_.size()));
     std::copy(upd, upd + static_cast<size_t>(nb) * nb, stack_.data() + stack_size_);
     stack_size_ = need;
+    if (b != nullptr) sweep_node(nd, true, k);
   }
 }
 
 void FrontalCholesky::solve(double* b, int k) {
-  const int m = size();
-  rhs_.resize(static_cast<size_t>(m) * k);
-  for (int d = 0; d < k; ++d) {
-    const size_t col = static_cast<size_t>(d) * m;
-    for (int u = 0; u < m; ++u) rhs_[col + order_[u]] = b[col + u];
-  }
+  permute(b, k);
+  for (const Node& nd : nodes_) sweep_node(nd, true, k);
+  for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) sweep_node(*it, false, k);
+  unpermute(b, k);
+}
+
+void FrontalCholesky::sweep_node(const Node& nd, bool forward, int k) {
+  if (nd.end == nd.begin) return;
+  double* x = rhs_.data();
+  const size_t m = order_.size();
   for (int d = 0; d < k;) {
-    double* x = rhs_.data() + static_cast<size_t>(d) * m;
     const int take = std::min(3, k - d);
+    double* xd = x + d * m;
     if (take == 3) {
-      solve_columns<3>(x);
+      forward ? forward_node<3>(nd, xd) : backward_node<3>(nd, xd);
     } else if (take == 2) {
-      solve_columns<2>(x);
+      forward ? forward_node<2>(nd, xd) : backward_node<2>(nd, xd);
     } else {
-      solve_columns<1>(x);
+      forward ? forward_node<1>(nd, xd) : backward_node<1>(nd, xd);
     }
     d += take;
   }
-  for (int d = 0; d < k; ++d) {
-    const size_t col = static_cast<size_t>(d) * m;
-    for (int u = 0; u < m; ++u) b[col + u] = rhs_[col + order_[u]];
+}
+
+// Both sweeps run column by column over a node's stored block [L11; L21] (f x s) on a small
+// dense copy w of the front's rows (own unknowns, then boundary), K right-hand sides
+// interleaved so that each pass over the factor serves all of them: a handful of columns does
+// not pay for blocked kernels. `x` holds K columns of size() values (new numbering).
+template <int K>
+void FrontalCholesky::forward_node(const Node& nd, double* x) {
+  const size_t m = order_.size();
+  const int s = nd.end - nd.begin;
+  const int f = s + nd.bound_end - nd.bound_begin;
+  const int* bound = bound_.data() + nd.bound_begin;
+  const double* l = factor_.data() + nd.factor;
+  scratch_.resize(static_cast<size_t>(f) * K);
+  double* w = scratch_.data();
+  for (int r = 0; r < s; ++r) {
+    for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + nd.begin + r];
+  }
+  std::fill(w + s * K, w + f * K, 0.0);
+  for (int c = 0; c < s; ++c) {
+    const double* lc = l + static_cast<size_t>(c) * f;
+    double v[K];
+    for (int d = 0; d < K; ++d) v[d] = w[c * K + d] /= lc[c];
+    for (int r = c + 1; r < f; ++r) {
+      const double lr = lc[r];
+      for (int d = 0; d < K; ++d) w[r * K + d] -= lr * v[d];
+    }
+  }
+  for (int r = 0; r < s; ++r) {
+    for (int d = 0; d < K; ++d) x[d * m + nd.begin + r] = w[r * K + d];
+  }
+  for (int r = s; r < f; ++r) {
+    for (int d = 0; d < K; ++d) x[d * m + bound[r - s]] += w[r * K + d];
   }
 }
 
-// Both sweeps run column by column over each node's stored block [L11; L21] (f x s) on a
-// small dense copy w of the front's rows (own unknowns, then boundary), K right-hand sides
-// interleaved so that each pass over the factor serves all of them: a handful of columns does
-// not pay for blocked kernels.
 template <int K>
-void FrontalCholesky::solve_columns(double* x) {
+void FrontalCholesky::backward_node(const Node& nd, double* x) {
   const size_t m = order_.size();
-  // Forward: L y = b, node by node in postorder.
-  for (const Node& nd : nodes_) {
-    const int s = nd.end - nd.begin;
-    if (s == 0) continue;
-    const int f = s + nd.bound_end - nd.bound_begin;
-    const int* bound = bound_.data() + nd.bound_begin;
-    const double* l = factor_.data() + nd.factor;
-    scratch_.resize(static_cast<size_t>(f) * K);
-    double* w = scratch_.data();
-    for (int r = 0; r < s; ++r) {
-      for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + nd.begin + r];
-    }
-    std::fill(w + s * K, w + f * K, 0.0);
-    for (int c = 0; c < s; ++c) {
-      const double* lc = l + static_cast<size_t>(c) * f;
-      double v[K];
-      for (int d = 0; d < K; ++d) v[d] = w[c * K + d] /= lc[c];
-      for (int r = c + 1; r < f; ++r) {
-        const double lr = lc[r];
-        for (int d = 0; d < K; ++d) w[r * K + d] -= lr * v[d];
-      }
-    }
-    for (int r = 0; r < s; ++r) {
-      for (int d = 0; d < K; ++d) x[d * m + nd.begin + r] = w[r * K + d];
-    }
-    for (int r = s; r < f; ++r) {
-      for (int d = 0; d < K; ++d) x[d * m + bound[r - s]] += w[r * K + d];
-    }
+  const int s = nd.end - nd.begin;
+  const int f = s + nd.bound_end - nd.bound_begin;
+  const int* bound = bound_.data() + nd.bound_begin;
+  const double* l = factor_.data() + nd.factor;
+  scratch_.resize(static_cast<size_t>(f) * K);
+  double* w = scratch_.data();
+  for (int r = 0; r < s; ++r) {
+    for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + nd.begin + r];
   }
-  // Backward: L^T x = y, in reverse.
-  for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
-    const Node& nd = *it;
-    const int s = nd.end - nd.begin;
-    if (s == 0) continue;
-    const int f = s + nd.bound_end - nd.bound_begin;
-    const int* bound = bound_.data() + nd.bound_begin;
-    const double* l = factor_.data() + nd.factor;
-    scratch_.resize(static_cast<size_t>(f) * K);
-    double* w = scratch_.data();
-    for (int r = 0; r < s; ++r) {
-      for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + nd.begin + r];
+  for (int r = s; r < f; ++r) {
+    for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + bound[r - s]];
+  }
+  for (int c = s - 1; c >= 0; --c) {
+    const double* lc = l + static_cast<size_t>(c) * f;
+    double t[K];
+    for (int d = 0; d < K; ++d) t[d] = w[c * K + d];
+    for (int r = c + 1; r < f; ++r) {
+      const double lr = lc[r];
+      for (int d = 0; d < K; ++d) t[d] -= lr * w[r * K + d];
     }
-    for (int r = s; r < f; ++r) {
-      for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + bound[r - s]];
-    }
-    for (int c = s - 1; c >= 0; --c) {
-      const double* lc = l + static_cast<size_t>(c) * f;
-      double t[K];
-      for (int d = 0; d < K; ++d) t[d] = w[c * K + d];
-      for (int r = c + 1; r < f; ++r) {
-        const double lr = lc[r];
-        for (int d = 0; d < K; ++d) t[d] -= lr * w[r * K + d];
-      }
-      for (int d = 0; d < K; ++d) w[c * K + d] = t[d] / lc[c];
-    }
-    for (int r = 0; r < s; ++r) {
-      for (int d = 0; d < K; ++d) x[d * m + nd.begin + r] = w[r * K + d];
-    }
+    for (int d = 0; d < K; ++d) w[c * K + d] = t[d] / lc[c];
+  }
+  for (int r = 0; r < s; ++r) {
+    for (int d = 0; d < K; ++d) x[d * m + nd.begin + r] = w[r * K + d];
   }
 }
 

@@ -24,9 +24,12 @@ class FrontalCholesky {
   /// Orders and factorises; throws std::runtime_error if the matrix is not positive definite.
   void factorize(const LaplacianGraph& g);
 
-  /// Solves A X = B in place; `b` holds k columns of size() values each (column-major, in the
-  /// graph's numbering).
+  /// Solves A X = B in place with the last factorisation; `b` holds k columns of size()
+  /// values each (column-major, in the graph's numbering).
   void solve(double* b, int k);
+
+  /// factorize(g) then solve(b, k), with the forward sweep run inside the factorisation.
+  void factorize_and_solve(const LaplacianGraph& g, double* b, int k);
 
   int size() const { return static_cast<int>(order_.size()); }
 
@@ -40,8 +43,14 @@ class FrontalCholesky {
   };
 
   void order(const LaplacianGraph& g);
+  void factorize_impl(const LaplacianGraph& g, const double* b, int k);
+  void permute(const double* b, int k);  ///< b (graph numbering) into rhs_ (new numbering)
+  void unpermute(double* b, int k) const;
+  void sweep_node(const Node& nd, bool forward, int k);  ///< on rhs_
   template <int K>
-  void solve_columns(double* x);  ///< K columns of size() values, in the new numbering
+  void forward_node(const Node& nd, double* x);
+  template <int K>
+  void backward_node(const Node& nd, double* x);
   int dissect(int lo, int hi, int depth, int hint);
   void bfs(int root, int id);
   int add_node(int begin, int end, int c0, int c1);

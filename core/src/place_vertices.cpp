@@ -212,8 +212,7 @@ std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec
     }
   }
 
-  ws.solver.factorize(g);
-  ws.solver.solve(ws.rhs.data(), k);
+  ws.solver.factorize_and_solve(g, ws.rhs.data(), k);
   for (int v = 0; v < nv; ++v) {
     const int u = unknown[v];
     if (u < 0) continue;

@@ -75,10 +75,15 @@ void expect_solves(LaplacianGraph g, int k, unsigned seed) {
   std::vector<double> x = b;
   chol.solve(x.data(), k);
   EXPECT_LT(residual(g, x, b, k), 1e-9) << "n " << g.size() << " k " << k;
-  // A second solve with the same factor gives the same answer.
+  // A second solve with the same factor gives the same answer, and so does the fused
+  // factorise-and-solve.
   std::vector<double> again = b;
   chol.solve(again.data(), k);
   EXPECT_EQ(x, again);
+  FrontalCholesky fused;
+  std::vector<double> y = b;
+  fused.factorize_and_solve(g, y.data(), k);
+  EXPECT_EQ(x, y);
 }
 
 TEST(FrontalCholesky, solves_grids_of_every_size) {
