@@ -149,8 +149,21 @@ void register_all(const std::string& set, const std::vector<Sides>& inputs) {
     benchmark::DoNotOptimize(qp::place_vertices(p.topology, *boundary));
     return 1;
   });
+  add("place_vertices_2threads", [](const Prepared& p) {
+    auto boundary = qp::boundary_positions(p.sides, {});
+    benchmark::DoNotOptimize(qp::place_vertices(p.topology, *boundary, 2));
+    return 1;
+  });
+  // "All of it" with the default options (a large patch's positions may use two threads),
+  // and the same on one thread.
   add("quadrangulate", [](const Prepared& p) {
     benchmark::DoNotOptimize(qp::quadrangulate(p.sides));
+    return 1;
+  });
+  add("quadrangulate_1thread", [](const Prepared& p) {
+    qp::QuadrangulateOptions opts;
+    opts.position_threads = 1;
+    benchmark::DoNotOptimize(qp::quadrangulate(p.sides, opts));
     return 1;
   });
   // The same with a warm selection cache (the API's default): the first pass fills it.

@@ -56,8 +56,8 @@ echo "load average before: $(cut -d" " -f1-3 /proc/loadavg)"
 echo
 echo "| connections | server threads | requests/s | p50 | p99 | requests | non-200 | socket errors |"
 echo "|---|---|---|---|---|---|---|---|"
-# 32 is the default; 8 shows what happens with fewer workers than connections.
-for server_threads in 8 32 64; do
+# 128 is the default; 8 and 32 show what happens with fewer workers than connections.
+for server_threads in 8 32 128; do
   start "$server_threads"
   curl -fsS -o /dev/null -H 'Content-Type: application/json' -d '{"sides":[8,6,4,10]}' "$url/v1/quadrangulate"
   run 1 1

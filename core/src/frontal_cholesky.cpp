@@ -4,7 +4,9 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <stdexcept>
+#include <thread>
 
 namespace qp::detail {
 namespace {
@@ -68,6 +70,31 @@ void partial_factor_small(double* lcols, double* upd, int s, int nb) {
       for (int i = j; i < f; ++i) dst[i - sh] -= l0[i] * a0;
     }
   }
+}
+
+// Graphs from this many unknowns up are eliminated on two threads when allowed (below it,
+// starting a thread costs more than it saves).
+constexpr int kParallelUnknowns = 2048;
+
+// Runs `first` on a new thread and `second` on this one; rethrows the first exception.
+template <class F1, class F2>
+void run_in_parallel(F1&& first, F2&& second) {
+  std::exception_ptr error;
+  std::thread other([&] {
+    try {
+      first();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  try {
+    second();
+  } catch (...) {
+    other.join();
+    throw;
+  }
+  other.join();
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace
@@ -211,7 +238,7 @@ void FrontalCholesky::factorize(const LaplacianGraph& g) { factorize_impl(g, nul
 
 void FrontalCholesky::factorize_and_solve(const LaplacianGraph& g, double* b, int k) {
   factorize_impl(g, b, k);
-  for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) sweep_node(*it, false, k);
+  backward(k);
   unpermute(b, k);
 }
 
@@ -245,14 +272,15 @@ void FrontalCholesky::factorize_impl(const LaplacianGraph& g, const double* b, i
   // Boundaries: the later unknowns a node's front couples, from its own rows and its
   // children's boundaries; and the factor storage, (s + |B|) x s per node.
   bound_.clear();
-  local_.assign(m, -1);
+  std::vector<int>& mark = lanes_[0].local;
+  mark.assign(m, -1);
   long long factor_size = 0;
   for (int t = 0; t < num_nodes; ++t) {
     Node& nd = nodes_[t];
     nd.bound_begin = static_cast<int>(bound_.size());
     auto add = [&](int j) {
-      if (j >= nd.end && local_[j] != t) {
-        local_[j] = t;
+      if (j >= nd.end && mark[j] != t) {
+        mark[j] = t;
         bound_.push_back(j);
       }
     };
@@ -271,106 +299,181 @@ void FrontalCholesky::factorize_impl(const LaplacianGraph& g, const double* b, i
     factor_size += (s + nd.bound_end - nd.bound_begin) * s;
   }
   factor_.resize(static_cast<size_t>(factor_size));
-  // Fronts in postorder. A front [F11 .; F21 F22] is kept in two pieces: its first s columns
-  // [F11; F21] are assembled and factorised where the factor is stored, F22 (which becomes the
-  // update matrix for the parent) in update_. Only lower triangles are read or written. The
-  // children's update matrices are the newest entries of a stack.
-  stack_size_ = 0;
-  stack_top_.clear();
-  for (int t = 0; t < num_nodes; ++t) {
-    const Node& nd = nodes_[t];
-    const int s = nd.end - nd.begin;
-    const int nb = nd.bound_end - nd.bound_begin;
-    const int f = s + nb;
-    double* lcols = factor_.data() + nd.factor;
-    for (int c = 0; c < s; ++c) std::fill(lcols + c * f + c, lcols + (c + 1) * f, 0.0);
-    if (update_.size() < static_cast<size_t>(nb) * nb) update_.resize(static_cast<size_t>(nb) * nb);
-    double* upd = update_.data();
-    for (int c = 0; c < nb; ++c) std::fill(upd + c * nb + c, upd + (c + 1) * nb, 0.0);
-    for (int i = 0; i < s; ++i) local_[nd.begin + i] = i;
-    for (int r = 0; r < nb; ++r) local_[bound_[nd.bound_begin + r]] = s + r;
-    // The matrix's own columns.
-    for (int i = 0; i < s; ++i) {
-      const int u = inverse_[nd.begin + i];
-      lcols[static_cast<size_t>(i) * f + i] = g.diagonal[u];
-      for (int k = g.start[u]; k < g.start[u + 1]; ++k) {
-        const int j = order_[g.adj[k]];
-        if (j < nd.begin) continue;  // eliminated below, arrives through an update
-        const int l = local_[j];
-        if (l > i) lcols[static_cast<size_t>(i) * f + l] = -1.0;
-      }
-    }
-    // Extend-add the children's updates. Local positions grow with the new numbering, so
-    // lower triangles stay lower.
-    int present[2];
-    int children = 0;
-    for (int c : nd.child) {
-      if (c >= 0) present[children++] = c;
-    }
-    for (int q = 0; q < children; ++q) {
-      const Node& ch = nodes_[present[q]];
-      const int cb = ch.bound_end - ch.bound_begin;
-      const double* u = stack_.data() + stack_top_[stack_top_.size() - children + q];
-      map_.resize(cb);
-      for (int r = 0; r < cb; ++r) map_[r] = local_[bound_[ch.bound_begin + r]];
-      for (int cc = 0; cc < cb; ++cc) {
-        // Column pc of the front lives in the factor block or, past s, in update_ (whose
-        // rows start at front row s).
-        const int pc = map_[cc];
-        double* dst =
-            pc < s ? lcols + static_cast<size_t>(pc) * f : upd + static_cast<size_t>(pc - s) * nb;
-        const int shift = pc < s ? 0 : s;
-        const double* col = u + static_cast<size_t>(cc) * cb;
-        for (int rr = cc; rr < cb; ++rr) dst[map_[rr] - shift] += col[rr];
-      }
-    }
-    if (children > 0) {
-      stack_size_ = static_cast<size_t>(stack_top_[stack_top_.size() - children]);
-      stack_top_.resize(stack_top_.size() - children);
-    }
-    // Partial factorisation: L11 L11^T = F11, L21 = F21 L11^-T, update = F22 - L21 L21^T.
-    if (s > 0 && f <= kSmallFront) {
-      partial_factor_small(lcols, upd, s, nb);
-    } else if (s > 0) {
-      Eigen::Map<Matrix> front_cols(lcols, f, s);
-      Eigen::Ref<Matrix> f11 = front_cols.topRows(s);
-      Eigen::LLT<Eigen::Ref<Matrix>> llt(f11);
-      if (llt.info() != Eigen::Success) not_positive_definite();
-      if (nb > 0) {
-        auto f21 = front_cols.bottomRows(nb);
-        f11.triangularView<Eigen::Lower>().adjoint().solveInPlace<Eigen::OnTheRight>(f21);
-        Eigen::Map<Matrix>(upd, nb, nb).selfadjointView<Eigen::Lower>().rankUpdate(f21, -1.0);
-      }
-    }
-    stack_top_.push_back(static_cast<long long>(stack_size_));
-    const size_t need = stack_size_ + static_cast<size_t>(nb) * nb;
-    if (stack_.size() < need) stack_.resize(std::max(need, 2 * stack_.size()));
-    std::copy(upd, upd + static_cast<size_t>(nb) * nb, stack_.data() + stack_size_);
-    stack_size_ = need;
-    if (b != nullptr) sweep_node(nd, true, k);
+  // Fronts in postorder. The two subtrees under the root are independent: on a large graph
+  // each is eliminated on its own thread (lane), then the root on this one. Elimination
+  // reads and writes only a node's own factor block and its lane, so the factor is the same
+  // either way.
+  const int root = num_nodes - 1;
+  const int a = nodes_[root].child[0], c = nodes_[root].child[1];
+  const bool split = threads_ > 1 && m >= kParallelUnknowns && a >= 0 && c >= 0;
+  Lane& lane0 = lanes_[0];
+  lane0.reset(m, b != nullptr ? rhs_.data() : nullptr);
+  if (!split) {
+    for (int t = 0; t < num_nodes; ++t) eliminate(t, lane0, k);
+    return;
   }
+  // The forward sweep then runs after the factorisation, in the serial order: summing the
+  // two subtrees' contributions to the root's rows in another order would change the last
+  // bits, and the answer must not depend on the thread count.
+  Lane& lane1 = lanes_[1];
+  lane1.reset(m, nullptr);
+  lane0.x = nullptr;
+  run_in_parallel(
+      [&] {
+        for (int t = 0; t <= a; ++t) eliminate(t, lane0, k);
+      },
+      [&] {
+        for (int t = a + 1; t <= c; ++t) eliminate(t, lane1, k);
+      });
+  // The second child's update joins the first's on lane 0's stack, as in the serial order.
+  const size_t nb = lane1.stack_size - static_cast<size_t>(lane1.stack_top.back());
+  lane0.stack_top.push_back(static_cast<long long>(lane0.stack_size));
+  lane0.reserve(lane0.stack_size + nb);
+  std::copy(lane1.stack.begin() + lane1.stack_top.back(),
+            lane1.stack.begin() + static_cast<long long>(lane1.stack_size),
+            lane0.stack.begin() + static_cast<long long>(lane0.stack_size));
+  lane0.stack_size += nb;
+  eliminate(root, lane0, k);
+  if (b != nullptr) {
+    for (const Node& nd : nodes_) sweep_node(nd, true, k, rhs_.data(), lane0.scratch);
+  }
+}
+
+void FrontalCholesky::Lane::reset(int m, double* rhs) {
+  local.assign(m, -1);
+  stack_size = 0;
+  stack_top.clear();
+  x = rhs;
+}
+
+void FrontalCholesky::Lane::reserve(size_t size) {
+  if (stack.size() < size) stack.resize(std::max(size, 2 * stack.size()));
+}
+
+// Eliminates node t: a front [F11 .; F21 F22] kept in two pieces, its first s columns
+// [F11; F21] assembled and factorised where the factor is stored, F22 (which becomes the
+// update matrix for the parent) in lane.update. Only lower triangles are read or written.
+// The children's update matrices are the newest entries of the lane's stack; this node's
+// goes on top. With lane.x set, the node's forward sweep follows.
+void FrontalCholesky::eliminate(int t, Lane& lane, int k) {
+  const LaplacianGraph& g = *g_;
+  std::vector<int>& local = lane.local;
+  std::vector<int>& map = lane.map;
+  const Node& nd = nodes_[t];
+  const int s = nd.end - nd.begin;
+  const int nb = nd.bound_end - nd.bound_begin;
+  const int f = s + nb;
+  double* lcols = factor_.data() + nd.factor;
+  for (int c = 0; c < s; ++c) std::fill(lcols + c * f + c, lcols + (c + 1) * f, 0.0);
+  if (lane.update.size() < static_cast<size_t>(nb) * nb)
+    lane.update.resize(static_cast<size_t>(nb) * nb);
+  double* upd = lane.update.data();
+  for (int c = 0; c < nb; ++c) std::fill(upd + c * nb + c, upd + (c + 1) * nb, 0.0);
+  for (int i = 0; i < s; ++i) local[nd.begin + i] = i;
+  for (int r = 0; r < nb; ++r) local[bound_[nd.bound_begin + r]] = s + r;
+  // The matrix's own columns.
+  for (int i = 0; i < s; ++i) {
+    const int u = inverse_[nd.begin + i];
+    lcols[static_cast<size_t>(i) * f + i] = g.diagonal[u];
+    for (int e = g.start[u]; e < g.start[u + 1]; ++e) {
+      const int j = order_[g.adj[e]];
+      if (j < nd.begin) continue;  // eliminated below, arrives through an update
+      const int l = local[j];
+      if (l > i) lcols[static_cast<size_t>(i) * f + l] = -1.0;
+    }
+  }
+  // Extend-add the children's updates. Local positions grow with the new numbering, so
+  // lower triangles stay lower.
+  int present[2];
+  int children = 0;
+  for (int c : nd.child) {
+    if (c >= 0) present[children++] = c;
+  }
+  for (int q = 0; q < children; ++q) {
+    const Node& ch = nodes_[present[q]];
+    const int cb = ch.bound_end - ch.bound_begin;
+    const double* u = lane.stack.data() + lane.stack_top[lane.stack_top.size() - children + q];
+    map.resize(cb);
+    for (int r = 0; r < cb; ++r) map[r] = local[bound_[ch.bound_begin + r]];
+    for (int cc = 0; cc < cb; ++cc) {
+      // Column pc of the front lives in the factor block or, past s, in lane.update (whose
+      // rows start at front row s).
+      const int pc = map[cc];
+      double* dst =
+          pc < s ? lcols + static_cast<size_t>(pc) * f : upd + static_cast<size_t>(pc - s) * nb;
+      const int shift = pc < s ? 0 : s;
+      const double* col = u + static_cast<size_t>(cc) * cb;
+      for (int rr = cc; rr < cb; ++rr) dst[map[rr] - shift] += col[rr];
+    }
+  }
+  if (children > 0) {
+    lane.stack_size = static_cast<size_t>(lane.stack_top[lane.stack_top.size() - children]);
+    lane.stack_top.resize(lane.stack_top.size() - children);
+  }
+  // Partial factorisation: L11 L11^T = F11, L21 = F21 L11^-T, update = F22 - L21 L21^T.
+  if (s > 0 && f <= kSmallFront) {
+    partial_factor_small(lcols, upd, s, nb);
+  } else if (s > 0) {
+    Eigen::Map<Matrix> front_cols(lcols, f, s);
+    Eigen::Ref<Matrix> f11 = front_cols.topRows(s);
+    Eigen::LLT<Eigen::Ref<Matrix>> llt(f11);
+    if (llt.info() != Eigen::Success) not_positive_definite();
+    if (nb > 0) {
+      auto f21 = front_cols.bottomRows(nb);
+      f11.triangularView<Eigen::Lower>().adjoint().solveInPlace<Eigen::OnTheRight>(f21);
+      Eigen::Map<Matrix>(upd, nb, nb).selfadjointView<Eigen::Lower>().rankUpdate(f21, -1.0);
+    }
+  }
+  lane.stack_top.push_back(static_cast<long long>(lane.stack_size));
+  const size_t need = lane.stack_size + static_cast<size_t>(nb) * nb;
+  lane.reserve(need);
+  std::copy(upd, upd + static_cast<size_t>(nb) * nb, lane.stack.data() + lane.stack_size);
+  lane.stack_size = need;
+  if (lane.x != nullptr) sweep_node(nd, true, k, lane.x, lane.scratch);
 }
 
 void FrontalCholesky::solve(double* b, int k) {
   permute(b, k);
-  for (const Node& nd : nodes_) sweep_node(nd, true, k);
-  for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) sweep_node(*it, false, k);
+  for (const Node& nd : nodes_) sweep_node(nd, true, k, rhs_.data(), lanes_[0].scratch);
+  backward(k);
   unpermute(b, k);
 }
 
-void FrontalCholesky::sweep_node(const Node& nd, bool forward, int k) {
-  if (nd.end == nd.begin) return;
+// The backward sweep, in reverse postorder. Below the root the two subtrees only read the
+// root's rows, so on a large graph they run on two threads, as in the factorisation.
+void FrontalCholesky::backward(int k) {
+  const int num_nodes = static_cast<int>(nodes_.size());
+  if (num_nodes == 0) return;
+  const int root = num_nodes - 1;
+  const int a = nodes_[root].child[0], c = nodes_[root].child[1];
   double* x = rhs_.data();
+  if (!(threads_ > 1 && size() >= kParallelUnknowns && a >= 0 && c >= 0)) {
+    for (int t = root; t >= 0; --t) sweep_node(nodes_[t], false, k, x, lanes_[0].scratch);
+    return;
+  }
+  sweep_node(nodes_[root], false, k, x, lanes_[0].scratch);
+  run_in_parallel(
+      [&] {
+        for (int t = a; t >= 0; --t) sweep_node(nodes_[t], false, k, x, lanes_[0].scratch);
+      },
+      [&] {
+        for (int t = c; t > a; --t) sweep_node(nodes_[t], false, k, x, lanes_[1].scratch);
+      });
+}
+
+void FrontalCholesky::sweep_node(const Node& nd, bool forward, int k, double* x,
+                                 std::vector<double>& scratch) {
+  if (nd.end == nd.begin) return;
   const size_t m = order_.size();
   for (int d = 0; d < k;) {
     const int take = std::min(3, k - d);
     double* xd = x + d * m;
     if (take == 3) {
-      forward ? forward_node<3>(nd, xd) : backward_node<3>(nd, xd);
+      forward ? forward_node<3>(nd, xd, scratch) : backward_node<3>(nd, xd, scratch);
     } else if (take == 2) {
-      forward ? forward_node<2>(nd, xd) : backward_node<2>(nd, xd);
+      forward ? forward_node<2>(nd, xd, scratch) : backward_node<2>(nd, xd, scratch);
     } else {
-      forward ? forward_node<1>(nd, xd) : backward_node<1>(nd, xd);
+      forward ? forward_node<1>(nd, xd, scratch) : backward_node<1>(nd, xd, scratch);
     }
     d += take;
   }
@@ -381,14 +484,14 @@ void FrontalCholesky::sweep_node(const Node& nd, bool forward, int k) {
 // interleaved so that each pass over the factor serves all of them: a handful of columns does
 // not pay for blocked kernels. `x` holds K columns of size() values (new numbering).
 template <int K>
-void FrontalCholesky::forward_node(const Node& nd, double* x) {
+void FrontalCholesky::forward_node(const Node& nd, double* x, std::vector<double>& scratch) {
   const size_t m = order_.size();
   const int s = nd.end - nd.begin;
   const int f = s + nd.bound_end - nd.bound_begin;
   const int* bound = bound_.data() + nd.bound_begin;
   const double* l = factor_.data() + nd.factor;
-  scratch_.resize(static_cast<size_t>(f) * K);
-  double* w = scratch_.data();
+  scratch.resize(static_cast<size_t>(f) * K);
+  double* w = scratch.data();
   for (int r = 0; r < s; ++r) {
     for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + nd.begin + r];
   }
@@ -411,14 +514,14 @@ void FrontalCholesky::forward_node(const Node& nd, double* x) {
 }
 
 template <int K>
-void FrontalCholesky::backward_node(const Node& nd, double* x) {
+void FrontalCholesky::backward_node(const Node& nd, double* x, std::vector<double>& scratch) {
   const size_t m = order_.size();
   const int s = nd.end - nd.begin;
   const int f = s + nd.bound_end - nd.bound_begin;
   const int* bound = bound_.data() + nd.bound_begin;
   const double* l = factor_.data() + nd.factor;
-  scratch_.resize(static_cast<size_t>(f) * K);
-  double* w = scratch_.data();
+  scratch.resize(static_cast<size_t>(f) * K);
+  double* w = scratch.data();
   for (int r = 0; r < s; ++r) {
     for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + nd.begin + r];
   }

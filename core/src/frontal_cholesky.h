@@ -33,6 +33,10 @@ class FrontalCholesky {
 
   int size() const { return static_cast<int>(order_.size()); }
 
+  /// Threads a factorisation or solve may use (default 1). With 2 or more, a large graph's
+  /// two top subtrees are eliminated, and swept back, on two threads; results are identical.
+  void set_threads(int threads) { threads_ = threads; }
+
  private:
   struct Node {
     int begin = 0, end = 0;   ///< its own unknowns, in the new numbering
@@ -42,15 +46,29 @@ class FrontalCholesky {
     long long factor = 0;  ///< offset of its (s + |B|) x s block [L11; L21] in factor_
   };
 
+  // The working state of one elimination thread.
+  struct Lane {
+    std::vector<double> update, stack, scratch;
+    std::vector<long long> stack_top;  ///< where each pending update matrix starts
+    std::size_t stack_size = 0;
+    std::vector<int> local;  ///< position of a new index in the current front
+    std::vector<int> map;    ///< a child's boundary as positions in its parent's front
+    double* x = nullptr;     ///< right-hand sides for the fused forward sweep, or null
+    void reset(int m, double* rhs);
+    void reserve(std::size_t size);
+  };
+
   void order(const LaplacianGraph& g);
   void factorize_impl(const LaplacianGraph& g, const double* b, int k);
+  void eliminate(int t, Lane& lane, int k);
+  void backward(int k);
   void permute(const double* b, int k);  ///< b (graph numbering) into rhs_ (new numbering)
   void unpermute(double* b, int k) const;
-  void sweep_node(const Node& nd, bool forward, int k);  ///< on rhs_
+  void sweep_node(const Node& nd, bool forward, int k, double* x, std::vector<double>& scratch);
   template <int K>
-  void forward_node(const Node& nd, double* x);
+  void forward_node(const Node& nd, double* x, std::vector<double>& scratch);
   template <int K>
-  void backward_node(const Node& nd, double* x);
+  void backward_node(const Node& nd, double* x, std::vector<double>& scratch);
   int dissect(int lo, int hi, int depth, int hint);
   void bfs(int root, int id);
   int add_node(int begin, int end, int c0, int c1);
@@ -66,11 +84,9 @@ class FrontalCholesky {
   std::vector<Node> nodes_;  ///< in postorder (children first)
   std::vector<int> bound_;   ///< boundary index lists of all nodes, in the new numbering
   std::vector<double> factor_;
-  std::vector<double> update_, stack_, rhs_, scratch_;
-  std::size_t stack_size_ = 0;
-  std::vector<long long> stack_top_;
-  std::vector<int> local_;  ///< position of a new index in the current front
-  std::vector<int> map_;    ///< a child's boundary as positions in its parent's front
+  std::vector<double> rhs_;
+  Lane lanes_[2];
+  int threads_ = 1;
 };
 
 }  // namespace qp::detail

@@ -148,7 +148,8 @@ Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides,
   return make_error(ErrorCode::kInvalidField, "unknown boundary kind", "boundary");
 }
 
-std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec3>& boundary) {
+std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec3>& boundary,
+                                 int threads) {
   Lease lease;
   Workspace& ws = *lease;
   const int nv = topology.num_vertices;
@@ -212,6 +213,7 @@ std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec
     }
   }
 
+  ws.solver.set_threads(threads);
   ws.solver.factorize_and_solve(g, ws.rhs.data(), k);
   for (int v = 0; v < nv; ++v) {
     const int u = unknown[v];

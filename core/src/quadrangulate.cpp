@@ -53,7 +53,7 @@ std::optional<Error> fill_mesh(Quadrangulation& out, Topology topo, const std::v
   if (options.positions) {
     auto boundary = boundary_positions(sides, options.boundary);
     if (!boundary) return boundary.error();
-    out.mesh.vertices = place_vertices(topo, *boundary);
+    out.mesh.vertices = place_vertices(topo, *boundary, options.position_threads);
   } else {
     out.mesh.vertices.assign(topo.num_vertices, Vec3{0, 0, 0});
   }

@@ -1,7 +1,7 @@
 // The multifrontal Cholesky behind the positions stage, on graphs the quad meshes do not all
 // reach: several components, fronts on both sides of the small/blocked switch, random
-// diagonals, several right-hand sides; and a clear failure on a matrix that is not positive
-// definite.
+// diagonals, several right-hand sides, one and two threads; and a clear failure on a matrix
+// that is not positive definite.
 #include "frontal_cholesky.h"
 
 #include <gtest/gtest.h>
@@ -84,6 +84,15 @@ void expect_solves(LaplacianGraph g, int k, unsigned seed) {
   std::vector<double> y = b;
   fused.factorize_and_solve(g, y.data(), k);
   EXPECT_EQ(x, y);
+  // Two threads (used from a few thousand unknowns) give the very same numbers.
+  FrontalCholesky threaded;
+  threaded.set_threads(2);
+  std::vector<double> z = b;
+  threaded.factorize_and_solve(g, z.data(), k);
+  EXPECT_EQ(x, z);
+  z = b;
+  threaded.solve(z.data(), k);
+  EXPECT_EQ(x, z);
 }
 
 TEST(FrontalCholesky, solves_grids_of_every_size) {
@@ -112,11 +121,14 @@ TEST(FrontalCholesky, solves_random_sparse_graphs) {
 }
 
 TEST(FrontalCholesky, refuses_a_matrix_that_is_not_positive_definite) {
-  for (int side : {4, 40}) {
+  for (int side : {4, 40, 80}) {
     LaplacianGraph g = grid(side, side, 0);
     for (double& d : g.diagonal) d *= 0.5;  // an indefinite matrix
-    FrontalCholesky chol;
-    EXPECT_THROW(chol.factorize(g), std::runtime_error) << side;
+    for (int threads : {1, 2}) {
+      FrontalCholesky chol;
+      chol.set_threads(threads);
+      EXPECT_THROW(chol.factorize(g), std::runtime_error) << side << " " << threads;
+    }
   }
 }
 

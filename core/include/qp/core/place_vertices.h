@@ -26,7 +26,9 @@ Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides,
                                              const BoundarySpec& spec);
 
 /// Positions of all vertices: boundary fixed at `boundary` (in order from corner 0 along the
-/// topology's sides), interior from the uniform Laplacian.
-std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec3>& boundary);
+/// topology's sides), interior from the uniform Laplacian. `threads` > 1 lets a large patch
+/// (a few thousand interior vertices and up) use a second thread; the result is the same.
+std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec3>& boundary,
+                                 int threads = 1);
 
 }  // namespace qp

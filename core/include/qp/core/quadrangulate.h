@@ -19,6 +19,8 @@ struct QuadrangulateOptions {
   BoundarySpec boundary;
   bool positions = true;  ///< false leaves every vertex at the origin (topology only)
   SelectionCache* selection_cache = nullptr;  ///< used by the default selection when set
+  /// Threads the positions solve of a large patch may use (1: the calling thread only).
+  int position_threads = 2;
 };
 
 /// A filled patch: one catalogue pattern, or (pattern null, choice.id -1) a decomposition.
