@@ -33,6 +33,8 @@ std::vector<Call> mixed_calls() {
       {quadrangulate, R"({"sides":[3,5,2,4]})"},
       {quadrangulate, R"({"sides":[2,4,6],"controls":true,"alternatives":true})"},
       {quadrangulate, R"({"sides":[5,5,5,5,5,5]})"},
+      // 3,481 interior vertices: the positions solve runs on two threads of its own.
+      {quadrangulate, R"({"sides":[60,60,60,60]})"},
       {quadrangulate, R"({"sides":[4,4,4,4,4]})"},
       {quadrangulate, R"({"sides":[3,5,2,3]})"},
       {quadrangulate, R"({"sides":[3,5,)"},
