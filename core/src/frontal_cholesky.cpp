@@ -469,11 +469,11 @@ void FrontalCholesky::sweep_node(const Node& nd, bool forward, int k, double* x,
     const int take = std::min(3, k - d);
     double* xd = x + d * m;
     if (take == 3) {
-      forward ? forward_node<3>(nd, xd, scratch) : backward_node<3>(nd, xd, scratch);
+      forward ? sweep<3, true>(nd, xd, scratch) : sweep<3, false>(nd, xd, scratch);
     } else if (take == 2) {
-      forward ? forward_node<2>(nd, xd, scratch) : backward_node<2>(nd, xd, scratch);
+      forward ? sweep<2, true>(nd, xd, scratch) : sweep<2, false>(nd, xd, scratch);
     } else {
-      forward ? forward_node<1>(nd, xd, scratch) : backward_node<1>(nd, xd, scratch);
+      forward ? sweep<1, true>(nd, xd, scratch) : sweep<1, false>(nd, xd, scratch);
     }
     d += take;
   }
@@ -483,8 +483,10 @@ void FrontalCholesky::sweep_node(const Node& nd, bool forward, int k, double* x,
 // dense copy w of the front's rows (own unknowns, then boundary), K right-hand sides
 // interleaved so that each pass over the factor serves all of them: a handful of columns does
 // not pay for blocked kernels. `x` holds K columns of size() values (new numbering).
-template <int K>
-void FrontalCholesky::forward_node(const Node& nd, double* x, std::vector<double>& scratch) {
+// Forward: L y = b; the boundary rows receive the node's contributions. Backward: L^T x = y,
+// reading the (already final) boundary rows.
+template <int K, bool kForward>
+void FrontalCholesky::sweep(const Node& nd, double* x, std::vector<double>& scratch) {
   const size_t m = order_.size();
   const int s = nd.end - nd.begin;
   const int f = s + nd.bound_end - nd.bound_begin;
@@ -495,51 +497,39 @@ void FrontalCholesky::forward_node(const Node& nd, double* x, std::vector<double
   for (int r = 0; r < s; ++r) {
     for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + nd.begin + r];
   }
-  std::fill(w + s * K, w + f * K, 0.0);
-  for (int c = 0; c < s; ++c) {
-    const double* lc = l + static_cast<size_t>(c) * f;
-    double v[K];
-    for (int d = 0; d < K; ++d) v[d] = w[c * K + d] /= lc[c];
-    for (int r = c + 1; r < f; ++r) {
-      const double lr = lc[r];
-      for (int d = 0; d < K; ++d) w[r * K + d] -= lr * v[d];
+  if constexpr (kForward) {
+    std::fill(w + s * K, w + f * K, 0.0);
+    for (int c = 0; c < s; ++c) {
+      const double* lc = l + static_cast<size_t>(c) * f;
+      double v[K];
+      for (int d = 0; d < K; ++d) v[d] = w[c * K + d] /= lc[c];
+      for (int r = c + 1; r < f; ++r) {
+        const double lr = lc[r];
+        for (int d = 0; d < K; ++d) w[r * K + d] -= lr * v[d];
+      }
+    }
+  } else {
+    for (int r = s; r < f; ++r) {
+      for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + bound[r - s]];
+    }
+    for (int c = s - 1; c >= 0; --c) {
+      const double* lc = l + static_cast<size_t>(c) * f;
+      double t[K];
+      for (int d = 0; d < K; ++d) t[d] = w[c * K + d];
+      for (int r = c + 1; r < f; ++r) {
+        const double lr = lc[r];
+        for (int d = 0; d < K; ++d) t[d] -= lr * w[r * K + d];
+      }
+      for (int d = 0; d < K; ++d) w[c * K + d] = t[d] / lc[c];
     }
   }
   for (int r = 0; r < s; ++r) {
     for (int d = 0; d < K; ++d) x[d * m + nd.begin + r] = w[r * K + d];
   }
-  for (int r = s; r < f; ++r) {
-    for (int d = 0; d < K; ++d) x[d * m + bound[r - s]] += w[r * K + d];
-  }
-}
-
-template <int K>
-void FrontalCholesky::backward_node(const Node& nd, double* x, std::vector<double>& scratch) {
-  const size_t m = order_.size();
-  const int s = nd.end - nd.begin;
-  const int f = s + nd.bound_end - nd.bound_begin;
-  const int* bound = bound_.data() + nd.bound_begin;
-  const double* l = factor_.data() + nd.factor;
-  scratch.resize(static_cast<size_t>(f) * K);
-  double* w = scratch.data();
-  for (int r = 0; r < s; ++r) {
-    for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + nd.begin + r];
-  }
-  for (int r = s; r < f; ++r) {
-    for (int d = 0; d < K; ++d) w[r * K + d] = x[d * m + bound[r - s]];
-  }
-  for (int c = s - 1; c >= 0; --c) {
-    const double* lc = l + static_cast<size_t>(c) * f;
-    double t[K];
-    for (int d = 0; d < K; ++d) t[d] = w[c * K + d];
-    for (int r = c + 1; r < f; ++r) {
-      const double lr = lc[r];
-      for (int d = 0; d < K; ++d) t[d] -= lr * w[r * K + d];
+  if constexpr (kForward) {
+    for (int r = s; r < f; ++r) {
+      for (int d = 0; d < K; ++d) x[d * m + bound[r - s]] += w[r * K + d];
     }
-    for (int d = 0; d < K; ++d) w[c * K + d] = t[d] / lc[c];
-  }
-  for (int r = 0; r < s; ++r) {
-    for (int d = 0; d < K; ++d) x[d * m + nd.begin + r] = w[r * K + d];
   }
 }
 

@@ -65,10 +65,8 @@ class FrontalCholesky {
   void permute(const double* b, int k);  ///< b (graph numbering) into rhs_ (new numbering)
   void unpermute(double* b, int k) const;
   void sweep_node(const Node& nd, bool forward, int k, double* x, std::vector<double>& scratch);
-  template <int K>
-  void forward_node(const Node& nd, double* x, std::vector<double>& scratch);
-  template <int K>
-  void backward_node(const Node& nd, double* x, std::vector<double>& scratch);
+  template <int K, bool kForward>
+  void sweep(const Node& nd, double* x, std::vector<double>& scratch);
   int dissect(int lo, int hi, int depth, int hint);
   void bfs(int root, int id);
   int add_node(int begin, int end, int c0, int c1);
