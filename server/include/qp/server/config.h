@@ -15,7 +15,7 @@ namespace qp::server {
 /// Everything the server can be told. Defaults are safe for a loopback deployment.
 struct ServerConfig {
   std::string host = "127.0.0.1";
-  int port = 8080;        ///< 0 = any free port
+  int port = 8080;         ///< 0 = any free port
   unsigned threads = 128;  ///< HTTP worker threads (one per open connection)
   /// Requests computing at once (/v1/* POSTs); the others wait. Bounds CPU and memory (a
   /// request of 2000 edges peaks near 200 MB) independently of the connection count.
