@@ -52,14 +52,27 @@ struct Setting {
   std::string (*apply)(ServerConfig&, const std::string&);
 };
 
-std::string set_int(long long& out, const std::string& v, long long lo, long long hi,
-                    const char* what) {
+// Parses an integer in [lo, hi] into `out` (any integer type the range fits); returns an
+// error message or empty.
+template <class T>
+std::string set_int(T& out, const std::string& v, long long lo, long long hi, const char* what) {
   auto n = parse_int(v, lo, hi);
   if (!n) {
     return std::string(what) + " must be an integer between " + std::to_string(lo) + " and " +
            std::to_string(hi) + ", got '" + v + "'";
   }
-  out = *n;
+  out = static_cast<T>(*n);
+  return {};
+}
+
+// The same for a duration in seconds (see parse_seconds).
+std::string set_seconds(std::chrono::milliseconds& out, const std::string& v, const char* what) {
+  auto s = parse_seconds(v);
+  if (!s) {
+    return std::string(what) + " must be a number of seconds between 0.001 and 3600, got '" + v +
+           "'";
+  }
+  out = *s;
   return {};
 }
 
@@ -71,32 +84,18 @@ const Setting kSettings[] = {
        return {};
      }},
     {"--port", "PORT", "TCP port, 0 = any free port (default 8080)",
-     [](ServerConfig& c, const std::string& v) {
-       long long n = 0;
-       auto e = set_int(n, v, 0, 65535, "port");
-       if (e.empty()) c.port = static_cast<int>(n);
-       return e;
-     }},
+     [](ServerConfig& c, const std::string& v) { return set_int(c.port, v, 0, 65535, "port"); }},
     {"--threads", "QP_THREADS", "HTTP worker threads, one per open connection (default 128)",
      [](ServerConfig& c, const std::string& v) {
-       long long n = 0;
-       auto e = set_int(n, v, 1, 1024, "threads");
-       if (e.empty()) c.threads = static_cast<unsigned>(n);
-       return e;
+       return set_int(c.threads, v, 1, 1024, "threads");
      }},
     {"--max-compute", "QP_MAX_COMPUTE", "/v1 requests computing at once; others wait (default 4)",
      [](ServerConfig& c, const std::string& v) {
-       long long n = 0;
-       auto e = set_int(n, v, 1, 1024, "max-compute");
-       if (e.empty()) c.max_compute = static_cast<unsigned>(n);
-       return e;
+       return set_int(c.max_compute, v, 1, 1024, "max-compute");
      }},
     {"--max-body-bytes", "QP_MAX_BODY_BYTES", "largest request body, else 413 (default 1048576)",
      [](ServerConfig& c, const std::string& v) {
-       long long n = 0;
-       auto e = set_int(n, v, 64, 1LL << 30, "max-body-bytes");
-       if (e.empty()) c.max_body_bytes = static_cast<size_t>(n);
-       return e;
+       return set_int(c.max_body_bytes, v, 64, 1LL << 30, "max-body-bytes");
      }},
     {"--max-total", "QP_MAX_TOTAL", "largest sum of the sides, else 413 too_large (default 2000)",
      [](ServerConfig& c, const std::string& v) {
@@ -104,17 +103,11 @@ const Setting kSettings[] = {
      }},
     {"--max-sides", "QP_MAX_SIDES", "most sides of a patch (default 16)",
      [](ServerConfig& c, const std::string& v) {
-       long long n = 0;
-       auto e = set_int(n, v, c.api.limits.min_sides, 64, "max-sides");
-       if (e.empty()) c.api.limits.max_sides = static_cast<int>(n);
-       return e;
+       return set_int(c.api.limits.max_sides, v, c.api.limits.min_sides, 64, "max-sides");
      }},
     {"--max-batch", "QP_MAX_BATCH", "most requests in one /v1/batch (default 256)",
      [](ServerConfig& c, const std::string& v) {
-       long long n = 0;
-       auto e = set_int(n, v, 1, 100000, "max-batch");
-       if (e.empty()) c.api.max_batch = static_cast<size_t>(n);
-       return e;
+       return set_int(c.api.max_batch, v, 1, 100000, "max-batch");
      }},
     {"--cache-size", "QP_CACHE_SIZE",
      "entries of the default-selection cache, 0 turns it off (default 4096)",
@@ -129,10 +122,7 @@ const Setting kSettings[] = {
      }},
     {"--batch-threads", "QP_BATCH_THREADS", "threads computing one batch (default 2)",
      [](ServerConfig& c, const std::string& v) {
-       long long n = 0;
-       auto e = set_int(n, v, 1, 256, "batch-threads");
-       if (e.empty()) c.api.batch_threads = static_cast<unsigned>(n);
-       return e;
+       return set_int(c.api.batch_threads, v, 1, 256, "batch-threads");
      }},
     {"--batch-budget", "QP_BATCH_BUDGET",
      "a batch may cost this many largest requests (cost ~ total^2; default 4)",
@@ -150,37 +140,21 @@ const Setting kSettings[] = {
      }},
     {"--read-timeout", "QP_READ_TIMEOUT",
      "seconds a client may stay silent while sending (default 5)",
-     [](ServerConfig& c, const std::string& v) -> std::string {
-       auto s = parse_seconds(v);
-       if (!s)
-         return "read-timeout must be a number of seconds between 0.001 and 3600, got '" + v + "'";
-       c.read_timeout = *s;
-       return {};
+     [](ServerConfig& c, const std::string& v) {
+       return set_seconds(c.read_timeout, v, "read-timeout");
      }},
     {"--write-timeout", "QP_WRITE_TIMEOUT", "seconds a client may stall reading (default 5)",
-     [](ServerConfig& c, const std::string& v) -> std::string {
-       auto s = parse_seconds(v);
-       if (!s)
-         return "write-timeout must be a number of seconds between 0.001 and 3600, got '" + v + "'";
-       c.write_timeout = *s;
-       return {};
+     [](ServerConfig& c, const std::string& v) {
+       return set_seconds(c.write_timeout, v, "write-timeout");
      }},
     {"--keep-alive-timeout", "QP_KEEP_ALIVE_TIMEOUT",
      "seconds an idle connection is kept (default 5)",
-     [](ServerConfig& c, const std::string& v) -> std::string {
-       auto s = parse_seconds(v);
-       if (!s)
-         return "keep-alive-timeout must be a number of seconds between 0.001 and 3600, got '" + v +
-                "'";
-       c.keep_alive_timeout = *s;
-       return {};
+     [](ServerConfig& c, const std::string& v) {
+       return set_seconds(c.keep_alive_timeout, v, "keep-alive-timeout");
      }},
     {"--keep-alive-max", "QP_KEEP_ALIVE_MAX", "requests per connection (default 100)",
      [](ServerConfig& c, const std::string& v) {
-       long long n = 0;
-       auto e = set_int(n, v, 1, 1'000'000, "keep-alive-max");
-       if (e.empty()) c.keep_alive_max = static_cast<size_t>(n);
-       return e;
+       return set_int(c.keep_alive_max, v, 1, 1'000'000, "keep-alive-max");
      }},
     {"--static-dir", "QP_STATIC_DIR", "folder served at / (default: the source tree's web/)",
      [](ServerConfig& c, const std::string& v) -> std::string {
