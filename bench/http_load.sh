@@ -14,15 +14,8 @@ connections="${CONNECTIONS:-64}"
 wrk_threads="${WRK_THREADS:-2}"
 reps="${REPS:-20}"
 host=127.0.0.1
-tmp=$(mktemp -d)
-server_pid=""
-cleanup() {
-  if [ -n "$server_pid" ]; then kill "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true; fi
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-
 source tests/lib/server.sh
+server_suite_setup
 if [ -n "${PORT:-}" ]; then
   SPDLOG_LEVEL=warn "$bin/quadpatch-server" --host "$host" --port "$PORT" "$@" >"$tmp/server.log" 2>&1 &
   server_pid=$!

@@ -4,6 +4,8 @@
 #   wait_healthy PORT [PID]   waits up to 10 s for /healthz on PORT (and PID still alive)
 #   start_server LOG CMD...   runs CMD --port P on a free port P, retrying on a lost race;
 #                             sets server_pid and server_port; returns non-zero on failure
+#   start_server_or_fail LOG CMD...   the same, or prints "0 passed, 1 failed" and exits 1
+#   server_suite_setup        makes $tmp, and an EXIT trap that stops $server_pid and removes it
 free_port() {
   local p
   for _ in $(seq 200); do
@@ -39,4 +41,21 @@ start_server() {
   done
   cat "$log"
   return 1
+}
+start_server_or_fail() {
+  start_server "$@" && return 0
+  echo "0 passed, 1 failed"
+  exit 1
+}
+server_suite_cleanup() {
+  if [ -n "${server_pid:-}" ]; then
+    kill "$server_pid" 2>/dev/null || true
+    wait "$server_pid" 2>/dev/null || true  # (also safe under set -e)
+  fi
+  rm -rf "$tmp"
+}
+server_suite_setup() {
+  tmp=$(mktemp -d)
+  server_pid=
+  trap server_suite_cleanup EXIT
 }

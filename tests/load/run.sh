@@ -10,23 +10,14 @@ cd "$(dirname "$0")/../.."
 bin="${1:-build/bin}"
 seconds="${QP_LOAD_SECONDS:-20}"
 connections="${QP_LOAD_CONNECTIONS:-8}"
-tmp=$(mktemp -d)
-server_pid=
-cleanup() {
-  [ -n "$server_pid" ] && kill "$server_pid" 2>/dev/null && wait "$server_pid" 2>/dev/null
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
 source tests/lib/check.sh
 source tests/lib/server.sh
+server_suite_setup
 rss_kb() { awk '/^VmRSS/ {print $2}' "/proc/$server_pid/status"; }
 value() { awk -v k="$1" '$1 == k {print $2}' "$2"; }
 
-if ! SPDLOG_LEVEL=warn start_server "$tmp/server.log" "$bin/quadpatch-server" \
-  --host 127.0.0.1 --threads 8; then
-  echo "0 passed, 1 failed"
-  exit 1
-fi
+SPDLOG_LEVEL=warn start_server_or_fail "$tmp/server.log" "$bin/quadpatch-server" \
+  --host 127.0.0.1 --threads 8
 port=$server_port
 url="http://127.0.0.1:$port"
 # Warm-up: worker threads, allocator arenas and the catalogue reach their steady size.

@@ -7,15 +7,9 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 root=$(pwd)
 bin="${1:-build/bin}"
-tmp=$(mktemp -d)
-server_pid=
-cleanup() {
-  [ -n "$server_pid" ] && kill "$server_pid" 2>/dev/null && wait "$server_pid" 2>/dev/null
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
 source tests/lib/check.sh
 source tests/lib/server.sh
+server_suite_setup
 
 # A static folder with one page, and a secret beside it that must never be served.
 mkdir -p "$tmp/site/web/sub" && echo "<p>editor</p>" >"$tmp/site/web/index.html"
@@ -23,12 +17,9 @@ echo "top secret" >"$tmp/site/secret.txt"
 echo "sub page" >"$tmp/site/web/sub/page.txt"
 ln -s "$tmp/site/secret.txt" "$tmp/site/web/link.txt"
 
-if ! start_server "$tmp/server.log" "$bin/quadpatch-server" --host 127.0.0.1 \
+start_server_or_fail "$tmp/server.log" "$bin/quadpatch-server" --host 127.0.0.1 \
   --max-body-bytes 65536 --max-batch 8 --read-timeout 1 --write-timeout 1 \
-  --static-dir "$tmp/site/web"; then
-  echo "0 passed, 1 failed"
-  exit 1
-fi
+  --static-dir "$tmp/site/web"
 port=$server_port
 url="http://127.0.0.1:$port"
 
@@ -66,21 +57,22 @@ status=$(curl -s -o "$tmp/body" -w '%{http_code}' "$url/v1/patterns?x=$long")
 check "oversized URI is refused with 4xx (got $status)" test "$status" -ge 400 -a "$status" -lt 500
 check "server alive after oversized headers" curl -sf "$url/healthz" -o /dev/null
 
-# Slow client: headers that never finish are cut off by the read timeout (1 s here).
-start=$(date +%s)
-exec 3<>"/dev/tcp/127.0.0.1/$port"
-printf 'POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n' >&3
-timeout 8 cat <&3 >"$tmp/slow" 2>/dev/null
-slow_rc=$?
-exec 3>&-
-check "slow header sender is disconnected by the read timeout" test "$slow_rc" -eq 0 -a $(($(date +%s) - start)) -le 6
-start=$(date +%s)
-exec 3<>"/dev/tcp/127.0.0.1/$port"
-printf 'POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: 100\r\n\r\n{"si' >&3
-timeout 8 cat <&3 >"$tmp/slow" 2>/dev/null
-slow_rc=$?
-exec 3>&-
-check "slow body sender is disconnected by the read timeout" test "$slow_rc" -eq 0 -a $(($(date +%s) - start)) -le 6
+# Slow clients are cut off by the read timeout (1 s here).
+# disconnected_soon REQUEST: sends REQUEST and stalls; true when the server closes within 6 s.
+disconnected_soon() {
+  local start rc
+  start=$(date +%s)
+  exec 3<>"/dev/tcp/127.0.0.1/$port"
+  printf '%b' "$1" >&3
+  timeout 8 cat <&3 >"$tmp/slow" 2>/dev/null
+  rc=$?
+  exec 3>&-
+  test "$rc" -eq 0 -a $(($(date +%s) - start)) -le 6
+}
+check "slow header sender is disconnected by the read timeout" \
+  disconnected_soon 'POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n'
+check "slow body sender is disconnected by the read timeout" \
+  disconnected_soon 'POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: 100\r\n\r\n{"si'
 check "server alive after slow clients" curl -sf "$url/healthz" -o /dev/null
 
 # Error bodies carry no stack traces, source paths or exception text.
