@@ -5,6 +5,7 @@
 #include "qp/api/formats.h"
 #include "qp/core/explore.h"
 #include "qp/core/quadrangulate.h"
+#include "side_box.h"
 
 namespace {
 
@@ -28,10 +29,7 @@ TEST(ResultText, equals_the_tree_dump_for_every_input_in_a_box) {
         ASSERT_EQ(qp::api::result_json_text(*q), tree_text(*q, nullptr))
             << ::testing::PrintToString(l);
       }
-      int i = 0;
-      while (i < n && l[i] == max_side) l[i++] = 1;
-      if (i == n) break;
-      ++l[i];
+      if (!qp::testing::next_in_box(l, max_side)) break;
     }
   }
   EXPECT_GT(checked, 1000);

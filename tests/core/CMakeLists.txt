@@ -16,3 +16,4 @@ target_compile_definitions(qp_core_tests PRIVATE
 # frontal_cholesky_test.cpp tests an internal header of the core library.
 target_include_directories(qp_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 gtest_discover_tests(qp_core_tests DISCOVERY_TIMEOUT 60)
+target_include_directories(qp_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/lib)  # side_box.h

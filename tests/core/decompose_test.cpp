@@ -17,6 +17,7 @@
 #include "qp/core/catalogue.h"
 #include "qp/core/quadrangulate.h"
 #include "qp/core/select_pattern.h"
+#include "side_box.h"
 
 namespace {
 
@@ -86,10 +87,7 @@ void sweep(int n, int max_side, int first) {
       plain += p;
       if (::testing::Test::HasFailure()) return;
     }
-    int i = 1;
-    while (i < n && l[i] == max_side) l[i++] = 1;
-    if (i == n) break;
-    ++l[i];
+    if (!qp::testing::next_in_box(l, max_side, 1)) break;
   }
   std::cout << "N=" << n << " sides<=" << max_side << " first=" << first << ": " << valid
             << " valid, mean irregular optimised " << double(optimised) / valid << ", plain "
@@ -274,10 +272,7 @@ TEST(Decompose, some_six_gons_decompose_with_fewer_irregular_vertices) {
       EXPECT_EQ(check(l, all.front()), "");
       if (all.front().irregular_count < single) ++better;
     }
-    int i = 0;
-    while (i < 6 && l[i] == 4) l[i++] = 1;
-    if (i == 6) break;
-    ++l[i];
+    if (!qp::testing::next_in_box(l, 4)) break;
   }
   std::cout << "N=6 sides<=4: " << better << " of " << inputs
             << " inputs have a strictly better decomposition\n";

@@ -14,6 +14,7 @@
 #include "qp/core/catalogue.h"
 #include "qp/core/quadrangulate.h"
 #include "qp/core/select_pattern.h"
+#include "side_box.h"
 
 namespace {
 
@@ -24,10 +25,7 @@ void for_each_valid_input(int n, int max_side,
     long long total = 0;
     for (int x : l) total += x;
     if (total % 2 == 0 && total >= 4) fn(l);
-    int i = 0;
-    while (i < n && l[i] == max_side) l[i++] = 1;
-    if (i == n) return;
-    ++l[i];
+    if (!qp::testing::next_in_box(l, max_side)) return;
   }
 }
 

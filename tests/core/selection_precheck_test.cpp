@@ -10,6 +10,7 @@
 #include "qp/core/catalogue.h"
 #include "qp/core/ilp.h"
 #include "qp/core/select_pattern.h"
+#include "side_box.h"
 
 namespace {
 
@@ -48,10 +49,7 @@ void check_box(int n, int max_side) {
         }
       }
     }
-    int i = 0;
-    while (i < n && l[i] == max_side) l[i++] = 1;
-    if (i == n) break;
-    ++l[i];
+    if (!qp::testing::next_in_box(l, max_side)) break;
   }
   std::cout << "N=" << n << " sides<=" << max_side << ": " << rejected
             << " pairs rejected beyond b >= 0, " << passed << " passed to GLPK\n";
@@ -83,10 +81,7 @@ TEST(SelectionPrecheck, recipe_outcome_matches_the_two_pass_recipe) {
           EXPECT_EQ(one->relaxed, !strict.has_value());
         }
       }
-      int i = 0;
-      while (i < n && l[i] == max_side) l[i++] = 1;
-      if (i == n) break;
-      ++l[i];
+      if (!qp::testing::next_in_box(l, max_side)) break;
     }
   }
 }
@@ -137,10 +132,7 @@ TEST(SelectionPrecheck, integer_range_equals_the_two_glpk_solves) {
         ASSERT_EQ(range->second, (*hi)[j])
             << p.key() << " r" << r << " " << ::testing::PrintToString(l);
       }
-      int i = 0;
-      while (i < n && l[i] == max_side) l[i++] = 1;
-      if (i == n) break;
-      ++l[i];
+      if (!qp::testing::next_in_box(l, max_side)) break;
     }
   }
   EXPECT_GT(compared, 1000);

@@ -10,6 +10,7 @@
 #include "qp/core/catalogue.h"
 #include "qp/core/quadrangulate.h"
 #include "qp/core/select_pattern.h"
+#include "side_box.h"
 
 namespace {
 
@@ -17,10 +18,7 @@ void for_each_input(int n, int max_side, const std::function<void(const std::vec
   std::vector<int> l(n, 1);
   while (true) {
     fn(l);
-    int i = 0;
-    while (i < n && l[i] == max_side) l[i++] = 1;
-    if (i == n) return;
-    ++l[i];
+    if (!qp::testing::next_in_box(l, max_side)) return;
   }
 }
 
