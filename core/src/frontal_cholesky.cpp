@@ -306,18 +306,17 @@ void FrontalCholesky::factorize_impl(const LaplacianGraph& g, const double* b, i
   const int root = num_nodes - 1;
   const int a = nodes_[root].child[0], c = nodes_[root].child[1];
   const bool split = threads_ > 1 && m >= kParallelUnknowns && a >= 0 && c >= 0;
+  // Split, the forward sweep runs after the factorisation, in the serial order: summing the
+  // two subtrees' contributions to the root's rows in another order would change the last
+  // bits, and the answer must not depend on the thread count.
   Lane& lane0 = lanes_[0];
-  lane0.reset(m, b != nullptr ? rhs_.data() : nullptr);
+  lane0.reset(m, b != nullptr && !split ? rhs_.data() : nullptr);
   if (!split) {
     for (int t = 0; t < num_nodes; ++t) eliminate(t, lane0, k);
     return;
   }
-  // The forward sweep then runs after the factorisation, in the serial order: summing the
-  // two subtrees' contributions to the root's rows in another order would change the last
-  // bits, and the answer must not depend on the thread count.
   Lane& lane1 = lanes_[1];
   lane1.reset(m, nullptr);
-  lane0.x = nullptr;
   run_in_parallel(
       [&] {
         for (int t = 0; t <= a; ++t) eliminate(t, lane0, k);
@@ -340,7 +339,7 @@ void FrontalCholesky::factorize_impl(const LaplacianGraph& g, const double* b, i
 }
 
 void FrontalCholesky::Lane::reset(int m, double* rhs) {
-  local.assign(m, -1);
+  local.resize(m);  // every entry is written before it is read (eliminate())
   stack_size = 0;
   stack_top.clear();
   x = rhs;
