@@ -96,7 +96,6 @@ async function api(route, body) {
   const r = await fetch(`${base}${route}`, {method: 'POST', headers: {'Content-Type': 'application/json'}, body: JSON.stringify(body)});
   return {status: r.status, body: await r.json()};
 }
-const choiceOf = (p) => ({id: p.id, permutation: p.permutation, variables: p.variables});
 
 // ---------- page helpers ----------
 
@@ -108,7 +107,7 @@ async function waitForFaces(page, n) {
 }
 
 async function readVariables(page) {
-  return page.$$eval('#variables tr', (rows) => Object.fromEntries(rows.map((r) => [r.dataset.variable, Number(r.querySelector('td.value').textContent)])));
+  return page.$$eval('#variables tr[data-variable]', (rows) => Object.fromEntries(rows.map((r) => [r.dataset.variable, Number(r.querySelector('td.value').textContent)])));
 }
 
 async function setSides(page, sides) {
@@ -200,7 +199,7 @@ async function run() {
     });
 
     await check('the side-count range is the one the server accepts', async () => {
-      await page.waitForSelector('#side-count[data-probed]', {state: 'attached', timeout: WAIT_MS});
+      await page.waitForSelector('#side-count[data-range]', {state: 'attached', timeout: WAIT_MS});
       const max = Number(await page.getAttribute('#side-count', 'max'));
       const min = Number(await page.getAttribute('#side-count', 'min'));
       assertEqual(min, 2, 'min sides');
@@ -248,7 +247,7 @@ async function run() {
       const alt = alts[index];
       await page.click(`#alternatives .alternative[data-index="${index}"]`);
       await page.waitForSelector(`#alternatives .alternative[data-index="${index}"][aria-pressed="true"]`, {timeout: WAIT_MS});
-      const expected = (await api('/v1/quadrangulate', {sides, pattern: choiceOf(alt)})).body;
+      const expected = (await api('/v1/quadrangulate', {sides, layout: alt.layout})).body;
       await waitForFaces(page, expected.mesh.faces.length);
       assertEqual(alt.faces, expected.mesh.faces.length, 'alternative face count vs its mesh');
       assertEqual(await readVariables(page), alt.variables, 'shown variables');
@@ -263,7 +262,7 @@ async function run() {
       assert(buttons.length > 0, 'no enabled + button');
       const name = await buttons[0].evaluate((b) => b.closest('tr').dataset.variable);
       const before = await readVariables(page);
-      const expected = (await api('/v1/adjust', {sides, pattern: choiceOf(current.pattern), variable: name, direction: 'increase'})).body;
+      const expected = (await api('/v1/adjust', {sides, layout: current.layout, variable: name, direction: 'increase'})).body;
       assert(expected.pattern, `the API refused the adjustment: ${JSON.stringify(expected)}`);
       await buttons[0].click();
       await page.waitForFunction((want) => {
@@ -274,7 +273,7 @@ async function run() {
       await waitForFaces(page, expected.mesh.faces.length);
       assert(JSON.stringify(before) !== JSON.stringify(expected.pattern.variables), 'the variables did not change');
       // Controls follow the server: every disabled button is one the server says is infeasible.
-      const controls = (await api('/v1/quadrangulate', {sides, pattern: choiceOf(expected.pattern), controls: true})).body.controls;
+      const controls = (await api('/v1/quadrangulate', {sides, layout: expected.layout, controls: true})).body.controls;
       const states = await page.$$eval('#variables button', (xs) => xs.map((b) => [b.closest('tr').dataset.variable, b.dataset.action, !b.disabled]));
       for (const [v, action, enabled] of states) assertEqual(enabled, controls.variables[v][action], `${action} ${v} enabled`);
       current = expected;
@@ -285,12 +284,12 @@ async function run() {
     await check('a transfer button moves singularities through /v1/transfer', async () => {
       const buttons = await page.$$('#transfers button.transfer');
       if (!buttons.length) {
-        const controls = (await api('/v1/quadrangulate', {sides, pattern: choiceOf(current.pattern), controls: true})).body.controls;
+        const controls = (await api('/v1/quadrangulate', {sides, layout: current.layout, controls: true})).body.controls;
         assertEqual(controls.transfers.length, 0, 'transfers the API offers but the page does not');
         return 'this layout has no transfers (the API agrees)';
       }
       const [from, to] = (await buttons[0].textContent()).split(' → ');
-      const expected = (await api('/v1/transfer', {sides, pattern: choiceOf(current.pattern), from, to})).body;
+      const expected = (await api('/v1/transfer', {sides, layout: current.layout, from, to})).body;
       assert(expected.pattern, `the API refused the transfer: ${JSON.stringify(expected)}`);
       await buttons[0].click();
       await page.waitForFunction((want) => {
@@ -327,11 +326,13 @@ async function run() {
       assert(Math.hypot(after[0] - before[0], after[1] - before[1]) > 1e-3, `corner 0 did not move (${before} -> ${after})`);
       assertEqual(await faceCount(page), faces, 'face count after the drag');
       // The redrawn mesh is the server's answer for the sent corners.
-      const expected = (await api('/v1/quadrangulate', {sides: sent.sides, pattern: sent.pattern, boundary: sent.boundary})).body;
+      assert(sent.layout, 'the drag did not send the layout');
+      const expected = (await api('/v1/quadrangulate', {...sent, controls: false})).body;
       const c0 = expected.mesh.vertices[expected.mesh.corners[0]];
       assert(Math.abs(c0[0] - after[0]) < 1e-3 && Math.abs(-c0[1] - after[1]) < 1e-3, `drawn corner ${after} vs API ${c0}`);
-      const interior = await page.$$eval('#mesh polygon.face', (xs) => xs[Math.floor(xs.length / 2)].getAttribute('points'));
-      const f = expected.mesh.faces[Math.floor(expected.mesh.faces.length / 2)];
+      const middle = Math.floor(expected.mesh.faces.length / 2);
+      const interior = await page.getAttribute(`#mesh polygon.face[data-face="${middle}"]`, 'points');
+      const f = expected.mesh.faces[middle];
       const v = expected.mesh.vertices[f[0]];
       const drawn = interior.split(' ')[0].split(',').map(Number);
       assert(Math.abs(drawn[0] - v[0]) < 1e-3 && Math.abs(drawn[1] + v[1]) < 1e-3, 'an interior face is not where the API puts it');

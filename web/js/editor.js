@@ -1,37 +1,61 @@
-// The quadpatch editor: side inputs -> server -> SVG mesh, alternatives, variable and
+// The quadpatch editor: side inputs -> server -> SVG mesh, quality, alternatives, variable and
 // singularity controls, corner dragging and downloads. It talks only to the public API:
-//   POST /v1/batch           the edited patch (with "controls"), thumbnails, suggestion checks,
-//                            which side counts the server accepts
-//   POST /v1/alternatives    every feasible layout for the sides
-//   POST /v1/adjust          + / - on a variable
+//   GET  /openapi.json       which request options this server takes (prefer, geometry, odd)
+//   GET  /v1/limits          the side range and the batch limits (when the server has the route)
+//   POST /v1/batch           the edited patch (with "controls"), thumbnails, suggestion checks
+//   POST /v1/alternatives    every feasible layout for the sides, best first
+//   POST /v1/adjust          + / - on a variable (also sub-patch variables and chord counts)
 //   POST /v1/transfer        move a singularity between variables
 //   POST /v1/quadrangulate?format=obj|svg   downloads
+//
+// The current choice is always a `layout` (the result's own, which rebuilds exactly that mesh,
+// decompositions included), never the result's `pattern` echo (its id is null above six sides).
 
-import {fetchFormat, postJson, quadrangulate, quadrangulateBatch} from './api.js';
+import {fetchFormat, getJson, postJson, quadrangulate, quadrangulateBatch} from './api.js';
 import {bounds, drawMesh, drawThumbnail, frameAround, frameContains, placeCorner, pointerToWorld} from './mesh_svg.js';
+import {poorFaceKinds} from './quality.js';
 import {meetsInputRules, nearestValidSides} from './suggest.js';
 
 const EDIT_DELAY_MS = 250;  // debounce of typed side values
 const DRAG_DELAY_MS = 60;   // re-smoothing while a corner is dragged
-const THUMBNAIL_FACE_LIMIT = 1500;  // larger alternatives are listed without a picture
-const THUMBNAIL_BATCH = 32;         // well under the server's batch limit
+const THUMBNAIL_FACE_LIMIT = 4000;  // larger alternatives are listed without a picture
+const THUMBNAIL_BATCH = 32;         // entries per thumbnail batch at most (also within the limits)
 const SUGGESTION_CHECK_TOTAL = 400; // above this, suggestions are not computed by the server
-const PROBE_MAX_SIDES = 64;         // the largest side count asked of the server
+const HASH_MAX_SIDES = 64;          // the most sides a #sides= URL may name (the server's cap is less)
+
+// The request options the page offers, with the labels it shows. Which of them (and which
+// values) a server takes is read from its OpenAPI document, so a control the server does not
+// know is hidden instead of sending a field it would refuse.
+const OPTIONS = {
+  prefer: {default: 'paper', labels: {paper: 'paper', fewest_singularities: 'fewest singularities', quality: 'quality'}},
+  geometry: {default: 'smooth', labels: {smooth: 'smooth', laplacian: 'Laplacian (paper)'}},
+  odd: {default: 'error', labels: {error: 'refuse (error)', triangle: 'one triangle'}},
+};
+// What the page assumes when the document cannot be read: the fields of the API it was written for.
+const FALLBACK_ROUTE_FIELDS = {quadrangulate: ['prefer', 'odd'], adjust: ['odd'], transfer: ['odd']};
+const FALLBACK_VALUES = {prefer: ['paper', 'fewest_singularities', 'quality'], geometry: [], odd: ['error', 'triangle']};
+const ROUTE_SCHEMAS = {quadrangulate: 'QuadrangulateRequest', adjust: 'AdjustRequest', transfer: 'TransferRequest'};
 
 const $ = (id) => document.getElementById(id);
 
 const state = {
   minSides: 2,
-  maxSides: 6,
+  maxSides: 16,       // the documented default of --max-sides until GET /v1/limits answers
+  limits: {max_total: 2000, max_batch: 256, batch_budget: 4},
+  documentedPaths: new Set(),
+  routeFields: {},    // route -> Set of the option fields it takes
+  offered: {},        // option -> values the server takes
+  options: Object.fromEntries(Object.entries(OPTIONS).map(([k, o]) => [k, o.default])),
   sides: [3, 5, 2, 4],
-  choice: null,       // {id, permutation, variables} once the user picked one; null = default
-  corners: null,      // custom corner positions [[x, y, z], ...]; null = the regular polygon
+  layout: null,       // the current layout; null = the server's choice for the sides and options
+  corners: null,      // custom corner positions [[x, y, z], ...]; null = the default polygon
   result: null,       // last good result (with controls)
+  marks: new Map(),   // face id -> poor | nonconvex | inverted, of the result shown
   frame: null,        // view of the mesh SVG; kept while a corner is dragged
   alternativesFor: '',
   alternatives: [],
   dragging: null,     // {index, pointerId}
-  busy: false,        // an adjust/transfer/pick is running
+  busy: false,        // an adjust/transfer is running
 };
 
 let editTimer = 0;
@@ -41,20 +65,26 @@ let altController = null;
 
 // ---------- requests ----------
 
+/** The options (prefer, geometry, odd) that `route` takes, as the user chose them. */
+function optionsFor(route) {
+  const out = {};
+  const fields = state.routeFields[route] || new Set();
+  for (const [name, value] of Object.entries(state.options)) {
+    if (fields.has(name) && (state.offered[name] || []).includes(value)) out[name] = value;
+  }
+  return out;
+}
+
 function baseRequest() {
-  const body = {sides: state.sides.slice()};
-  if (state.choice) body.pattern = state.choice;
+  const body = {sides: state.sides.slice(), ...optionsFor('quadrangulate')};
+  if (state.layout) body.layout = state.layout;
   if (state.corners) body.boundary = {corners: state.corners};
   return body;
 }
 
-function choiceOf(pattern) {
-  return {id: pattern.id, permutation: pattern.permutation, variables: {...pattern.variables}};
-}
-
 /**
  * After an edit: the answer in flight (if any) is for the state before it and would undo it
- * (e.g. bring back the old pattern), so it is dropped; the new state is sent after `delay`.
+ * (e.g. bring back the old layout), so it is dropped; the new state is sent after `delay`.
  */
 function scheduleUpdate(delay = EDIT_DELAY_MS) {
   clearTimeout(editTimer);
@@ -97,37 +127,39 @@ function checkLocally() {
   return null;
 }
 
-/** Shows a result from any route: mesh, info, controls, alternatives. */
+/** Shows a result from any route: mesh, info, quality, controls, alternatives. */
 function accept(result) {
   state.result = result;
-  state.choice = choiceOf(result.pattern);
+  state.layout = result.layout || null;
+  state.marks = poorFaceKinds(result);
   clearError();
   const b = bounds(result.mesh.vertices);
   if (!state.frame || (!state.dragging && !frameContains(state.frame, b))) state.frame = frameAround(b);
-  drawMesh($('mesh'), result, state.frame);
+  drawMesh($('mesh'), result, state.frame, state.marks);
   $('mesh').classList.remove('stale');
   $('alternatives').classList.remove('stale');
   renderInfo(result);
+  renderQuality(result);
   renderControls(result);
-  markCurrentAlternative();
   $('download-obj').disabled = false;
   $('download-svg').disabled = false;
   $('reset-corners').disabled = !state.corners;
-  const key = result.sides.join(',');
-  if (key !== state.alternativesFor) loadAlternatives(result.sides);
+  const key = alternativesKey(result);
+  if (key !== state.alternativesFor) loadAlternatives(result, key);
+  markCurrentAlternative();
   writeHash();
 }
 
-async function runAction(path, extra) {
+async function runAction(route, extra) {
   if (!state.result || state.busy) return;
   state.busy = true;
   setControlsDisabled(true);
   editController?.abort();
   const seq = ++editSeq;
   setStatus('computing…');
-  const body = {sides: state.result.sides, pattern: choiceOf(state.result.pattern), controls: true, ...extra};
+  const body = {sides: state.result.sides, layout: state.result.layout, controls: true, ...optionsFor(route), ...extra};
   if (state.corners) body.boundary = {corners: state.corners};
-  const answer = await postJson(path, body);
+  const answer = await postJson(`/v1/${route}`, body);
   state.busy = false;
   if (seq !== editSeq) return;  // the user edited the sides meanwhile
   setStatus('');
@@ -139,17 +171,54 @@ async function runAction(path, extra) {
   }
 }
 
+// ---------- layouts ----------
+
+/** JSON with object keys sorted: two layouts are the same choice when these are equal. */
+function canonical(value) {
+  if (Array.isArray(value)) return `[${value.map(canonical).join(',')}]`;
+  if (value && typeof value === 'object') {
+    return `{${Object.keys(value).sort().map((k) => `${JSON.stringify(k)}:${canonical(value[k])}`).join(',')}}`;
+  }
+  return JSON.stringify(value);
+}
+
+const isDecomposition = (layout) => Boolean(layout && layout.kind === 'decomposition');
+
+/** Catalogue keys of a decomposition's parts ("6_0 + 5_0 + 5_0"), from a result or an alternative. */
+function partKeys(item) {
+  return (item.decomposition || []).map((part) => part.pattern && part.pattern.key).filter(Boolean);
+}
+
 // ---------- alternatives ----------
 
-async function loadAlternatives(sides) {
+/** The alternatives depend on the (even) sides the layouts are for and on what thumbnails show. */
+function alternativesKey(result) {
+  const thumbOptions = optionsFor('quadrangulate');
+  delete thumbOptions.prefer;  // a layout is sent with each thumbnail: prefer changes nothing
+  return canonical({sides: result.sides, layoutSides: result.extended_sides || result.sides, thumbOptions});
+}
+
+/** Entries per thumbnail batch for patches of `total` edges, within the server's batch limits. */
+function thumbnailBatchSize(total) {
+  const share = (total / state.limits.max_total) ** 2;  // the server prices an entry so
+  const byBudget = share > 0 ? Math.floor((0.9 * state.limits.batch_budget) / share) : THUMBNAIL_BATCH;
+  return Math.max(1, Math.min(THUMBNAIL_BATCH, state.limits.max_batch, byBudget));
+}
+
+async function loadAlternatives(result, key) {
   altController?.abort();
   altController = new AbortController();
   const signal = altController.signal;
-  const key = sides.join(',');
   state.alternativesFor = key;
+  // With "odd": "triangle" the layouts are those of the extended (even) sides; they are sent
+  // back with the entered sides and the odd option, as every other request is.
+  const layoutSides = result.extended_sides || result.sides;
+  const requestSides = result.sides.slice();
+  const thumbOptions = optionsFor('quadrangulate');
+  delete thumbOptions.prefer;
   const list = $('alternatives');
   list.setAttribute('aria-busy', 'true');
-  const answer = await postJson('/v1/alternatives', {sides}, {signal});
+  const answer = await postJson('/v1/alternatives', {sides: layoutSides}, {signal});
   if (answer.aborted || state.alternativesFor !== key) return;
   list.removeAttribute('aria-busy');
   if (!answer.ok) {
@@ -165,11 +234,12 @@ async function loadAlternatives(sides) {
   list.replaceChildren(...items);
   markCurrentAlternative();
 
-  // Thumbnails: batches of THUMBNAIL_BATCH for every alternative small enough to draw.
-  const wanted = state.alternatives.map((alt, i) => ({alt, i})).filter(({alt}) => alt.faces <= THUMBNAIL_FACE_LIMIT);
-  for (let start = 0; start < wanted.length; start += THUMBNAIL_BATCH) {
-    const chunk = wanted.slice(start, start + THUMBNAIL_BATCH);
-    const thumbs = await quadrangulateBatch(chunk.map(({alt}) => ({sides, pattern: choiceOf(alt)})), {signal});
+  // Thumbnails: every alternative small enough to draw, rebuilt from its layout.
+  const wanted = state.alternatives.map((alt, i) => ({alt, i})).filter(({alt}) => alt.layout && alt.faces <= THUMBNAIL_FACE_LIMIT);
+  const size = thumbnailBatchSize(requestSides.reduce((a, b) => a + b, 0) + 1);
+  for (let start = 0; start < wanted.length; start += size) {
+    const chunk = wanted.slice(start, start + size);
+    const thumbs = await quadrangulateBatch(chunk.map(({alt}) => ({sides: requestSides, layout: alt.layout, ...thumbOptions})), {signal});
     if (thumbs.aborted || state.alternativesFor !== key || !thumbs.ok) return;
     thumbs.entries.forEach((entry, k) => {
       const svg = items[chunk[k].i].querySelector('svg');
@@ -184,41 +254,59 @@ function alternativeItem(alt, index) {
   button.type = 'button';
   button.className = 'alternative';
   button.dataset.index = String(index);
-  const vars = Object.entries(alt.variables).map(([k, v]) => `${k}=${v}`).join(' ');
-  button.setAttribute('aria-label',
-      `pattern ${alt.key}, permutation ${alt.permutation}, ${alt.irregular_vertices} irregular vertices, ${alt.faces} faces`);
+  const decomposed = isDecomposition(alt.layout);
+  const title = decomposed ? `decomposition · ${partKeys(alt).length} parts` :
+    `${alt.key} · perm ${alt.permutation}${alt.relaxed ? ' · relaxed' : ''}`;
+  const ranking = [];
+  if (Number.isInteger(alt.max_valence)) ranking.push(`max valence ${alt.max_valence}`);
+  ranking.push(`${alt.irregular_vertices} irregular`, `${alt.faces} faces`);
+  const q = alt.quality;
+  const quality = q && typeof q.min_scaled_jacobian === 'number' ?
+    `min SJ ${q.min_scaled_jacobian.toFixed(2)}${q.poor_quads ? ` · ${q.poor_quads} poor` : ''}` : '';
+  const detail = decomposed ? `${partKeys(alt).join(' + ')} · ${alt.layout.chords.length} chord${alt.layout.chords.length === 1 ? '' : 's'}` :
+    Object.entries(alt.variables).map(([k, v]) => `${k}=${v}`).join(' ');
+  button.setAttribute('aria-label', `rank ${index + 1}: ${title}, ${ranking.join(', ')}${quality ? `, ${quality}` : ''}`);
   const svg = document.createElementNS('http://www.w3.org/2000/svg', 'svg');
   svg.setAttribute('class', 'thumb');
   svg.setAttribute('aria-hidden', 'true');
   const text = document.createElement('span');
   text.className = 'alt-text';
-  text.innerHTML = '<strong></strong><span></span><small></small>';
-  text.children[0].textContent = `${alt.key} · perm ${alt.permutation}${alt.relaxed ? ' · relaxed' : ''}`;
-  text.children[1].textContent = `${alt.irregular_vertices} irregular · ${alt.faces} faces`;
-  text.children[2].textContent = vars;
+  const strong = document.createElement('strong');
+  const rank = document.createElement('span');
+  rank.className = 'rank';
+  rank.textContent = `${index + 1}`;
+  strong.append(rank, document.createTextNode(title));
+  const rankLine = document.createElement('span');
+  rankLine.className = 'alt-ranking';
+  rankLine.textContent = ranking.join(' · ');
+  text.append(strong, rankLine);
+  if (quality) {
+    const ql = document.createElement('span');
+    ql.className = 'alt-quality';
+    ql.textContent = quality;
+    text.append(ql);
+  }
+  const small = document.createElement('small');
+  small.textContent = detail;
+  text.append(small);
   button.append(svg, text);
   button.addEventListener('click', () => pickAlternative(alt));
   li.appendChild(button);
   return li;
 }
 
-function sameChoice(a, b) {
-  if (!a || !b || a.id !== b.id || a.permutation !== b.permutation) return false;
-  const ka = Object.keys(a.variables), kb = Object.keys(b.variables);
-  return ka.length === kb.length && ka.every((k) => a.variables[k] === b.variables[k]);
-}
-
 function markCurrentAlternative() {
-  const current = state.result && state.result.sides.join(',') === state.alternativesFor ? state.result.pattern : null;
+  const current = state.result && state.result.layout && alternativesKey(state.result) === state.alternativesFor ?
+    canonical(state.result.layout) : null;
   document.querySelectorAll('#alternatives .alternative').forEach((button) => {
     const alt = state.alternatives[Number(button.dataset.index)];
-    button.setAttribute('aria-pressed', String(sameChoice(alt, current)));
+    button.setAttribute('aria-pressed', String(current !== null && alt && canonical(alt.layout) === current));
   });
 }
 
 function pickAlternative(alt) {
-  if (!state.result) return;
-  state.choice = choiceOf(alt);
+  if (!state.result || !alt.layout) return;
+  state.layout = alt.layout;
   update();
 }
 
@@ -226,8 +314,18 @@ function pickAlternative(alt) {
 
 function renderInfo(result) {
   const p = result.pattern;
-  $('info-pattern').textContent = `${p.key} (id ${p.id})`;
-  $('info-permutation').textContent = `${p.permutation}${p.permutation >= result.sides.length ? ' (reflected)' : ''}`;
+  const decomposed = isDecomposition(result.layout);
+  if (decomposed) {
+    const keys = partKeys(result);
+    $('info-pattern').textContent = `${p.key}: ${keys.join(' + ')}`;
+    $('info-permutation-label').textContent = 'Parts, chords';
+    $('info-permutation').textContent = `${keys.length} parts, ${result.layout.chords.length} chords`;
+  } else {
+    $('info-pattern').textContent = `${p.key} (id ${p.id})`;
+    $('info-permutation-label').textContent = 'Permutation';
+    const n = (result.extended_sides || result.sides).length;
+    $('info-permutation').textContent = `${p.permutation}${p.permutation >= n ? ' (reflected)' : ''}`;
+  }
   const byValence = {};
   for (const s of result.singularities) byValence[s.valence] = (byValence[s.valence] || 0) + 1;
   const detail = Object.entries(byValence).map(([v, n]) => `${n}× valence ${v}`).join(', ');
@@ -236,26 +334,93 @@ function renderInfo(result) {
   $('info-vertices').textContent = String(result.mesh.vertices.length);
 }
 
+/** The quality block: each number as the server gives it (data-value) and rounded (text). */
+function renderQuality(result) {
+  const q = result.quality;
+  $('quality').hidden = !q;
+  if (!q) return;
+  const kinds = {poor: 0, nonconvex: 0, inverted: 0};
+  for (const kind of state.marks.values()) kinds[kind]++;
+  const rows = [
+    ['q-min', q.min_scaled_jacobian, (v) => v.toFixed(3), q.min_scaled_jacobian < 0.2],
+    ['q-mean', q.mean_scaled_jacobian, (v) => v.toFixed(3), false],
+    ['q-poor', q.poor_quads, String, q.poor_quads > 0],
+    ['q-inverted', q.inverted_quads, String, q.inverted_quads > 0],
+    ['q-nonconvex', q.forced_nonconvex_quads, String, false],
+    ['q-straight', q.straight_corners, String, q.straight_corners > 0],
+    ['q-max-valence', q.max_valence, String, q.max_valence > 5],
+    ['q-triangles', q.triangles ?? (result.triangles || []).length, String, false],
+  ];
+  for (const [id, value, format, warn] of rows) {
+    const dd = $(id);
+    const known = typeof value === 'number';
+    dd.textContent = known ? format(value) : '–';
+    dd.dataset.value = known ? String(value) : '';
+    dd.classList.toggle('warn', Boolean(known && warn));
+  }
+  $('q-marked').textContent = q.poor_quads ?
+    `marked in the picture: ${kinds.poor} poor, ${kinds.nonconvex} non-convex, ${kinds.inverted} folded` : '';
+}
+
+/** Rows of the variables table: catalogue variables, or a decomposition's parts and chords. */
+function variableGroups(result) {
+  const controls = result.controls || {variables: {}, transfers: []};
+  const layout = result.layout;
+  if (isDecomposition(layout)) {
+    const groups = new Map();
+    const group = (key, title) => {
+      if (!groups.has(key)) groups.set(key, {title, rows: []});
+      return groups.get(key);
+    };
+    (result.decomposition || []).forEach((part, i) => {
+      group(`part${i}`, `part ${i} · ${part.pattern.key} · sides ${part.sides.join(', ')}`);
+    });
+    for (const [name, c] of Object.entries(controls.variables)) {
+      const m = /^part(\d+)\.(.+)$/.exec(name);
+      const g = m ? group(`part${m[1]}`, `part ${m[1]}`) : group('chords', `chords (${layout.chords.length})`);
+      g.rows.push({name, label: m ? m[2] : name, value: c.value, can: c});
+    }
+    return [...groups.values()].filter((g) => g.rows.length);
+  }
+  const variables = (layout && layout.variables) || result.pattern.variables || {};
+  return [{title: null, rows: Object.entries(variables).map(([name, value]) => ({
+    name, label: name, value, can: controls.variables[name] || {increase: false, decrease: false},
+  }))}];
+}
+
 function renderControls(result) {
   const tbody = $('variables');
   const controls = result.controls || {variables: {}, transfers: []};
-  const rows = Object.entries(result.pattern.variables).map(([name, value]) => {
-    const tr = document.createElement('tr');
-    tr.dataset.variable = name;
-    const th = document.createElement('th');
-    th.scope = 'row';
-    th.textContent = name;
-    const td = document.createElement('td');
-    td.className = 'value';
-    td.textContent = String(value);
-    const buttons = document.createElement('td');
-    const can = controls.variables[name] || {increase: false, decrease: false};
-    buttons.append(
-        stepButton('−', `decrease ${name}`, !can.decrease, () => runAction('/v1/adjust', {variable: name, direction: 'decrease'})),
-        stepButton('+', `increase ${name}`, !can.increase, () => runAction('/v1/adjust', {variable: name, direction: 'increase'})));
-    tr.append(th, td, buttons);
-    return tr;
-  });
+  const rows = [];
+  for (const group of variableGroups(result)) {
+    if (group.title) {
+      const tr = document.createElement('tr');
+      tr.className = 'group';
+      const th = document.createElement('th');
+      th.scope = 'colgroup';
+      th.colSpan = 3;
+      th.textContent = group.title;
+      tr.appendChild(th);
+      rows.push(tr);
+    }
+    for (const {name, label, value, can} of group.rows) {
+      const tr = document.createElement('tr');
+      tr.dataset.variable = name;
+      const th = document.createElement('th');
+      th.scope = 'row';
+      th.textContent = label;
+      if (label !== name) th.title = name;
+      const td = document.createElement('td');
+      td.className = 'value';
+      td.textContent = String(value);
+      const buttons = document.createElement('td');
+      buttons.append(
+          stepButton('−', `decrease ${name}`, !can.decrease, () => runAction('adjust', {variable: name, direction: 'decrease'})),
+          stepButton('+', `increase ${name}`, !can.increase, () => runAction('adjust', {variable: name, direction: 'increase'})));
+      tr.append(th, td, buttons);
+      rows.push(tr);
+    }
+  }
   tbody.replaceChildren(...rows);
 
   const transfers = $('transfers');
@@ -268,7 +433,7 @@ function renderControls(result) {
       b.className = 'transfer';
       b.textContent = `${t.from} → ${t.to}`;
       b.title = `move one unit from ${t.from} to ${t.to}, which moves the singularities`;
-      b.addEventListener('click', () => runAction('/v1/transfer', {from: t.from, to: t.to}));
+      b.addEventListener('click', () => runAction('transfer', {from: t.from, to: t.to}));
       return b;
     }));
   }
@@ -383,7 +548,7 @@ function renderSideInputs() {
     input.addEventListener('input', () => {
       const v = input.value.trim() === '' ? NaN : Number(input.value);
       state.sides[i] = v;
-      state.choice = null;
+      state.layout = null;
       scheduleUpdate();
     });
     label.append(span, input);
@@ -396,7 +561,7 @@ function renderSideInputs() {
 function setSides(sides) {
   const countChanged = sides.length !== state.sides.length;
   state.sides = sides.slice();
-  state.choice = null;
+  state.layout = null;
   if (countChanged) {
     state.corners = null;
     state.frame = null;
@@ -416,6 +581,37 @@ function onSideCount(clamp) {
   while (sides.length < n) sides.push(2);  // an even addition keeps the parity of the total
   setSides(sides);
   scheduleUpdate(EDIT_DELAY_MS);
+}
+
+// ---------- choices: prefer, geometry, odd ----------
+
+function renderChoices() {
+  let shown = 0;
+  for (const [name, option] of Object.entries(OPTIONS)) {
+    const select = $(`choice-${name}`);
+    const values = state.offered[name] || [];
+    const field = select.closest('.choice');
+    field.hidden = values.length < 2;
+    if (field.hidden) continue;
+    ++shown;
+    select.replaceChildren(...values.map((v) => {
+      const o = document.createElement('option');
+      o.value = v;
+      o.textContent = option.labels[v] || v.replace(/_/g, ' ');
+      return o;
+    }));
+    if (!values.includes(state.options[name])) state.options[name] = values.includes(option.default) ? option.default : values[0];
+    select.value = state.options[name];
+  }
+  $('choices').hidden = shown === 0;
+}
+
+function onChoice(name) {
+  state.options[name] = $(`choice-${name}`).value;
+  // Geometry only moves vertices: the layout stays. The others choose the layout again.
+  if (name !== 'geometry') state.layout = null;
+  writeHash();
+  update();
 }
 
 // ---------- corners ----------
@@ -491,9 +687,10 @@ document.addEventListener('focusin', (event) => {
 
 // ---------- downloads ----------
 
+/** The OBJ or SVG of exactly what is shown: its layout, corners and options. */
 async function download(format) {
   if (!state.result) return;
-  const body = {sides: state.result.sides, pattern: choiceOf(state.result.pattern)};
+  const body = {sides: state.result.sides, layout: state.result.layout, ...optionsFor('quadrangulate')};
   if (state.corners) body.boundary = {corners: state.corners};
   const answer = await fetchFormat('/v1/quadrangulate', body, format);
   if (!answer.ok) {
@@ -513,44 +710,69 @@ async function download(format) {
 
 // ---------- shareable state in the URL ----------
 
+/** #sides=8,6,4,10 and the choices that differ from their defaults (&prefer=quality, ...). */
 function writeHash() {
-  const hash = `#sides=${state.sides.join(',')}`;
+  const params = [`sides=${state.sides.join(',')}`];
+  for (const [name, option] of Object.entries(OPTIONS)) {
+    const value = state.options[name];
+    if (value !== option.default && (state.offered[name] || []).includes(value)) params.push(`${name}=${value}`);
+  }
+  const hash = `#${params.join('&')}`;
   if (location.hash !== hash) history.replaceState(null, '', hash);
 }
 
 function readHash() {
-  const m = /sides=([0-9,]+)/.exec(location.hash);
-  if (!m) return null;
-  const sides = m[1].split(',').filter(Boolean).map(Number);
-  return sides.length >= 2 && sides.length <= PROBE_MAX_SIDES ? sides : null;
+  const params = new URLSearchParams(location.hash.replace(/^#/, ''));
+  for (const name of Object.keys(OPTIONS)) {
+    const value = params.get(name);
+    if (value && (state.offered[name] || []).includes(value)) state.options[name] = value;
+  }
+  const raw = params.get('sides');
+  if (!raw || !/^[0-9,]+$/.test(raw)) return null;
+  const sides = raw.split(',').filter(Boolean).map(Number);
+  return sides.length >= 2 && sides.length <= HASH_MAX_SIDES ? sides : null;
 }
 
 // ---------- start ----------
 
 /**
- * The side counts the server accepts, asked of the server itself: its limit is a runtime
- * setting (--max-sides, and above six sides the patch may be decomposed), so no catalogue
- * or document states it. One-entry batches of patches with two edges per side, binary search
- * on the typed unsupported_sides error; a batch answers 200, so probing logs nothing.
+ * What this server takes, from its own OpenAPI document: the option fields of each route and
+ * their values (a server without "geometry" gets no geometry control), and its paths.
  */
-async function probeSideRange() {
-  // true: accepted; false: unsupported_sides; null: no answer (keep the defaults)
-  const accepts = async (n) => {
-    const answer = await quadrangulate({sides: new Array(n).fill(2)});
-    if (answer.ok) return true;
-    if (!answer.entry) return null;
-    return answer.error.code !== 'unsupported_sides';
-  };
-  let lo = state.minSides, hi = PROBE_MAX_SIDES;
-  const low = await accepts(lo);
-  if (low !== true) return;  // keep the defaults; the first update shows what is wrong
-  while (lo < hi) {
-    const mid = Math.ceil((lo + hi) / 2);
-    const ok = await accepts(mid);
-    if (ok === null) return;
-    if (ok) lo = mid; else hi = mid - 1;
+async function loadCapabilities() {
+  const answer = await getJson('/openapi.json');
+  const schemas = answer.ok && answer.body.components && answer.body.components.schemas;
+  if (!schemas) {
+    state.routeFields = Object.fromEntries(Object.entries(FALLBACK_ROUTE_FIELDS).map(([r, f]) => [r, new Set(f)]));
+    state.offered = {...FALLBACK_VALUES};
+    return;
   }
-  state.maxSides = lo;
+  state.documentedPaths = new Set(Object.keys(answer.body.paths || {}));
+  for (const [route, schema] of Object.entries(ROUTE_SCHEMAS)) {
+    const properties = (schemas[schema] && schemas[schema].properties) || {};
+    state.routeFields[route] = new Set(Object.keys(OPTIONS).filter((name) => properties[name]));
+  }
+  const request = (schemas.QuadrangulateRequest && schemas.QuadrangulateRequest.properties) || {};
+  for (const name of Object.keys(OPTIONS)) {
+    const values = request[name] && Array.isArray(request[name].enum) ? request[name].enum : [];
+    state.offered[name] = values.filter((v) => typeof v === 'string');
+  }
+}
+
+/**
+ * The side counts and batch limits of this server: runtime settings (--max-sides, ...), stated
+ * by GET /v1/limits. Without an answer (or the route) the defaults stay; the first update
+ * shows what is wrong.
+ */
+async function loadSideRange() {
+  if (!state.documentedPaths.has('/v1/limits')) return;
+  const answer = await getJson('/v1/limits');
+  if (!answer.ok) return;
+  const body = answer.body;
+  if (Number.isInteger(body.max_sides) && body.max_sides >= state.minSides) state.maxSides = body.max_sides;
+  for (const name of ['max_total', 'max_batch', 'batch_budget']) {
+    if (typeof body[name] === 'number' && body[name] > 0) state.limits[name] = body[name];
+  }
 }
 
 function showSideRange() {
@@ -561,22 +783,26 @@ function showSideRange() {
 }
 
 async function start() {
+  await loadCapabilities();
+  renderChoices();
   // The first patch is drawn while the side range is asked for; a count the server does not
   // take from the URL is answered with its unsupported_sides message.
-  const probing = probeSideRange().then(() => {
+  const ranging = loadSideRange().then(() => {
     showSideRange();
-    $('side-count').dataset.probed = 'true';
+    $('side-count').dataset.range = 'true';
   });
   showSideRange();
   const count = $('side-count');
   const fromHash = readHash();
   if (fromHash) state.sides = fromHash;
+  renderChoices();
   renderSideInputs();
   count.addEventListener('input', () => onSideCount(false));
   count.addEventListener('change', () => {
     onSideCount(true);
     count.value = String(state.sides.length);
   });
+  for (const name of Object.keys(OPTIONS)) $(`choice-${name}`).addEventListener('change', () => onChoice(name));
   $('reset-corners').addEventListener('click', () => {
     state.corners = null;
     state.frame = null;
@@ -585,7 +811,7 @@ async function start() {
   $('download-obj').addEventListener('click', () => download('obj'));
   $('download-svg').addEventListener('click', () => download('svg'));
   setupCornerDragging();
-  await Promise.all([update(), probing]);
+  await Promise.all([update(), ranging]);
 }
 
 window.addEventListener('unhandledrejection', (event) => {

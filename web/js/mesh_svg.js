@@ -1,5 +1,5 @@
 // Draws a quadpatch result (mesh.vertices, mesh.faces, mesh.corners, mesh.sides,
-// singularities) as SVG. World coordinates are used directly, with y negated so that the
+// singularities, triangles, quality.poor_faces) as SVG. World coordinates are used directly, with y negated so that the
 // patch appears as in the paper (y up); strokes do not scale with the view.
 
 const SVG_NS = 'http://www.w3.org/2000/svg';
@@ -49,6 +49,7 @@ export function frameContains(frame, b) {
 function facesPath(vertices, faces) {
   const parts = [];
   for (const f of faces) {
+    if (!f) continue;
     // Quads, or the one triangle of an odd-loop fill.
     parts.push(f.map((i, k) => `${k ? 'L' : 'M'}${fmt(vertices[i][0])} ${fmt(-vertices[i][1])}`).join('') + 'Z');
   }
@@ -61,22 +62,48 @@ function boundaryPath(vertices, sides) {
     .join('');
 }
 
+const MARK_TITLES = {
+  poor: 'poor quad: smallest corner scaled Jacobian below 0.2',
+  nonconvex: 'non-convex: it alone fills a reflex boundary corner',
+  inverted: 'fold: inverted quad',
+};
+
 /**
  * Replaces the content of `svg` by the mesh of `result`: one polygon per face (class "face",
- * its outline is the edges), the boundary, side numbers, irregular vertices coloured by valence
- * and the corners (class "corner", focusable, data-corner = index) on top.
+ * its outline is the edges; "triangle" for the one triangle of an odd fill; marked faces get
+ * "poor" and their kind from `marks`, a Map face id -> "poor" | "nonconvex" | "inverted", as
+ * data-quality), the boundary, side numbers, irregular vertices coloured by valence and the
+ * corners (class "corner", focusable, data-corner = index) on top.
  */
-export function drawMesh(svg, result, frame) {
+export function drawMesh(svg, result, frame, marks = new Map()) {
   const {vertices, faces, corners, sides} = result.mesh;
   svg.setAttribute('viewBox', `${fmt(frame.x)} ${fmt(frame.y)} ${fmt(frame.size)} ${fmt(frame.size)}`);
   svg.replaceChildren();
   const unit = frame.size / 100;
 
   const faceGroup = el('g', {class: 'faces'});
+  const marked = [];
   for (let i = 0; i < faces.length; ++i) {
     const pts = faces[i].map((v) => `${fmt(vertices[v][0])},${fmt(-vertices[v][1])}`).join(' ');
-    faceGroup.appendChild(el('polygon', {class: 'face', points: pts, 'data-face': i}));
+    const kind = marks.get(i);
+    const attrs = {class: 'face', points: pts, 'data-face': i};
+    if (faces[i].length === 3) attrs.class += ' triangle';
+    if (kind) {
+      attrs.class += ` poor ${kind}`;
+      attrs['data-quality'] = kind;
+    }
+    const polygon = el('polygon', attrs);
+    if (kind) {
+      const title = el('title');
+      title.textContent = `face ${i}: ${MARK_TITLES[kind]}`;
+      polygon.appendChild(title);
+      marked.push(polygon);
+    } else {
+      faceGroup.appendChild(polygon);
+    }
   }
+  // Marked faces last, so that their outlines are not covered by their neighbours' edges.
+  for (const polygon of marked) faceGroup.appendChild(polygon);
   svg.appendChild(faceGroup);
   svg.appendChild(el('path', {class: 'boundary', d: boundaryPath(vertices, sides)}));
 
@@ -140,13 +167,20 @@ function midpoint(a, b) {
   return [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2];
 }
 
-/** A small picture of a result for the alternatives list: faces as one path, singularities. */
+/**
+ * A small picture of a result for the alternatives list: faces as one path, the poor quads
+ * (quality.poor_faces) and triangles filled apart, the boundary, singularities.
+ */
 export function drawThumbnail(svg, result) {
   const {vertices, faces, sides} = result.mesh;
   const frame = frameAround(bounds(vertices), 0.06);
   svg.setAttribute('viewBox', `${fmt(frame.x)} ${fmt(frame.y)} ${fmt(frame.size)} ${fmt(frame.size)}`);
+  const poor = (result.quality && result.quality.poor_faces) || [];
+  const triangles = result.triangles || [];
   svg.replaceChildren(
     el('path', {class: 'thumb-faces', d: facesPath(vertices, faces)}),
+    el('path', {class: 'thumb-triangles', d: facesPath(vertices, triangles.map((i) => faces[i]))}),
+    el('path', {class: 'thumb-poor', d: facesPath(vertices, poor.map((i) => faces[i]))}),
     el('path', {class: 'boundary', d: boundaryPath(vertices, sides)}),
   );
   for (const s of result.singularities) {
