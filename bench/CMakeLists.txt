@@ -3,6 +3,11 @@
 add_executable(qp_bench_core bench_core.cpp)
 target_link_libraries(qp_bench_core PRIVATE qp::core benchmark::benchmark qp_flags)
 target_compile_definitions(qp_bench_core PRIVATE QP_BENCH_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bench_inputs.txt")
+# The quality table of issue 11 (a plain program: it counts, it does not time stages).
+add_executable(qp_quality_bench quality_bench.cpp)
+target_link_libraries(qp_quality_bench PRIVATE qp::core qp_flags)
+target_include_directories(qp_quality_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/lib)  # boundary_shapes.h
+target_compile_definitions(qp_quality_bench PRIVATE QP_BENCH_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bench_inputs.txt")
 add_executable(qp_decompose_bench decompose_bench.cpp)
 target_link_libraries(qp_decompose_bench PRIVATE qp::core benchmark::benchmark qp_flags)
 

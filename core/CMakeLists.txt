@@ -18,6 +18,7 @@ add_library(qp_core
   src/selection_cache.cpp
   src/build_topology.cpp
   src/place_vertices.cpp
+  src/untangle.cpp
   src/frontal_cholesky.cpp
   src/quadrangulate.cpp
   src/explore.cpp

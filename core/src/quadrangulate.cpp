@@ -51,9 +51,13 @@ namespace {
 std::optional<Error> fill_mesh(Quadrangulation& out, Topology topo, const std::vector<int>& sides,
                                const QuadrangulateOptions& options) {
   if (options.positions) {
-    auto boundary = boundary_positions(sides, options.boundary);
+    auto boundary = boundary_positions(sides, options.boundary, options.geometry);
     if (!boundary) return boundary.error();
-    out.mesh.vertices = place_vertices(topo, *boundary, options.position_threads);
+    auto pos = place_vertices(topo, *boundary,
+                              PositionOptions{options.geometry, options.position_threads,
+                                              options.deadline});
+    if (!pos) return pos.error();
+    out.mesh.vertices = std::move(*pos);
   } else {
     out.mesh.vertices.assign(topo.num_vertices, Vec3{0, 0, 0});
   }

@@ -104,21 +104,6 @@ QualityReport measure_quality(const QuadMesh& mesh) {
     if (on_boundary[v] && !is_corner[v] && faces_at[v] == 1) ++r.straight_corners;
   }
 
-  // Reflex boundary vertices: interior angle above 180 degrees, seen along the patch normal
-  // (the loop runs counter-clockwise around it).
-  std::vector<char> reflex(nv, 0);
-  const int nb = static_cast<int>(loop.size());
-  for (int k = 0; k < nb; ++k) {
-    const Vec3& prev = mesh.vertices[loop[(k + nb - 1) % nb]];
-    const Vec3& at = mesh.vertices[loop[k]];
-    const Vec3& next = mesh.vertices[loop[(k + 1) % nb]];
-    // Interior angle from (next - at) counter-clockwise to (prev - at) is above 180 degrees
-    // exactly when the turn prev -> at -> next is clockwise.
-    if (dot(cross(sub(at, prev), sub(next, at)), normal) <
-        -1e-12 * norm(sub(at, prev)) * norm(sub(next, at)))
-      reflex[loop[k]] = 1;
-  }
-
   double sum = 0;
   for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
     const Quad& q = mesh.faces[f];
@@ -127,15 +112,20 @@ QualityReport measure_quality(const QuadMesh& mesh) {
     Vec3 n = unit_or(nq_raw, normal);
     if (dot(n, normal) < 0) n = {-n[0], -n[1], -n[2]};
     double quality = 1.0;
-    bool unforced_negative = false, forced_negative = false;
+    bool unforced_negative = false, forced_negative = false, free_poor = false;
     for (int i = 0; i < 4; ++i) {
       const double v = corner_value(mesh.vertices[q[i]], mesh.vertices[q[(i + 1) % 4]],
                                     mesh.vertices[q[(i + 3) % 4]], n);
       quality = std::min(quality, v);
-      if (v < 0) {
-        // Forced: the quad is the only one at a reflex boundary vertex, so its corner there is
-        // the whole interior angle.
-        if (reflex[q[i]] && faces_at[q[i]] == 1) {
+      if (v < kPoorQuality &&
+          !(on_boundary[q[i]] && on_boundary[q[(i + 1) % 4]] && on_boundary[q[(i + 3) % 4]]))
+        free_poor = true;
+      if (v < -kStraightTolerance) {
+        // Forced: the quad is the only one at this boundary vertex, so its corner there is the
+        // boundary's own angle, negative only where the boundary turns clockwise (a reflex
+        // vertex; in 3D seen along this quad's normal, since a side bent out of the surface is
+        // straight to within its bending there).
+        if (on_boundary[q[i]] && faces_at[q[i]] == 1) {
           forced_negative = true;
         } else {
           unforced_negative = true;
@@ -152,6 +142,7 @@ QualityReport measure_quality(const QuadMesh& mesh) {
     if (quality < kPoorQuality) {
       ++r.poor_quads;
       r.poor_faces.push_back(f);
+      if (free_poor) ++r.free_poor_quads;
     }
     r.min_scaled_jacobian = std::min(r.min_scaled_jacobian, quality);
   }

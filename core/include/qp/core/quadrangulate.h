@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "qp/core/catalogue.h"
+#include "qp/core/deadline.h"
 #include "qp/core/decompose.h"
 #include "qp/core/place_vertices.h"
 #include "qp/core/quality.h"
@@ -22,6 +23,10 @@ struct QuadrangulateOptions {
   SelectionCache* selection_cache = nullptr;  ///< used by the default selection when set
   /// Threads the positions solve of a large patch may use (1: the calling thread only).
   int position_threads = 2;
+  /// How positions are computed (place_vertices.h); kLaplacian is the paper's.
+  Geometry geometry = Geometry::kSmooth;
+  /// Checked between the positions optimiser's iterations; kDeadlineExceeded when it passes.
+  Deadline deadline;
 };
 
 /// A filled patch: one catalogue pattern, or (pattern null, choice.id -1) a decomposition.

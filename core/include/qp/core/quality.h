@@ -13,16 +13,25 @@ namespace qp {
 /// Quads below this quality are "poor".
 inline constexpr double kPoorQuality = 0.2;
 
+/// Corner values within this of zero count as straight, not negative (a vertex on a straight
+/// side, computed in floating point, is off the line by rounding only).
+inline constexpr double kStraightTolerance = 1e-12;
+
 /// What `measure_quality` reports.
 struct QualityReport {
   double min_scaled_jacobian = 1.0;   ///< smallest corner value over all quads (1 for no quad)
   double mean_scaled_jacobian = 1.0;  ///< mean of the quads' qualities (smallest corner each)
   int poor_quads = 0;                 ///< quads with quality < kPoorQuality
+  /// Poor quads with a corner below kPoorQuality that the positions control: not a corner
+  /// whose three vertices all lie on the boundary (such as a straight corner, or a patch corner
+  /// held by one quad), whose angle the boundary alone sets.
+  int free_poor_quads = 0;
   /// Folds: quads with non-positive area, or with a negative corner that no reflex boundary
   /// angle forces.
   int inverted_quads = 0;
   /// Quads that are non-convex only because they alone fill a boundary vertex whose interior
-  /// angle exceeds 180 degrees (unavoidable with this topology; not a fold).
+  /// angle exceeds 180 degrees (unavoidable with this topology; not a fold). In 3D the angle is
+  /// seen along the quad's own normal, so a slightly bent side can also make one.
   int forced_nonconvex_quads = 0;
   /// Boundary vertices that lie in one quad only and are not patch corners (a valence-3
   /// vertex on a side: the quad there has a straight, 180 degree corner on a straight side).
