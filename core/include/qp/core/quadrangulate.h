@@ -25,7 +25,8 @@ struct QuadrangulateOptions {
   int position_threads = 2;
   /// How positions are computed (place_vertices.h); kLaplacian is the paper's.
   Geometry geometry = Geometry::kSmooth;
-  /// Checked between the positions optimiser's iterations; kDeadlineExceeded when it passes.
+  /// Work past this stops cooperatively with kDeadlineExceeded (default: never); the positions
+  /// optimiser checks it between iterations.
   Deadline deadline;
 };
 
