@@ -149,6 +149,20 @@ void register_all(const std::string& set, const std::vector<Sides>& inputs) {
     benchmark::DoNotOptimize(qp::place_vertices(p.topology, *boundary));
     return 1;
   });
+  // The two geometries through the options overload (boundary included, one thread):
+  // "laplacian" must cost what place_vertices does, "smooth" is the default's positions step.
+  add("place_vertices_laplacian", [](const Prepared& p) {
+    auto boundary = qp::boundary_positions(p.sides, {}, qp::Geometry::kLaplacian);
+    qp::PositionOptions opts;
+    opts.geometry = qp::Geometry::kLaplacian;
+    benchmark::DoNotOptimize(qp::place_vertices(p.topology, *boundary, opts));
+    return 1;
+  });
+  add("place_vertices_smooth", [](const Prepared& p) {
+    auto boundary = qp::boundary_positions(p.sides, {}, qp::Geometry::kSmooth);
+    benchmark::DoNotOptimize(qp::place_vertices(p.topology, *boundary, qp::PositionOptions{}));
+    return 1;
+  });
   add("place_vertices_2threads", [](const Prepared& p) {
     auto boundary = qp::boundary_positions(p.sides, {});
     benchmark::DoNotOptimize(qp::place_vertices(p.topology, *boundary, 2));

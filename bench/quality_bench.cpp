@@ -3,7 +3,7 @@
 //   qp_quality_bench [--modes smooth,laplacian] [--sets random5000,random200,large20,sweep,
 //                    nonconvex,3d] [--list] [--svg DIR [--only NAME]]
 //
-// Sets: random5000 (N 3..6, sides 1..12, even total, std::mt19937 seed 11), random200 and
+// Sets: slivers (issue 11's sliver examples and (8,6,4,10)), random5000 (N 3..6, sides 1..12, even total, std::mt19937 seed 11), random200 and
 // large20 (bench_inputs.txt), sweep (the exhaustive sweep's box where it places positions:
 // N = 2..6 up to 40/20/12/8/6 per side, total <= 40), nonconvex (issue 11's three, seven more,
 // 120 random star-shaped and 120 random-walk polygons with N 3..6 and counts 1..12, 40
@@ -272,6 +272,10 @@ int main(int argc, char** argv) {
       shapes = random_set(5000, 11);
     } else if (set == "random200" || set == "large20") {
       for (const auto& s : files.at(set)) shapes.push_back(plain(s));
+    } else if (set == "slivers") {
+      for (const std::vector<int>& l : std::vector<std::vector<int>>{
+               {1, 10, 3}, {3, 3, 3, 1, 10}, {2, 4, 10, 2, 4}, {20, 1, 1}, {8, 6, 4, 10}})
+        shapes.push_back(plain(l));
     } else if (set == "sweep") {
       shapes = sweep_set();
     } else if (set == "nonconvex") {

@@ -105,7 +105,8 @@ double bracketed_root(F f, double lo, double hi, double f_lo, double f_hi) {
 // longest side subtends 2 pi - 2 asin(len_max x) (more than pi) and the others together its
 // complement: solve sum_{others} asin(len_i x) = asin(len_max x); the difference over x tends
 // to (sum of others - len_max) > 0 at x = 0 and is negative at 1 / len_max, so the root lies
-// strictly between. Both roots are found in their bracket by regula falsi.
+// strictly between. The first root is found by safeguarded Newton steps on the longest side's
+// half angle, the second by regula falsi; both stay in their bracket.
 std::optional<std::vector<Vec3>> cyclic_polygon(const std::vector<double>& len) {
   const int n = static_cast<int>(len.size());
   if (n < 3) return std::nullopt;
@@ -124,11 +125,33 @@ std::optional<std::vector<Vec3>> cyclic_polygon(const std::vector<double>& len) 
   std::vector<double> angle(n);
   const double at_diameter = half_sum(x_max, -1) - kPi;
   if (at_diameter >= 0) {
-    const double x = at_diameter == 0
-                         ? x_max
-                         : bracketed_root([&](double t) { return half_sum(t, -1) - kPi; }, 0.0,
-                                          x_max, -kPi, at_diameter);
-    for (int i = 0; i < n; ++i) angle[i] = 2 * std::asin(std::min(1.0, len[i] * x));
+    // Unknown: the longest side's half angle theta in (0, pi / 2] (x = sin(theta) / len_max),
+    // which keeps the derivative of sum asin(len_i x) - pi finite where that side is nearly a
+    // diameter. Safeguarded Newton steps (a step leaving the bracket is a bisection), started
+    // at the regular polygon's value for the mean side.
+    double lo = 0.0, hi = kPi / 2;
+    double theta =
+        std::asin(std::min(1.0, lmax * n * std::sin(kPi / n) / (others + lmax)));
+    for (int it = 0; it < 100; ++it) {
+      const double s = std::sin(theta), c = std::cos(theta);
+      double f = -kPi, df = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const double r = len[i] / lmax, t = std::min(1.0, r * s), d = 1.0 - t * t;
+        angle[i] = 2 * std::asin(t);
+        f += 0.5 * angle[i];
+        df += d > 0 ? r * c / std::sqrt(d) : 1.0;
+      }
+      if (std::abs(f) <= 1e-15) break;  // angle[] belongs to this theta
+      (f < 0 ? lo : hi) = theta;
+      double next = theta - f / df;
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      theta = next;
+      if (!(hi - lo > 1e-15) || it == 99) {
+        for (int i = 0; i < n; ++i)
+          angle[i] = 2 * std::asin(std::min(1.0, len[i] / lmax * std::sin(theta)));
+        break;
+      }
+    }
   } else {
     auto g = [&](double t) { return (half_sum(t, longest) - std::asin(lmax * t)) / t; };
     const double x = bracketed_root([&](double t) { return -g(t); }, 0.0, x_max,
@@ -351,6 +374,28 @@ bool segments_meet(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 bool is_simple(const std::vector<Vec3>& p) {
   const int n = static_cast<int>(p.size());
   if (n < 3) return false;
+  // Fast path: no right turn (beyond rounding along a straight side) and no reversal, and the
+  // edge direction passes from the lower to the upper half-plane exactly once (it turns round
+  // once): a convex polygon, hence simple.
+  {
+    bool convex = true;
+    int turns = 0;
+    auto upper = [](double dx, double dy) { return dy > 0 || (dy == 0 && dx > 0); };
+    for (int i = 0; i < n && convex; ++i) {
+      const Vec3& a = p[i];
+      const Vec3& b = p[(i + 1) % n];
+      const Vec3& c = p[(i + 2) % n];
+      const double ux = b[0] - a[0], uy = b[1] - a[1], wx = c[0] - b[0], wy = c[1] - b[1];
+      const double turn = ux * wy - uy * wx;
+      const double dot_uw = ux * wx + uy * wy;
+      const double scale = (ux * ux + uy * uy) * (wx * wx + wy * wy);
+      if (turn * std::abs(turn) < -1e-24 * scale || (ux == 0 && uy == 0) ||
+          (std::abs(turn) * std::abs(turn) <= 1e-24 * scale && dot_uw < 0))
+        convex = false;
+      if (!upper(ux, uy) && upper(wx, wy)) ++turns;
+    }
+    if (convex && turns == 1) return true;
+  }
   std::vector<int> order(n);
   std::vector<double> lo(n), hi(n);
   for (int i = 0; i < n; ++i) {
@@ -382,7 +427,7 @@ bool is_simple(const std::vector<Vec3>& p) {
 // whose sides are proportional to the sides' 3D lengths (the regular N-gon when there is none),
 // each side's vertices spaced along it by 3D arc length.
 std::vector<Vec3> convex_layout(const std::vector<Vec3>& loop,
-                                const std::vector<std::vector<int>>& side_ranges) {
+                                const std::vector<std::array<int, 2>>& side_ranges) {
   const int n = static_cast<int>(side_ranges.size());
   const int nb = static_cast<int>(loop.size());
   std::vector<double> arc(nb + 1, 0.0);
@@ -688,16 +733,14 @@ std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec
 
 Result<std::vector<Vec3>> place_vertices(const Topology& topology, const std::vector<Vec3>& boundary,
                                          const PositionOptions& options) {
-  if (options.geometry == Geometry::kLaplacian) return place_vertices(topology, boundary, options.threads);
+  if (options.geometry == Geometry::kLaplacian)
+    return place_vertices(topology, boundary, options.threads);
   const int nv = topology.num_vertices;
   const int nb = static_cast<int>(boundary.size());
   std::vector<char> fixed(nv, 0);
   std::vector<int> loop;
   loop.reserve(nb);
-  std::vector<std::vector<int>> side_ranges;
   for (const auto& side : topology.sides) {
-    side_ranges.push_back({static_cast<int>(loop.size()),
-                           static_cast<int>(loop.size() + side.size() - 1)});
     for (size_t k = 0; k + 1 < side.size(); ++k) {
       fixed[side[k]] = 1;
       loop.push_back(side[k]);
@@ -719,26 +762,35 @@ Result<std::vector<Vec3>> place_vertices(const Topology& topology, const std::ve
     }
     height_field = is_simple(layout_boundary);
   }
-  if (!height_field) layout_boundary = convex_layout(boundary, side_ranges);
+  if (!height_field) {
+    std::vector<std::array<int, 2>> side_ranges;
+    int at = 0;
+    for (const auto& side : topology.sides) {
+      side_ranges.push_back({at, at + static_cast<int>(side.size()) - 1});
+      at += static_cast<int>(side.size()) - 1;
+    }
+    layout_boundary = convex_layout(boundary, side_ranges);
+  }
+  bool flat = true;
+  for (const Vec3& p : layout_boundary) flat = flat && p[2] == 0.0;
 
   std::vector<Vec3> layout = detail::laplacian_positions(topology, layout_boundary, options.threads,
                                                          detail::SolverBackend::kFrontal);
-  bool flat = true;
-  for (const Vec3& p : layout_boundary) flat = flat && p[2] == 0.0;
   const auto outcome = detail::smooth_layout(topology.faces, fixed, layout, options.deadline);
   if (outcome.deadline_passed) return deadline_error("positions");
 
-  std::vector<Vec3> pos(nv);
+  std::vector<Vec3> pos;
   if (height_field) {
     // The Laplacian's heights belong to the Laplacian's layout; a moved layout gets heights
     // interpolated over itself.
     if (outcome.changed && !flat) mean_value_fill(topology, fixed, layout, layout, {2});
     if (!flat) untwist_heights(topology, fixed, layout);
-    for (int v = 0; v < nv; ++v) {
-      const double u = layout[v][0], w = layout[v][1], h = layout[v][2] + h0;
+    for (Vec3& p : layout) {
+      const double u = p[0], w = p[1], h = p[2] + h0;
       for (int d = 0; d < 3; ++d)
-        pos[v][d] = frame.origin[d] + u * frame.e1[d] + w * frame.e2[d] + h * frame.n[d];
+        p[d] = frame.origin[d] + u * frame.e1[d] + w * frame.e2[d] + h * frame.n[d];
     }
+    pos = std::move(layout);
   } else {
     // Harmonic interpolation of the 3D boundary over the convex layout; the paper's positions
     // stand in should that system fail.

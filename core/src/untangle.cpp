@@ -35,6 +35,8 @@ constexpr double kAreaWeight = 0.1;  // theta: a little area keeps sizes from ru
 constexpr int kUntangleRounds = 80;  // eps steps at most
 constexpr int kUntangleNewton = 3;   // Newton steps per eps
 constexpr int kSmoothNewton = 30;    // Newton steps on the barrier at most
+// A Newton run stops once the step would lower the energy by less than this fraction.
+constexpr double kNewtonTolerance = 1e-4;
 
 struct Terms {
   double f, fu, fv, fuu, fuv, fvv;
@@ -104,40 +106,65 @@ void pull_back(const double w[4], double y[6]) {
   y[5] = dd;
 }
 
-// Scaled Jacobian of a corner (-1 for a degenerate one).
-double scaled_jacobian(const Edges& e) {
-  const double l = std::hypot(e.a, e.c) * std::hypot(e.b, e.d);
-  return l > 0.0 ? (e.a * e.d - e.c * e.b) / l : -1.0;
-}
-
-// How the mesh stands: folded quads (a free corner not positive), the worst free corner, and
-// the quads that want work (folded, or a free corner below the trigger).
+// How the mesh stands: folded quads (a free corner not positive), the worst free corner, whether
+// it needs work (a fold, or a free corner below the trigger), and the quads to start the
+// region from (folded, or a free corner below kSmoothSeed).
 struct Verdict {
   int folds = 0;
   double worst = 1.0;
+  bool needs_work = false;
   std::vector<int> bad;
   bool better_than(const Verdict& o) const {
     return folds != o.folds ? folds < o.folds : worst >= o.worst;
   }
 };
 
+// Whether the layout needs work at all (the common answer, no, in one cheap pass).
+bool needs_work(const std::vector<Quad>& faces, const std::vector<char>& fixed,
+                const std::vector<Vec3>& p) {
+  constexpr double kTrigger2 = kSmoothTrigger * kSmoothTrigger;
+  for (const Quad& q : faces) {
+    for (int k = 0; k < 4; ++k) {
+      const int a = q[k], n = q[(k + 1) % 4], b = q[(k + 3) % 4];
+      if (fixed[a] && fixed[n] && fixed[b]) continue;
+      const Edges e = edges(p[a], p[n], p[b]);
+      const double c = e.a * e.d - e.c * e.b;
+      if (!(c > 0.0) || c * c < kTrigger2 * (e.a * e.a + e.c * e.c) * (e.b * e.b + e.d * e.d))
+        return true;
+    }
+  }
+  return false;
+}
+
 Verdict judge(const std::vector<Quad>& faces, const std::vector<char>& fixed,
               const std::vector<Vec3>& p) {
   Verdict v;
+  // Scaled Jacobians compared without roots: sj = c / sqrt(l2) < t  <=>  c < 0 or c^2 < t^2 l2,
+  // and sj < worst  <=>  c |c| < worst |worst| l2.
+  constexpr double kTrigger2 = kSmoothTrigger * kSmoothTrigger, kSeed2 = kSmoothSeed * kSmoothSeed;
+  double worst_key = 1.0;  // worst |worst|
   for (int f = 0; f < static_cast<int>(faces.size()); ++f) {
     const Quad& q = faces[f];
-    bool fold = false, poor = false;
+    bool fold = false, seed = false;
     for (int k = 0; k < 4; ++k) {
       const int a = q[k], n = q[(k + 1) % 4], b = q[(k + 3) % 4];
       if (fixed[a] && fixed[n] && fixed[b]) continue;  // set by the boundary alone
       const Edges e = edges(p[a], p[n], p[b]);
-      const double sj = scaled_jacobian(e);
-      if (!(e.a * e.d - e.c * e.b > 0.0)) fold = true;
-      if (sj < kSmoothTrigger) poor = true;
-      v.worst = std::min(v.worst, sj);
+      const double c = e.a * e.d - e.c * e.b;
+      const double l2 = (e.a * e.a + e.c * e.c) * (e.b * e.b + e.d * e.d);
+      if (!(c > 0.0)) fold = true;
+      if (c < 0.0 || c * c < kSeed2 * l2) seed = true;
+      if (c < 0.0 || c * c < kTrigger2 * l2) v.needs_work = true;
+      if (c * std::abs(c) < worst_key * l2 || !(l2 > 0.0)) {
+        v.worst = l2 > 0.0 ? c / std::sqrt(l2) : -1.0;
+        worst_key = v.worst * std::abs(v.worst);
+      }
     }
-    if (fold) ++v.folds;
-    if (fold || poor) v.bad.push_back(f);
+    if (fold) {
+      ++v.folds;
+      v.needs_work = true;
+    }
+    if (fold || seed) v.bad.push_back(f);
   }
   return v;
 }
@@ -228,7 +255,7 @@ class Region {
       }
       if (!moved) return true;
       for (int v : free_vertices_) p[v] = trial[v];
-      if (-slope < 1e-7 * e) return true;
+      if (-slope < kNewtonTolerance * e) return true;
     }
     return true;
   }
@@ -302,56 +329,52 @@ class Region {
         const int i = unknown(c, l);
         if (i >= 0) g[i] += hs * gy[l];
       }
-      // Eigensystem of the Hessian in (alpha, beta), negative parts dropped: the rotations of
-      // alpha and beta (2 f_u, 2 f_v) and the 2 x 2 block of their lengths.
+      // The Hessian in (alpha, beta) with its negative eigenvalues dropped, in closed form: the
+      // rotations of alpha and beta (eigenvalues 2 f_u, 2 f_v; directions alpha-perp,
+      // beta-perp) and the 2 x 2 block K of the lengths (directions alpha-hat, beta-hat),
+      // projected as K+ = sum over its positive eigenvalues mu of mu v v^T.
       const double ra = std::sqrt(u), rb = std::sqrt(v);
-      const double ah[2] = {ra > 0 ? z.a1 / ra : 1.0, ra > 0 ? z.a2 / ra : 0.0};
-      const double bh[2] = {rb > 0 ? z.b1 / rb : 1.0, rb > 0 ? z.b2 / rb : 0.0};
-      double w[4][4], lam[4];
-      int nw = 0;
-      if (t.fu > 0) {
-        w[nw][0] = -ah[1], w[nw][1] = ah[0], w[nw][2] = 0, w[nw][3] = 0;
-        lam[nw++] = 2 * t.fu;
-      }
-      if (t.fv > 0) {
-        w[nw][0] = 0, w[nw][1] = 0, w[nw][2] = -bh[1], w[nw][3] = bh[0];
-        lam[nw++] = 2 * t.fv;
-      }
-      const double k11 = 2 * t.fu + 4 * u * t.fuu, k22 = 2 * t.fv + 4 * v * t.fvv;
-      const double k12 = 4 * ra * rb * t.fuv;
-      const double mean = 0.5 * (k11 + k22), half = 0.5 * (k11 - k22);
-      const double rad = std::sqrt(half * half + k12 * k12);
-      for (int sgn = -1; sgn <= 1; sgn += 2) {
-        const double l = mean + sgn * rad;
-        if (!(l > 0)) continue;
-        // Eigenvector (x, y) of [[k11, k12], [k12, k22]] for l.
-        double x, y;
-        if (rad == 0.0) {
-          x = sgn < 0 ? 1.0 : 0.0;
-          y = sgn < 0 ? 0.0 : 1.0;
-        } else {
-          // Two expressions of the same eigenvector; the longer one is the accurate one.
-          const double x1 = l - k22, y1 = k12, x2 = k12, y2 = l - k11;
-          const bool first = std::hypot(x1, y1) >= std::hypot(x2, y2);
-          x = first ? x1 : x2;
-          y = first ? y1 : y2;
+      const double a1 = ra > 0 ? z.a1 / ra : 1.0, a2 = ra > 0 ? z.a2 / ra : 0.0;
+      const double b1 = rb > 0 ? z.b1 / rb : 1.0, b2 = rb > 0 ? z.b2 / rb : 0.0;
+      const double la = std::max(2 * t.fu, 0.0), lb = std::max(2 * t.fv, 0.0);
+      double k11 = 2 * t.fu + 4 * u * t.fuu, k22 = 2 * t.fv + 4 * v * t.fvv;
+      double k12 = 4 * ra * rb * t.fuv;
+      {
+        const double mean = 0.5 * (k11 + k22), half = 0.5 * (k11 - k22);
+        const double rad = std::sqrt(half * half + k12 * k12);
+        const double hi = mean + rad, lo = mean - rad;
+        if (!(hi > 0)) {
+          k11 = k22 = k12 = 0;
+        } else if (lo < 0) {
+          // Only hi is positive: K+ = hi (K - lo I) / (hi - lo).
+          const double s = hi / (hi - lo);
+          k11 = s * (k11 - lo);
+          k22 = s * (k22 - lo);
+          k12 = s * k12;
         }
-        const double nrm = std::hypot(x, y);
-        x /= nrm;
-        y /= nrm;
-        w[nw][0] = x * ah[0], w[nw][1] = x * ah[1], w[nw][2] = y * bh[0], w[nw][3] = y * bh[1];
-        lam[nw++] = l;
       }
-      double ys[4][6];
-      for (int j = 0; j < nw; ++j) pull_back(w[j], ys[j]);
+      double h4[4][4];
+      h4[0][0] = la * a2 * a2 + k11 * a1 * a1;
+      h4[1][1] = la * a1 * a1 + k11 * a2 * a2;
+      h4[0][1] = h4[1][0] = (k11 - la) * a1 * a2;
+      h4[2][2] = lb * b2 * b2 + k22 * b1 * b1;
+      h4[3][3] = lb * b1 * b1 + k22 * b2 * b2;
+      h4[2][3] = h4[3][2] = (k22 - lb) * b1 * b2;
+      h4[0][2] = h4[2][0] = k12 * a1 * b1;
+      h4[0][3] = h4[3][0] = k12 * a1 * b2;
+      h4[1][2] = h4[2][1] = k12 * a2 * b1;
+      h4[1][3] = h4[3][1] = k12 * a2 * b2;
+      // M^T H4 M by pulling back H4's columns (Q = M^T H4) and then Q's rows: additions only.
+      double q[4][6];  // column s of Q, as q[s]
+      for (int r = 0; r < 4; ++r) pull_back(h4[r], q[r]);
       const int* off = &offsets_[k * 21];
       int slot = 0;
       for (int la = 0; la < 6; ++la) {
+        const double row[4] = {q[0][la], q[1][la], q[2][la], q[3][la]};
+        double h6[6];
+        pull_back(row, h6);
         for (int lb = 0; lb <= la; ++lb, ++slot) {
-          if (off[slot] < 0) continue;
-          double h = 0.0;
-          for (int j = 0; j < nw; ++j) h += lam[j] * ys[j][la] * ys[j][lb];
-          val[off[slot]] += hs2 * h;
+          if (off[slot] >= 0) val[off[slot]] += hs2 * h6[lb];
         }
       }
     }
@@ -412,8 +435,8 @@ bool optimise(Region& region, std::vector<Vec3>& p, const Deadline& deadline, in
 SmoothOutcome smooth(const std::vector<Quad>& faces, const std::vector<char>& fixed,
                      std::vector<Vec3>& pos, const Deadline& deadline) {
   SmoothOutcome out;
+  if (!needs_work(faces, fixed, pos)) return out;
   const Verdict start = judge(faces, fixed, pos);
-  if (start.bad.empty()) return out;
   const int nv = static_cast<int>(pos.size()), nf = static_cast<int>(faces.size());
   // The mean quad area: the quads' signed areas sum to the boundary polygon's, folds or not.
   double area = 0.0;
@@ -473,9 +496,10 @@ SmoothOutcome smooth(const std::vector<Quad>& faces, const std::vector<char>& fi
     }
     now = judge(faces, fixed, p);
     if (dbg) std::fprintf(stderr, "round %d rings %d region %d/%d -> folds %d worst %g bad %zu\n", round, rings, count, nf, now.folds, now.worst, now.bad.size());
-    if (all || now.bad.empty() || (now.folds == 0 && round >= 1)) break;
+    if (all || !now.needs_work || (now.folds == 0 && round >= 1)) break;
     rings = 2 * rings + 2;
   }
+  if (dbg) std::fprintf(stderr, "SUMMARY nf %d start_worst %.3f start_bad %zu -> worst %.3f steps %d\n", nf, start.worst, start.bad.size(), now.worst, out.newton_steps);
   if (now.better_than(start)) {
     for (int v = 0; v < nv; ++v) {
       if (!fixed[v]) {

@@ -13,8 +13,12 @@
 
 namespace qp::detail {
 
-/// Below this scaled Jacobian a corner the positions control triggers the optimisation.
-inline constexpr double kSmoothTrigger = 0.3;
+/// A fold, or a corner the positions control with scaled Jacobian below this, triggers the
+/// optimisation (quads between it and kSmoothSeed are left as the Laplacian placed them unless
+/// they are near such a corner: cost).
+inline constexpr double kSmoothTrigger = 0.2;
+/// Once triggered, every quad with such a corner below this seeds the region that moves.
+inline constexpr double kSmoothSeed = 0.3;
 
 struct SmoothOutcome {
   bool changed = false;          ///< interior positions were moved
@@ -26,7 +30,9 @@ struct SmoothOutcome {
 /// nor written), faces are counter-clockwise, vertices with fixed[v] != 0 stay. Does nothing
 /// unless a quad is folded or has a corner with scaled Jacobian below kSmoothTrigger that is not
 /// set by the boundary alone (a corner whose three vertices are all fixed). Only the region
-/// around such quads moves (grown until it suffices); deterministic, single-threaded.
+/// around such quads (and those below kSmoothSeed) moves, grown until it suffices; the result
+/// is kept only if it has fewer folds, or as many and a worst corner at least as good.
+/// Deterministic, single-threaded.
 SmoothOutcome smooth_layout(const std::vector<Quad>& faces, const std::vector<char>& fixed,
                             std::vector<Vec3>& pos, const Deadline& deadline);
 

@@ -135,7 +135,10 @@ TEST(Decompose, quadrangulate_fills_seven_to_sixteen_sides_with_positions) {
       total += x;
     }
     if (total % 2 != 0) ++l[0];
-    auto q = qp::quadrangulate(l);
+    // The paper's geometry (regular N-gon, Laplacian); the default's is tested in positions_test.
+    qp::QuadrangulateOptions opts;
+    opts.geometry = qp::Geometry::kLaplacian;
+    auto q = qp::quadrangulate(l, opts);
     ASSERT_TRUE(q.ok()) << q.error().message;
     EXPECT_EQ(q->pattern, nullptr);
     EXPECT_EQ(q->choice.id, -1);
