@@ -3,12 +3,12 @@
 //   qp_quality_bench [--modes smooth,laplacian] [--sets random5000,random200,large20,sweep,
 //                    nonconvex,3d] [--list] [--svg DIR [--only NAME]]
 //
-// Sets: slivers (issue 11's sliver examples and (8,6,4,10)), random5000 (N 3..6, sides 1..12, even total, std::mt19937 seed 11), random200 and
-// large20 (bench_inputs.txt), sweep (the exhaustive sweep's box where it places positions:
-// N = 2..6 up to 40/20/12/8/6 per side, total <= 40), nonconvex (issue 11's three, seven more,
-// 120 random star-shaped and 120 random-walk polygons with N 3..6 and counts 1..12, 40
-// random-walk polygons with N 7..10), 3d (every nonconvex shape lifted by a bump and a random
-// rotation, saddles, loops on a sphere, a strip wrapped round a cylinder).
+// Sets: slivers (issue 11's sliver examples and (8,6,4,10)), random5000 (N 3..6, sides 1..12, even
+// total, std::mt19937 seed 11), random200 and large20 (bench_inputs.txt), sweep (the exhaustive
+// sweep's box where it places positions: N = 2..6 up to 40/20/12/8/6 per side, total <= 40),
+// nonconvex (issue 11's three, seven more, 120 random star-shaped and 120 random-walk polygons with
+// N 3..6 and counts 1..12, 40 random-walk polygons with N 7..10), 3d (every nonconvex shape lifted
+// by a bump and a random rotation, saddles, loops on a sphere, a strip wrapped round a cylinder).
 // A mode is a geometry ("smooth" or "laplacian"); a prefer mode can be added to Mode.
 // Per set and mode: the share of inputs with a poor quad (corner scaled Jacobian < 0.2) that a
 // straight corner or another boundary-set corner does not explain (free_poor_quads > 0), with
@@ -153,8 +153,11 @@ std::vector<Shape> three_d_set() {
            {4, 4, 4, 4}, {8, 6, 4, 10}, {2, 6, 2, 6}, {12, 12, 12, 12}, {3, 7, 5, 1}}) {
     out.push_back(qp::testing::saddle(sides));
   }
-  for (const std::vector<int>& sides : std::vector<std::vector<int>>{
-           {6, 6, 6, 6}, {5, 3, 6, 4, 2}, {4, 4, 4, 4, 4, 4}, {10, 10, 10}, {3, 5, 2, 4, 6, 2, 4}}) {
+  for (const std::vector<int>& sides : std::vector<std::vector<int>>{{6, 6, 6, 6},
+                                                                     {5, 3, 6, 4, 2},
+                                                                     {4, 4, 4, 4, 4, 4},
+                                                                     {10, 10, 10},
+                                                                     {3, 5, 2, 4, 6, 2, 4}}) {
     out.push_back(qp::testing::sphere_cap(sides));
   }
   out.push_back(qp::testing::wrapped_strip(20, 4));
@@ -231,6 +234,7 @@ int main(int argc, char** argv) {
                                         "sweep",      "nonconvex", "3d"};
   bool list = false;
   std::string svg_dir, only;
+  std::vector<std::vector<int>> extra_sides;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--modes" && i + 1 < argc) {
@@ -243,6 +247,10 @@ int main(int argc, char** argv) {
       svg_dir = argv[++i];
     } else if (a == "--only" && i + 1 < argc) {
       only = argv[++i];
+    } else if (a == "--sides" && i + 1 < argc) {
+      std::vector<int> l;
+      for (const auto& t : split(argv[++i])) l.push_back(std::stoi(t));
+      extra_sides.push_back(l);
     } else {
       std::cerr << "usage: qp_quality_bench [--modes smooth,laplacian] [--sets "
                    "random5000,random200,large20,sweep,nonconvex,3d] [--list] [--svg DIR "
@@ -276,6 +284,9 @@ int main(int argc, char** argv) {
       for (const std::vector<int>& l : std::vector<std::vector<int>>{
                {1, 10, 3}, {3, 3, 3, 1, 10}, {2, 4, 10, 2, 4}, {20, 1, 1}, {8, 6, 4, 10}})
         shapes.push_back(plain(l));
+    } else if (set == "sides") {
+      // The side lists given after --sides, one per argument ("19,4,1").
+      for (const auto& l : extra_sides) shapes.push_back(plain(l));
     } else if (set == "sweep") {
       shapes = sweep_set();
     } else if (set == "nonconvex") {
@@ -322,19 +333,6 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "%s %s: %s inverted %d free poor %d min %.3f%s\n", set.c_str(),
                        mode.name.c_str(), name.c_str(), r.inverted_quads, r.free_poor_quads,
                        r.min_scaled_jacobian, no_fold_free ? " (a chord leaves the polygon)" : "");
-          if (std::getenv("QP_DEBUG_FACES")) {
-            std::vector<int> onb(mesh.vertices.size(), 0);
-            for (auto& sd : mesh.sides) for (int v : sd) onb[v] = 1;
-            for (int f : r.inverted_faces) {
-              const auto& q = mesh.faces[f];
-              std::fprintf(stderr, "   face %d:", f);
-              for (int k = 0; k < 4; ++k) {
-                const auto& P = mesh.vertices;
-                std::fprintf(stderr, " v%d%s(%.3f,%.3f,%.3f)", q[k], onb[q[k]] ? "b" : "", P[q[k]][0], P[q[k]][1], P[q[k]][2]);
-              }
-              std::fprintf(stderr, " q=%.3f\n", qp::quad_quality(mesh.vertices[q[0]], mesh.vertices[q[1]], mesh.vertices[q[2]], mesh.vertices[q[3]], qp::patch_normal(mesh)));
-            }
-          }
         }
         if (!svg_dir.empty()) {
           std::string file = set + "_" + c.shape.name + "_" + label(c.shape.sides);
@@ -350,10 +348,11 @@ int main(int argc, char** argv) {
       std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
       const double mean_t = std::accumulate(row.micros.begin(), row.micros.end(), 0.0) /
                             std::max<size_t>(1, row.micros.size());
-      std::printf("| %s | %s | %d | %.2f %% | %.1f %% | %lld (%d) | %lld | %.3f | %.3f | %.1f, %.1f |\n",
-                  set.c_str(), mode.name.c_str(), row.inputs, pct(row.with_free_poor),
-                  pct(row.with_straight), row.inverted, row.with_inverted, row.forced, row.min_sj,
-                  row.mean_sj_sum / std::max(1, row.inputs), mean_t, t[t.size() / 2]);
+      std::printf(
+          "| %s | %s | %d | %.2f %% | %.1f %% | %lld (%d) | %lld | %.3f | %.3f | %.1f, %.1f |\n",
+          set.c_str(), mode.name.c_str(), row.inputs, pct(row.with_free_poor),
+          pct(row.with_straight), row.inverted, row.with_inverted, row.forced, row.min_sj,
+          row.mean_sj_sum / std::max(1, row.inputs), mean_t, t[t.size() / 2]);
       std::fflush(stdout);
     }
   }

@@ -10,8 +10,6 @@
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 #include <algorithm>
-#include <cstdlib>
-#include <cstdio>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -130,8 +128,7 @@ std::optional<std::vector<Vec3>> cyclic_polygon(const std::vector<double>& len) 
     // diameter. Safeguarded Newton steps (a step leaving the bracket is a bisection), started
     // at the regular polygon's value for the mean side.
     double lo = 0.0, hi = kPi / 2;
-    double theta =
-        std::asin(std::min(1.0, lmax * n * std::sin(kPi / n) / (others + lmax)));
+    double theta = std::asin(std::min(1.0, lmax * n * std::sin(kPi / n) / (others + lmax)));
     for (int it = 0; it < 100; ++it) {
       const double s = std::sin(theta), c = std::cos(theta);
       double f = -kPi, df = 0.0;
@@ -154,8 +151,8 @@ std::optional<std::vector<Vec3>> cyclic_polygon(const std::vector<double>& len) 
     }
   } else {
     auto g = [&](double t) { return (half_sum(t, longest) - std::asin(lmax * t)) / t; };
-    const double x = bracketed_root([&](double t) { return -g(t); }, 0.0, x_max,
-                                    -(others - lmax), -g(x_max));
+    const double x =
+        bracketed_root([&](double t) { return -g(t); }, 0.0, x_max, -(others - lmax), -g(x_max));
     for (int i = 0; i < n; ++i) angle[i] = 2 * std::asin(std::min(1.0, len[i] * x));
     angle[longest] = 2 * kPi - angle[longest];
   }
@@ -404,8 +401,7 @@ bool is_simple(const std::vector<Vec3>& p) {
     if (a[0] == b[0] && a[1] == b[1]) return false;
     const Vec3& c = p[(i + 2) % n];
     // The next edge turning straight back along this one.
-    if (orient(a, b, c) == 0 &&
-        (c[0] - b[0]) * (b[0] - a[0]) + (c[1] - b[1]) * (b[1] - a[1]) < 0)
+    if (orient(a, b, c) == 0 && (c[0] - b[0]) * (b[0] - a[0]) + (c[1] - b[1]) * (b[1] - a[1]) < 0)
       return false;
     lo[i] = std::min(a[0], b[0]);
     hi[i] = std::max(a[0], b[0]);
@@ -433,8 +429,7 @@ std::vector<Vec3> convex_layout(const std::vector<Vec3>& loop,
   std::vector<double> arc(nb + 1, 0.0);
   for (int i = 0; i < nb; ++i) arc[i + 1] = arc[i] + norm(sub(loop[(i + 1) % nb], loop[i]));
   std::vector<double> side_len(n);
-  for (int s = 0; s < n; ++s)
-    side_len[s] = arc[side_ranges[s][1]] - arc[side_ranges[s][0]];
+  for (int s = 0; s < n; ++s) side_len[s] = arc[side_ranges[s][1]] - arc[side_ranges[s][0]];
   std::vector<Vec3> corners;
   if (n >= 3) {
     auto c = cyclic_polygon(side_len);
@@ -526,7 +521,6 @@ void untwist_heights(const Topology& topology, const std::vector<char>& fixed,
   std::vector<char> planar(topology.faces.size(), 0);
   for (int round = 0; round < 8; ++round) {
     const std::vector<int> folds = detail::surface_folds(topology.faces, fixed, layout);
-    if (std::getenv("QP_DEBUG")) { std::fprintf(stderr, "untwist round %d folds", round); for (int f : folds) std::fprintf(stderr, " %d", f); std::fprintf(stderr, "\n"); }
     bool grew = false;
     for (int f : folds) {
       grew = grew || !planar[f];
@@ -563,8 +557,8 @@ void untwist_heights(const Topology& topology, const std::vector<char>& fixed,
         return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
       };
       double lam[4] = {det(1, 2, 3), -det(0, 2, 3), det(0, 1, 3), -det(0, 1, 2)};
-      const double scale = 0.5 * (std::abs(lam[0]) + std::abs(lam[1]) + std::abs(lam[2]) +
-                                  std::abs(lam[3]));
+      const double scale =
+          0.5 * (std::abs(lam[0]) + std::abs(lam[1]) + std::abs(lam[2]) + std::abs(lam[3]));
       if (!(scale > 0)) continue;
       double r = 0;
       for (int i = 0; i < 4; ++i) {
@@ -727,11 +721,11 @@ Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides,
 
 std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec3>& boundary,
                                  int threads) {
-  return detail::laplacian_positions(topology, boundary, threads,
-                                     detail::SolverBackend::kFrontal);
+  return detail::laplacian_positions(topology, boundary, threads, detail::SolverBackend::kFrontal);
 }
 
-Result<std::vector<Vec3>> place_vertices(const Topology& topology, const std::vector<Vec3>& boundary,
+Result<std::vector<Vec3>> place_vertices(const Topology& topology,
+                                         const std::vector<Vec3>& boundary,
                                          const PositionOptions& options) {
   if (options.geometry == Geometry::kLaplacian)
     return place_vertices(topology, boundary, options.threads);

@@ -53,9 +53,9 @@ std::optional<Error> fill_mesh(Quadrangulation& out, Topology topo, const std::v
   if (options.positions) {
     auto boundary = boundary_positions(sides, options.boundary, options.geometry);
     if (!boundary) return boundary.error();
-    auto pos = place_vertices(topo, *boundary,
-                              PositionOptions{options.geometry, options.position_threads,
-                                              options.deadline});
+    auto pos = place_vertices(
+        topo, *boundary,
+        PositionOptions{options.geometry, options.position_threads, options.deadline});
     if (!pos) return pos.error();
     out.mesh.vertices = std::move(*pos);
   } else {

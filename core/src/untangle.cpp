@@ -21,20 +21,18 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
-#include <cmath>
 #include <array>
-#include <cstdio>
-#include <cstdlib>
+#include <cmath>
 #include <limits>
 
 namespace qp::detail {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kAreaWeight = 0.1;  // theta: a little area keeps sizes from running away
-constexpr int kUntangleRounds = 80;  // eps steps at most
-constexpr int kUntangleNewton = 3;   // Newton steps per eps
-constexpr int kSmoothNewton = 30;    // Newton steps on the barrier at most
+constexpr double kAreaWeight = 1.0 / 128;  // theta: a little area keeps sizes from running away
+constexpr int kUntangleRounds = 80;        // eps steps at most
+constexpr int kUntangleNewton = 3;         // Newton steps per eps
+constexpr int kSmoothNewton = 30;          // Newton steps on the barrier at most
 // A Newton run stops once the step would lower the energy by less than this fraction.
 constexpr double kNewtonTolerance = 1e-4;
 
@@ -59,7 +57,8 @@ bool corner_terms(double u, double v, double eps, Terms& t) {
     chip = chi / r;
     chipp = eps * eps / (2.0 * r * r * r);
   }
-  const double g = 1.0 / chi, gp = -chip * g * g, gpp = (2.0 * chip * chip - chi * chipp) * g * g * g;
+  const double g = 1.0 / chi, gp = -chip * g * g,
+               gpp = (2.0 * chip * chip - chi * chipp) * g * g * g;
   const double th = kAreaWeight;
   const double n = (1.0 - th) * 2.0 * (u + v) + th * (d * d + 1.0);
   const double nu = 2.0 * (1.0 - th) + 2.0 * th * d, nv = 2.0 * (1.0 - th) - 2.0 * th * d;
@@ -300,7 +299,8 @@ class Region {
       for (int la = 0; la < 6; ++la) {
         for (int lb = 0; lb <= la; ++lb, ++slot) {
           const int r = unknown(c, la), col = unknown(c, lb);
-          if (r >= 0 && col >= 0) offsets_[k * 21 + slot] = offset(std::max(r, col), std::min(r, col));
+          if (r >= 0 && col >= 0)
+            offsets_[k * 21 + slot] = offset(std::max(r, col), std::min(r, col));
         }
       }
     }
@@ -406,12 +406,10 @@ class Region {
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> llt_;
 };
 
-static bool dbg = std::getenv("QP_DEBUG") != nullptr;
 // Untangles (if needed) then smooths the region; false when the deadline passed.
 bool optimise(Region& region, std::vector<Vec3>& p, const Deadline& deadline, int& steps) {
   if (region.free_count() == 0) return true;
   double dmin = region.min_det(p);
-  if (dbg) std::fprintf(stderr, "optimise: free %d dmin %g E0 %g\n", region.free_count(), dmin, region.energy(p, 0.0));
   if (!(dmin > 0.0)) {
     double eps = std::max(1e-2, std::abs(dmin));
     double e_old = region.energy(p, eps);
@@ -424,12 +422,9 @@ bool optimise(Region& region, std::vector<Vec3>& p, const Deadline& deadline, in
       eps *= 1.0 - sigma;
       e_old = region.energy(p, eps);
     }
-    if (dbg) std::fprintf(stderr, "  untangle -> dmin %g steps %d\n", dmin, steps);
     if (!(dmin > 0.0)) return true;  // could not untangle: leave it to the caller's verdict
   }
-  bool ok = region.newton(p, 0.0, kSmoothNewton, deadline, steps);
-  if (dbg) std::fprintf(stderr, "  smoothed dmin %g E %g steps %d\n", region.min_det(p), region.energy(p, 0.0), steps);
-  return ok;
+  return region.newton(p, 0.0, kSmoothNewton, deadline, steps);
 }
 
 SmoothOutcome smooth(const std::vector<Quad>& faces, const std::vector<char>& fixed,
@@ -495,11 +490,9 @@ SmoothOutcome smooth(const std::vector<Quad>& faces, const std::vector<char>& fi
       return out;
     }
     now = judge(faces, fixed, p);
-    if (dbg) std::fprintf(stderr, "round %d rings %d region %d/%d -> folds %d worst %g bad %zu\n", round, rings, count, nf, now.folds, now.worst, now.bad.size());
     if (all || !now.needs_work || (now.folds == 0 && round >= 1)) break;
     rings = 2 * rings + 2;
   }
-  if (dbg) std::fprintf(stderr, "SUMMARY nf %d start_worst %.3f start_bad %zu -> worst %.3f steps %d\n", nf, start.worst, start.bad.size(), now.worst, out.newton_steps);
   if (now.better_than(start)) {
     for (int v = 0; v < nv; ++v) {
       if (!fixed[v]) {
@@ -541,7 +534,8 @@ std::vector<int> surface_folds(const std::vector<Quad>& faces, const std::vector
         e1[d] = pos[nx][d] - pos[a][d];
         e2[d] = pos[b][d] - pos[a][d];
       }
-      const double c = (e1[1] * e2[2] - e1[2] * e2[1]) * n[0] + (e1[2] * e2[0] - e1[0] * e2[2]) * n[1] +
+      const double c = (e1[1] * e2[2] - e1[2] * e2[1]) * n[0] +
+                       (e1[2] * e2[0] - e1[0] * e2[2]) * n[1] +
                        (e1[0] * e2[1] - e1[1] * e2[0]) * n[2];
       if (!(c > 0.0)) {
         out.push_back(f);

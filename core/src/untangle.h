@@ -1,7 +1,7 @@
 // Internal to qp_core: fold-free, shape-improving interior positions of a planar quad layout
-// with its boundary fixed, after Garanzha, Kaporin, Kushner, Ray, Levy, "Foldover-free maps in 50 lines
-// of code" (2021). Each quad corner is a triangle; its Jacobian against a square corner of the
-// mean quad size enters an elliptic energy (shape plus a little area), which is first minimised
+// with its boundary fixed, after Garanzha, Kaporin, Kushner, Ray, Levy, "Foldover-free maps in 50
+// lines of code" (2021). Each quad corner is a triangle; its Jacobian against a square corner of
+// the mean quad size enters an elliptic energy (shape plus a little area), which is first minimised
 // with a regularised denominator that lets folded corners exist (untangling), then with the
 // exact barrier (smoothing), by projected Newton steps from the Laplacian start.
 #pragma once

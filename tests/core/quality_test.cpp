@@ -120,4 +120,45 @@ TEST(Quality, valence_counts_faces_plus_the_boundary_allowance) {
   EXPECT_EQ(qp::measure_quality(m).max_valence, 5);
 }
 
+TEST(Quality, free_poor_quads_leave_out_corners_the_boundary_sets) {
+  // Corner 0 of the 2 x 2 grid pulled far out to (-6, -6): the one quad there gets a corner of
+  // cross((7, 6), (6, 7)) / 85 = 13 / 85 between two boundary edges. The boundary sets it, so
+  // the quad is poor but not free; its other corners are fine.
+  auto m = grid2({1, 1, 0});
+  m.vertices[0] = {-6, -6, 0};
+  const auto sharp = qp::measure_quality(m);
+  EXPECT_EQ(sharp.poor_quads, 1);
+  EXPECT_EQ(sharp.free_poor_quads, 0);
+  EXPECT_EQ(sharp.inverted_quads, 0);
+  EXPECT_NEAR(sharp.min_scaled_jacobian, 13.0 / 85.0, 1e-12);
+  // The grid with its centre pushed towards corner 5: the poor corner is at the free centre.
+  const auto skewed = qp::measure_quality(grid2({1.45, 1.45, 0}));
+  EXPECT_EQ(skewed.poor_quads, 1);
+  EXPECT_EQ(skewed.free_poor_quads, 1);
+}
+
+TEST(Quality, a_straight_corner_off_by_rounding_is_neither_fold_nor_forced) {
+  // Vertex 1 lies on the straight side from 0 to 2 but for 1e-17 inwards: the corner there
+  // reads -2e-17, within kStraightTolerance of straight.
+  const auto r = qp::measure_quality(one_quad({{0, 0, 0}, {1, 1e-17, 0}, {2, 0, 0}, {0, 1, 0}},
+                                              {0, 2, 3}, {{0, 1, 2}, {2, 3}, {3, 0}}));
+  EXPECT_EQ(r.inverted_quads, 0);
+  EXPECT_EQ(r.forced_nonconvex_quads, 0);
+  EXPECT_EQ(r.straight_corners, 1);
+  EXPECT_LT(r.min_scaled_jacobian, 0);
+  EXPECT_GT(r.min_scaled_jacobian, -1e-15);
+}
+
+TEST(Quality, a_side_bent_against_the_quad_makes_a_forced_corner_not_a_fold) {
+  // Vertex 1 is inside side 0, convex seen from above (y = -0.02) but raised (z = 0.3) while
+  // the far corner rises to z = 1: seen along the quad's own normal the boundary turns the
+  // wrong way at vertex 1. The quad alone holds it, so the boundary forces that corner.
+  const auto r = qp::measure_quality(one_quad({{0, 0, 0}, {1, -0.02, 0.3}, {2, 0, 0}, {1, 1, 1}},
+                                              {0, 2, 3}, {{0, 1, 2}, {2, 3}, {3, 0}}));
+  EXPECT_EQ(r.inverted_quads, 0);
+  EXPECT_EQ(r.forced_nonconvex_quads, 1);
+  EXPECT_EQ(r.straight_corners, 1);
+  EXPECT_LT(r.min_scaled_jacobian, 0);
+}
+
 }  // namespace

@@ -1,6 +1,7 @@
 // The exhaustive sweep: every valid input in the box gets a valid all-quad disk with exactly
 // the requested sides and the chosen pattern's irregular count; invalid inputs get their code.
-// Inputs with total <= 40 also get positions, checked for positive area and no reflex corner.
+// Inputs with total <= 40 also get the default positions, checked for positive area, no reflex
+// corner and no fold in the quality report.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,6 +28,7 @@ struct GeometryStats {
   long long non_convex = 0;  // a corner with scaled Jacobian below +1e-9 (straight or reflex)
   long long flipped = 0;     // non-positive signed area
   long long reflex = 0;      // a corner with scaled Jacobian below -1e-9
+  long long free_poor = 0;   // inputs with a poor quad the boundary does not explain
 };
 
 void check_geometry(const qp::QuadMesh& mesh, GeometryStats& stats) {
@@ -86,6 +88,10 @@ void sweep(int n, int max_side) {
       check_geometry(m, geo);
       ASSERT_EQ(geo.flipped, before.flipped) << "flipped quad for " << ::testing::PrintToString(l);
       ASSERT_EQ(geo.reflex, before.reflex) << "reflex corner for " << ::testing::PrintToString(l);
+      // The default positions are fold-free as the quality report counts folds too.
+      ASSERT_TRUE(q->quality.has_value());
+      ASSERT_EQ(q->quality->inverted_quads, 0) << ::testing::PrintToString(l);
+      geo.free_poor += q->quality->free_poor_quads > 0;
     }
   });
   std::string patterns;
@@ -93,7 +99,8 @@ void sweep(int n, int max_side) {
   std::cout << "N=" << n << " sides<=" << max_side << ": " << valid << " valid, " << invalid
             << " invalid;" << patterns << "; positioned quads " << geo.quads
             << ", with a straight corner " << geo.non_convex << ", flipped " << geo.flipped
-            << ", reflex " << geo.reflex << "\n";
+            << ", reflex " << geo.reflex << "; inputs with a free poor quad " << geo.free_poor
+            << "\n";
   EXPECT_GT(valid, 0);
 }
 

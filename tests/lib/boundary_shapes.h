@@ -37,9 +37,9 @@ inline std::vector<Shape> issue_shapes() {
                     {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {1, 0.6, 0}, {0, 2, 0}}),
       corners_shape("thin star", {4, 6, 4, 6, 4},
                     {{0, 0, 0}, {3, 0, 0}, {1.6, 0.3, 0}, {1.5, 3, 0}, {1.2, 0.3, 0}}),
-      corners_shape("C", {4, 2, 3, 1, 3, 2, 4, 1},
-                    {{0, 0, 0}, {3, 0, 0}, {3, 1, 0}, {1, 1, 0}, {1, 2, 0}, {3, 2, 0}, {3, 3, 0},
-                     {0, 3, 0}}),
+      corners_shape(
+          "C", {4, 2, 3, 1, 3, 2, 4, 1},
+          {{0, 0, 0}, {3, 0, 0}, {3, 1, 0}, {1, 1, 0}, {1, 2, 0}, {3, 2, 0}, {3, 3, 0}, {0, 3, 0}}),
   };
 }
 
@@ -48,20 +48,26 @@ inline std::vector<Shape> more_nonconvex_shapes() {
   return {
       corners_shape("L", {6, 3, 3, 3, 3, 6},
                     {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}}),
-      corners_shape("dart", {5, 5, 3, 3},
-                    {{0, 0, 0}, {3, 1, 0}, {1.2, 1.2, 0}, {1, 3, 0}}),
-      corners_shape("U", {6, 4, 2, 3, 2, 4, 2, 3},
-                    {{0, 0, 0}, {3, 0, 0}, {3, 2, 0}, {2, 2, 0}, {2, 1, 0}, {1, 1, 0},
-                     {1, 2, 0}, {0, 2, 0}}),
+      corners_shape("dart", {5, 5, 3, 3}, {{0, 0, 0}, {3, 1, 0}, {1.2, 1.2, 0}, {1, 3, 0}}),
+      corners_shape(
+          "U", {6, 4, 2, 3, 2, 4, 2, 3},
+          {{0, 0, 0}, {3, 0, 0}, {3, 2, 0}, {2, 2, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}}),
       corners_shape("chevron", {6, 4, 4, 6, 2, 2},
                     {{0, 0, 0}, {2, 1, 0}, {4, 0, 0}, {3, 2, 0}, {2, 2.2, 0}, {1, 2, 0}}),
-      corners_shape("crescent", {8, 2, 6, 2},
-                    {{0, 0, 0}, {3, 0, 0}, {1.5, 0.8, 0}, {0, 2.5, 0}}),
+      corners_shape("crescent", {8, 2, 6, 2}, {{0, 0, 0}, {3, 0, 0}, {1.5, 0.8, 0}, {0, 2.5, 0}}),
       corners_shape("notched square", {4, 4, 2, 2, 4, 4},
                     {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {1.2, 2, 0}, {1, 1.4, 0}, {0.8, 2, 0}}),
       corners_shape("comb", {6, 3, 1, 2, 1, 2, 1, 2, 1, 3},
-                    {{0, 0, 0}, {5, 0, 0}, {5, 2, 0}, {4, 2, 0}, {4, 1, 0}, {3, 1, 0},
-                     {3, 2, 0}, {2, 2, 0}, {2, 1, 0}, {0, 1.2, 0}}),
+                    {{0, 0, 0},
+                     {5, 0, 0},
+                     {5, 2, 0},
+                     {4, 2, 0},
+                     {4, 1, 0},
+                     {3, 1, 0},
+                     {3, 2, 0},
+                     {2, 2, 0},
+                     {2, 1, 0},
+                     {0, 1.2, 0}}),
   };
 }
 
@@ -160,8 +166,7 @@ inline std::vector<Vec3> random_walk_polygon(std::mt19937& rng, int n) {
       c[i] = {c[i - 1][0] + l * std::cos(heading), c[i - 1][1] + l * std::sin(heading), 0.0};
     }
     double area = 0;
-    for (int i = 0; i < n; ++i)
-      area += c[i][0] * c[(i + 1) % n][1] - c[(i + 1) % n][0] * c[i][1];
+    for (int i = 0; i < n; ++i) area += c[i][0] * c[(i + 1) % n][1] - c[(i + 1) % n][0] * c[i][1];
     if (area < 0) std::reverse(c.begin(), c.end());
     if (well_separated(c, 12, 0.03)) return c;
   }
@@ -254,8 +259,8 @@ inline Shape sphere_cap(std::vector<int> sides) {
   for (int i = 0; i < total; ++i) {
     const double phi = 2 * std::numbers::pi * i / total;
     const double theta = (50 + 15 * std::sin(3 * phi)) * std::numbers::pi / 180;
-    pts.push_back({std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
-                   std::cos(theta)});
+    pts.push_back(
+        {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)});
   }
   return points_shape("sphere cap", std::move(sides), std::move(pts));
 }

@@ -61,7 +61,8 @@ Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides,
 /// length; the planar layout is untangled and smoothed, then carried to 3D (heights over the
 /// plane, or harmonic interpolation over the circle layout). Deterministic for any thread count.
 /// Errors: kDeadlineExceeded when options.deadline passes during the optimisation.
-Result<std::vector<Vec3>> place_vertices(const Topology& topology, const std::vector<Vec3>& boundary,
+Result<std::vector<Vec3>> place_vertices(const Topology& topology,
+                                         const std::vector<Vec3>& boundary,
                                          const PositionOptions& options);
 
 /// The paper's positions (Geometry::kLaplacian): the uniform Laplacian with the boundary fixed.
