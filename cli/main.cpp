@@ -1,5 +1,5 @@
 // quadpatch command-line front end.
-//   quadpatch 3 5 2 4 [--obj FILE] [--svg FILE] [--odd triangle]   result JSON on stdout
+//   quadpatch 3 5 2 4 [--obj FILE] [--svg FILE] [--odd triangle] [--geometry laplacian]
 //   quadpatch batch                                side lists on stdin, one JSON line each
 //   quadpatch alternatives 3 5 2 4                 feasible layouts
 //   quadpatch quadrangulate|adjust|transfer        JSON request on stdin
@@ -23,13 +23,16 @@ constexpr const char* kUsage = R"(usage:
   quadpatch L0 L1 ... [--obj FILE] [--svg FILE]   fill a patch with these side counts
   quadpatch batch                                 side lists on stdin (one per line)
   quadpatch alternatives L0 L1 ...                list the feasible layouts
-  quadpatch quadrangulate                         JSON request on stdin (see README)
+  quadpatch quadrangulate [--obj F] [--svg F]     JSON request on stdin (see README)
   quadpatch adjust                                JSON request on stdin
   quadpatch transfer                              JSON request on stdin
 options:
   --max-total N   cap on the sum of the sides (default 2000)
   --odd MODE      an odd total: error (default, odd_total) or triangle (quads and one
                   triangle on the longest side); for the side-count and batch forms
+  --geometry G    positions: smooth (default; fold-free, equal-edge default boundary) or
+                  laplacian (the paper's Eq. 1-2 on the regular N-gon); every form (a JSON
+                  body's own "geometry" wins)
 )";
 
 int emit(const Response& r) {
@@ -78,11 +81,33 @@ bool write_file(const std::string& path, const std::string& text) {
   return static_cast<bool>(out);
 }
 
-// {"sides": [...]} plus "odd" when the flag gave one.
-std::string request_body(const nlohmann::json& sides, const std::string& odd) {
+// {"sides": [...]} plus "odd" and "geometry" when the flags gave them.
+std::string request_body(const nlohmann::json& sides, const std::string& odd,
+                         const std::string& geometry) {
   nlohmann::json body{{"sides", sides}};
   if (!odd.empty()) body["odd"] = odd;
+  if (!geometry.empty()) body["geometry"] = geometry;
   return body.dump();
+}
+
+// A JSON request from stdin with "geometry" added when the flag gave one and the body has none
+// (anything that is not a JSON object goes through unchanged, to get its usual error).
+std::string with_geometry(std::string body, const std::string& geometry) {
+  if (geometry.empty()) return body;
+  auto j = nlohmann::json::parse(body, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || j.contains("geometry")) return body;
+  j["geometry"] = geometry;
+  return j.dump();
+}
+
+// Writes the OBJ and SVG renderings of a successful result when asked; false when a file
+// cannot be written.
+template <class Handler>
+bool write_renderings(const Handler& handler, const std::string& obj_path,
+                      const std::string& svg_path) {
+  if (!obj_path.empty() && !write_file(obj_path, handler(qp::api::Format::kObj).body)) return false;
+  if (!svg_path.empty() && !write_file(svg_path, handler(qp::api::Format::kSvg).body)) return false;
+  return true;
 }
 
 }  // namespace
@@ -90,7 +115,7 @@ std::string request_body(const nlohmann::json& sides, const std::string& odd) {
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   qp::api::ApiConfig config;
-  std::string obj_path, svg_path, odd;
+  std::string obj_path, svg_path, odd, geometry;
   std::vector<std::string> positional;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -98,7 +123,7 @@ int main(int argc, char** argv) {
       std::cout << kUsage;
       return 0;
     }
-    if ((a == "--obj" || a == "--svg" || a == "--max-total" || a == "--odd") &&
+    if ((a == "--obj" || a == "--svg" || a == "--max-total" || a == "--odd" || a == "--geometry") &&
         i + 1 < args.size()) {
       const std::string value = args[++i];
       if (a == "--obj") obj_path = value;
@@ -107,6 +132,11 @@ int main(int argc, char** argv) {
         if (value != "error" && value != "triangle")
           return usage_error("--odd must be error or triangle");
         odd = value;
+      }
+      if (a == "--geometry") {
+        if (value != "smooth" && value != "laplacian")
+          return usage_error("--geometry must be smooth or laplacian");
+        geometry = value;
       }
       if (a == "--max-total") {
         try {
@@ -126,9 +156,20 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string command = positional[0];
-  if (command == "quadrangulate") return emit(qp::api::handle_quadrangulate(read_stdin(), config));
-  if (command == "adjust") return emit(qp::api::handle_adjust(read_stdin(), config));
-  if (command == "transfer") return emit(qp::api::handle_transfer(read_stdin(), config));
+  if (command == "quadrangulate") {
+    const std::string body = with_geometry(read_stdin(), geometry);
+    Response r = qp::api::handle_quadrangulate(body, config);
+    const auto render = [&](qp::api::Format f) {
+      return qp::api::handle_quadrangulate(body, config, f);
+    };
+    if (r.status < 400 && !write_renderings(render, obj_path, svg_path))
+      return usage_error("cannot write " + (obj_path.empty() ? svg_path : obj_path));
+    return emit(r);
+  }
+  if (command == "adjust")
+    return emit(qp::api::handle_adjust(with_geometry(read_stdin(), geometry), config));
+  if (command == "transfer")
+    return emit(qp::api::handle_transfer(with_geometry(read_stdin(), geometry), config));
   if (command == "batch") {
     std::string line;
     int status = 0;
@@ -137,7 +178,7 @@ int main(int argc, char** argv) {
       if (tokens.empty()) continue;
       auto sides = parse_side_tokens(tokens);
       Response r =
-          sides ? qp::api::handle_quadrangulate(request_body(*sides, odd), config)
+          sides ? qp::api::handle_quadrangulate(request_body(*sides, odd, geometry), config)
                 : qp::api::error_response(qp::ErrorCode::kInvalidField,
                                           "a line must hold integers (the side counts)", "sides");
       if (r.status >= 400) status = 2;
@@ -152,19 +193,12 @@ int main(int argc, char** argv) {
   }
   auto sides = parse_side_tokens(positional);
   if (!sides) return usage_error("unknown command " + command + " (see --help)");
-  const std::string body = request_body(*sides, odd);
+  const std::string body = request_body(*sides, odd, geometry);
   Response r = qp::api::handle_quadrangulate(body, config);
-  if (r.status < 400 && !obj_path.empty()) {
-    if (!write_file(obj_path,
-                    qp::api::handle_quadrangulate(body, config, qp::api::Format::kObj).body)) {
-      return usage_error("cannot write " + obj_path);
-    }
-  }
-  if (r.status < 400 && !svg_path.empty()) {
-    if (!write_file(svg_path,
-                    qp::api::handle_quadrangulate(body, config, qp::api::Format::kSvg).body)) {
-      return usage_error("cannot write " + svg_path);
-    }
-  }
+  const auto render = [&](qp::api::Format f) {
+    return qp::api::handle_quadrangulate(body, config, f);
+  };
+  if (r.status < 400 && !write_renderings(render, obj_path, svg_path))
+    return usage_error("cannot write " + (obj_path.empty() ? svg_path : obj_path));
   return emit(r);
 }

@@ -99,6 +99,7 @@ nlohmann::ordered_json quality_json(const QualityReport& r) {
   return {{"min_scaled_jacobian", r.min_scaled_jacobian},
           {"mean_scaled_jacobian", r.mean_scaled_jacobian},
           {"poor_quads", r.poor_quads},
+          {"free_poor_quads", r.free_poor_quads},
           {"inverted_quads", r.inverted_quads},
           {"forced_nonconvex_quads", r.forced_nonconvex_quads},
           {"straight_corners", r.straight_corners},

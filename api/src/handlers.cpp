@@ -71,6 +71,7 @@ QuadrangulateOptions options_for(const ResultParams& p, const ApiConfig& config,
   QuadrangulateOptions opts;
   opts.limits = config.limits;
   opts.boundary = p.boundary;
+  opts.geometry = p.geometry;
   opts.selection_cache = config.selection_cache.get();
   opts.deadline = deadline;
   opts.odd_fill = p.odd_fill;

@@ -113,6 +113,55 @@ ojson schemas() {
                       "an odd edge total: error (odd_total, the default) or triangle (quads and "
                       "one triangle; pattern, alternatives and controls are then those of "
                       "extended_sides)"}};
+  const ojson geometry = {
+      {"type", "string"},
+      {"enum", {"smooth", "laplacian"}},
+      {"default", "smooth"},
+      {"description",
+       "how positions are computed: smooth (the default: a default boundary with equal edges "
+       "where the counts allow, then fold-free positions on any simple boundary the topology "
+       "admits, with fewer slivers than the Laplacian) or laplacian (the paper's Eq. 1-2 "
+       "positions on the regular N-gon, exactly)"}};
+  const auto count = [](const char* what) {
+    return ojson{{"type", "integer"}, {"minimum", 0}, {"description", what}};
+  };
+  s["Quality"] = {
+      {"type", "object"},
+      {"description",
+       "how good the positions are (present whenever positions are placed). A quad corner's "
+       "scaled Jacobian is sin of its angle, signed: cross(e1, e2) . n / (|e1| |e2|), e1 and e2 "
+       "the two edges leaving it, n the quad's own unit Newell normal oriented with the patch; a "
+       "quad's quality is its smallest corner value"},
+      {"properties",
+       {{"min_scaled_jacobian",
+         {{"type", "number"},
+          {"description", "smallest corner value over all quads (1: squares)"}}},
+        {"mean_scaled_jacobian",
+         {{"type", "number"}, {"description", "mean over the quads of their quality"}}},
+        {"poor_quads", count("quads with quality below 0.2")},
+        {"free_poor_quads",
+         count("poor quads with a corner below 0.2 that the positions control, i.e. not a corner "
+               "whose three vertices are all on the boundary (a straight corner, or a patch "
+               "corner held by one quad), whose angle the boundary alone sets")},
+        {"inverted_quads",
+         count("folds: quads with non-positive area against the patch normal, or with a negative "
+               "corner the boundary does not force")},
+        {"forced_nonconvex_quads",
+         count("quads that are non-convex only because they alone hold a boundary vertex whose "
+               "interior angle exceeds 180 degrees (seen along the quad's normal); unavoidable "
+               "with this topology, not a fold")},
+        {"straight_corners",
+         count("boundary vertices inside a side that lie in one quad only: that quad has a 180 "
+               "degree corner (a valence-3 vertex on the side)")},
+        {"max_valence",
+         {{"type", "integer"},
+          {"description",
+           "largest vertex valence, paper convention (+1 on a side, +2 at a corner)"}}},
+        {"triangles", count("triangles (the one of an odd fill; not measured)")},
+        {"poor_faces",
+         {{"type", "array"},
+          {"items", {{"type", "integer"}}},
+          {"description", "face ids of the poor quads, ascending"}}}}}};
   s["QuadrangulateRequest"] = {{"type", "object"},
                                {"required", {"sides"}},
                                {"additionalProperties", false},
@@ -120,6 +169,7 @@ ojson schemas() {
                                 {{"sides", sides},
                                  {"pattern", ref("PatternChoice")},
                                  {"boundary", ref("Boundary")},
+                                 {"geometry", geometry},
                                  {"alternatives", {{"type", "boolean"}}},
                                  {"controls", {{"type", "boolean"}}},
                                  {"odd", odd}}}};
@@ -135,6 +185,7 @@ ojson schemas() {
                           {"variable", {{"type", "string"}}},
                           {"direction", {{"type", "string"}, {"enum", {"increase", "decrease"}}}},
                           {"boundary", ref("Boundary")},
+                          {"geometry", geometry},
                           {"alternatives", {{"type", "boolean"}}},
                           {"controls", {{"type", "boolean"}}},
                           {"odd", odd}}}};
@@ -146,6 +197,7 @@ ojson schemas() {
                             {"from", {{"type", "string"}}},
                             {"to", {{"type", "string"}}},
                             {"boundary", ref("Boundary")},
+                            {"geometry", geometry},
                             {"alternatives", {{"type", "boolean"}}},
                             {"controls", {{"type", "boolean"}}},
                             {"odd", odd}}}};
@@ -183,6 +235,7 @@ ojson schemas() {
          {{"description", "with odd: triangle, the even sides the layout is for"},
           {"type", "array"},
           {"items", {{"type", "integer"}}}}},
+        {"quality", ref("Quality")},
         {"alternatives", {{"type", "array"}, {"items", {{"type", "object"}}}}},
         {"controls", {{"type", "object"}}}}}};
   s["AlternativesResponse"] = {

@@ -92,6 +92,18 @@ class FieldReader {
   FieldReader(const json& obj, std::initializer_list<const char*> allowed)
       : obj_(obj), error_(only_fields(obj, allowed, "")) {}
 
+  /// Optional `geometry`: "smooth" (default) or "laplacian".
+  FieldReader& geometry(Geometry& out) {
+    return step([&]() -> std::optional<Error> {
+      const json* v = find("geometry");
+      if (!v) return std::nullopt;
+      if (!v->is_string() || (*v != "smooth" && *v != "laplacian"))
+        return field_error("geometry", "must be \"smooth\" or \"laplacian\"");
+      out = *v == "laplacian" ? Geometry::kLaplacian : Geometry::kSmooth;
+      return std::nullopt;
+    });
+  }
+
   /// Optional `odd`: "error" (default) or "triangle".
   FieldReader& odd(OddMode& out) {
     return step([&]() -> std::optional<Error> {
@@ -388,11 +400,12 @@ Result<json> parse_body(std::string_view body, const ApiConfig& config) {
 
 Result<ResultParams> parse_quadrangulate(const json& body, const ApiConfig& config) {
   ResultParams p;
-  FieldReader r(body,
-                {"sides", "pattern", "boundary", "alternatives", "controls", "deadline_ms", "odd"});
+  FieldReader r(body, {"sides", "pattern", "boundary", "geometry", "alternatives", "controls",
+                       "deadline_ms", "odd"});
   r.odd(p.odd)
       .sides(config, p.sides, p.odd, &p.odd_fill)
       .boundary(p.boundary)
+      .geometry(p.geometry)
       .flag("alternatives", p.alternatives)
       .flag("controls", p.controls)
       .deadline(p.deadline_ms)
@@ -410,14 +423,15 @@ Result<AlternativesParams> parse_alternatives(const json& body, const ApiConfig&
 Result<AdjustParams> parse_adjust(const json& body, const ApiConfig& config) {
   AdjustParams p;
   ResultParams& q = p.result;
-  FieldReader r(body, {"sides", "pattern", "variable", "direction", "boundary", "controls",
-                       "alternatives", "deadline_ms", "odd"});
+  FieldReader r(body, {"sides", "pattern", "variable", "direction", "boundary", "geometry",
+                       "controls", "alternatives", "deadline_ms", "odd"});
   r.odd(q.odd)
       .sides(config, q.sides, q.odd, &q.odd_fill)
       .pattern(q.sides, true, q.pattern)
       .variable("variable", q.sides, q.pattern, p.variable)
       .direction(p.direction)
       .boundary(q.boundary)
+      .geometry(q.geometry)
       .flag("alternatives", q.alternatives)
       .flag("controls", q.controls)
       .deadline(q.deadline_ms);
@@ -427,14 +441,15 @@ Result<AdjustParams> parse_adjust(const json& body, const ApiConfig& config) {
 Result<TransferParams> parse_transfer(const json& body, const ApiConfig& config) {
   TransferParams p;
   ResultParams& q = p.result;
-  FieldReader r(body, {"sides", "pattern", "from", "to", "boundary", "controls", "alternatives",
-                       "deadline_ms", "odd"});
+  FieldReader r(body, {"sides", "pattern", "from", "to", "boundary", "geometry", "controls",
+                       "alternatives", "deadline_ms", "odd"});
   r.odd(q.odd)
       .sides(config, q.sides, q.odd, &q.odd_fill)
       .pattern(q.sides, true, q.pattern)
       .variable("from", q.sides, q.pattern, p.from)
       .variable("to", q.sides, q.pattern, p.to)
       .boundary(q.boundary)
+      .geometry(q.geometry)
       .flag("alternatives", q.alternatives)
       .flag("controls", q.controls)
       .deadline(q.deadline_ms);

@@ -27,6 +27,9 @@ struct ResultParams {
   std::optional<OddFill> odd_fill;       ///< set for "triangle" with an odd total
   std::optional<PatternChoice> pattern;  ///< explicit choice, already checked against sides
   BoundarySpec boundary;
+  /// `geometry`: "smooth" (default: fold-free, equal-edge default boundary) or "laplacian"
+  /// (the paper's Eq. 1-2 positions on the regular N-gon).
+  Geometry geometry = Geometry::kSmooth;
   bool alternatives = false;
   bool controls = false;
   std::optional<long long> deadline_ms;  ///< may only shorten the server's deadline

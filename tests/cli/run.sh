@@ -88,4 +88,29 @@ check "--odd triangle: batch lines too" test "$(jq '.quality.triangles' "$tmp/od
 "$bin" 3 5 2 3 --odd square >/dev/null 2>"$tmp/err"
 check "--odd with another value is refused" test "$(jq -r .error.code "$tmp/err")" = "invalid_field"
 
+# Geometry: the default boundary has equal edges on (8, 6, 4, 10); --geometry laplacian keeps
+# the paper's square (corner 0 at 225 degrees); the flag reaches batch lines and JSON bodies
+# (whose own field wins); --svg works for a JSON body.
+"$bin" 8 6 4 10 >"$tmp/smooth.json" 2>/dev/null
+"$bin" 8 6 4 10 --geometry laplacian >"$tmp/paper.json" 2>/dev/null
+check "--geometry laplacian: exit 0" test $? -eq 0
+corner0='.mesh.vertices[.mesh.corners[0]][0] * 1000000 | round'
+check "--geometry laplacian: the regular square" test "$(jq "$corner0" "$tmp/paper.json")" = "-707107"
+check "default geometry: not the square" test "$(jq "$corner0" "$tmp/smooth.json")" != "-707107"
+check "default geometry: a quality block without folds" test "$(jq .quality.inverted_quads "$tmp/smooth.json")" = "0"
+printf '8 6 4 10\n' | "$bin" batch --geometry laplacian >"$tmp/geo_batch.json" 2>/dev/null
+check "--geometry: batch lines too" test "$(jq "$corner0" "$tmp/geo_batch.json")" = "-707107"
+arrow='{"sides":[4,4,4,4,4],"boundary":{"corners":[[0,0,0],[2,0,0],[2,2,0],[1,0.6,0],[0,2,0]]}}'
+echo "$arrow" | "$bin" quadrangulate --svg "$tmp/arrow.svg" >"$tmp/arrow.json" 2>/dev/null
+check "quadrangulate --svg: written" grep -q '<svg' "$tmp/arrow.svg"
+check "the arrow has no fold by default" test "$(jq .quality.inverted_quads "$tmp/arrow.json")" = "0"
+echo "$arrow" | "$bin" quadrangulate --geometry laplacian >"$tmp/arrow_paper.json" 2>/dev/null
+check "the arrow folds with --geometry laplacian" test "$(jq '.quality.inverted_quads > 0' "$tmp/arrow_paper.json")" = "true"
+echo '{"sides":[8,6,4,10],"geometry":"smooth"}' | "$bin" quadrangulate --geometry laplacian >"$tmp/own.json" 2>/dev/null
+check "a body's own geometry wins over the flag" test "$(jq "$corner0" "$tmp/own.json")" != "-707107"
+"$bin" 8 6 4 10 --geometry fast >/dev/null 2>"$tmp/err"
+check "--geometry with another value is refused" test "$(jq -r .error.code "$tmp/err")" = "invalid_field"
+echo '{"sides":[4,4,4,4],"geometry":"fast"}' | "$bin" quadrangulate >/dev/null 2>"$tmp/err"
+check "a body's other geometry is a 400 invalid_field" test "$(jq -r .error.field "$tmp/err")" = "geometry"
+
 finish
