@@ -1,7 +1,9 @@
-// Internal to qp_core: a multifrontal Cholesky factorisation for the graph Laplacians of the
-// positions stage. The unknowns are ordered by nested dissection; each node of the dissection
-// tree (a separator, or a small leaf part) is eliminated in one dense front, so the work runs
-// in Eigen's blocked dense kernels instead of one sparse column at a time.
+// Internal to qp_core: a multifrontal Cholesky factorisation of graph Laplacians (the positions
+// stage's, behind laplacian_solver.h, and the surface continuation's preconditioner). The
+// unknowns are ordered by nested dissection; each node of the dissection tree (a separator, or a
+// leaf part of at most 24 vertices) is eliminated in one dense front: fronts up to 48 rows by
+// plain loops (two columns per pass, zeros skipped), larger ones by Eigen's blocked LLT, TRSM
+// and SYRK kernels.
 #pragma once
 
 #include <cstddef>
