@@ -9,7 +9,8 @@
 // nonconvex (issue 11's three, seven more, 120 random star-shaped and 120 random-walk polygons with
 // N 3..6 and counts 1..12, 40 random-walk polygons with N 7..10), 3d (every nonconvex shape lifted
 // by a bump and a random rotation, saddles, loops on a sphere, a strip wrapped round a cylinder).
-// A mode is a geometry ("smooth" or "laplacian"); a prefer mode can be added to Mode.
+// A mode is a geometry ("smooth" or "laplacian"), optionally with how the layout is chosen
+// ("smooth/paper"; only the paper's choice exists so far: Mode and topology_for take a prefer).
 // Per set and mode: the share of inputs with a poor quad (corner scaled Jacobian < 0.2) that a
 // straight corner or another boundary-set corner does not explain (free_poor_quads > 0), with
 // a straight corner, inverted quads (and inputs with one), forced non-convex quads, min and
@@ -41,9 +42,13 @@ namespace {
 
 using qp::testing::Shape;
 
+// A column of the table: a geometry and how the layout is chosen. Only the paper's choice
+// (the default selection, or the best decomposition above six sides) exists so far; a prefer
+// mode adds a value here and a case in topology_for.
 struct Mode {
   std::string name;
   qp::Geometry geometry;
+  std::string prefer = "paper";
 };
 
 struct Case {
@@ -213,7 +218,7 @@ std::string svg(const qp::QuadMesh& m, const qp::QualityReport& r) {
 // ---- the run ---------------------------------------------------------------------------------
 
 struct Row {
-  int inputs = 0, with_free_poor = 0, with_straight = 0, with_inverted = 0;
+  int inputs = 0, with_free_poor = 0, with_straight = 0, with_inverted = 0, impossible = 0;
   long long inverted = 0, forced = 0;
   double min_sj = 1, mean_sj_sum = 0;
   std::vector<double> micros;
@@ -258,21 +263,25 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // A mode is GEOMETRY or GEOMETRY/PREFER ("smooth", "laplacian/paper").
   std::vector<Mode> modes;
   for (const auto& m : mode_names) {
-    if (m == "smooth") {
-      modes.push_back({m, qp::Geometry::kSmooth});
-    } else if (m == "laplacian") {
-      modes.push_back({m, qp::Geometry::kLaplacian});
-    } else {
-      std::cerr << "unknown mode " << m << "\n";
+    const auto slash = m.find('/');
+    const std::string geometry = m.substr(0, slash);
+    const std::string prefer = slash == std::string::npos ? "paper" : m.substr(slash + 1);
+    if ((geometry != "smooth" && geometry != "laplacian") || prefer != "paper") {
+      std::cerr << "unknown mode " << m
+                << " (geometry smooth or laplacian; prefer: only paper so far)\n";
       return 2;
     }
+    modes.push_back(
+        {m, geometry == "smooth" ? qp::Geometry::kSmooth : qp::Geometry::kLaplacian, prefer});
   }
   const auto files = read_inputs(QP_BENCH_INPUTS);
   std::printf(
       "| set | mode | inputs | with a free poor quad | with a straight corner | inverted quads "
-      "(inputs) | forced non-convex | min SJ | mean SJ | positions us/patch (mean, median) |\n"
+      "(inputs; of those, with no fold-free fill) | forced non-convex | min SJ | mean SJ | "
+      "positions us/patch (mean, median) |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& set : set_names) {
     std::vector<Shape> shapes;
@@ -323,6 +332,9 @@ int main(int argc, char** argv) {
         row.with_free_poor += r.free_poor_quads > 0;
         row.with_straight += r.straight_corners > 0;
         row.with_inverted += r.inverted_quads > 0;
+        // Inputs no positions can fill without a fold (boundary_shapes.h's certificate).
+        if (r.inverted_quads > 0 && qp::testing::chord_leaves_polygon(c.topology, *boundary))
+          ++row.impossible;
         row.inverted += r.inverted_quads;
         row.forced += r.forced_nonconvex_quads;
         row.min_sj = std::min(row.min_sj, r.min_scaled_jacobian);
@@ -349,10 +361,11 @@ int main(int argc, char** argv) {
       const double mean_t = std::accumulate(row.micros.begin(), row.micros.end(), 0.0) /
                             std::max<size_t>(1, row.micros.size());
       std::printf(
-          "| %s | %s | %d | %.2f %% | %.1f %% | %lld (%d) | %lld | %.3f | %.3f | %.1f, %.1f |\n",
+          "| %s | %s | %d | %.2f %% | %.1f %% | %lld (%d; %d) | %lld | %.3f | %.3f | %.1f, %.1f "
+          "|\n",
           set.c_str(), mode.name.c_str(), row.inputs, pct(row.with_free_poor),
-          pct(row.with_straight), row.inverted, row.with_inverted, row.forced, row.min_sj,
-          row.mean_sj_sum / std::max(1, row.inputs), mean_t, t[t.size() / 2]);
+          pct(row.with_straight), row.inverted, row.with_inverted, row.impossible, row.forced,
+          row.min_sj, row.mean_sj_sum / std::max(1, row.inputs), mean_t, t[t.size() / 2]);
       std::fflush(stdout);
     }
   }
