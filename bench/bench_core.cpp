@@ -160,7 +160,9 @@ void register_all(const std::string& set, const std::vector<Sides>& inputs) {
   });
   add("place_vertices_smooth", [](const Prepared& p) {
     auto boundary = qp::boundary_positions(p.sides, {}, qp::Geometry::kSmooth);
-    benchmark::DoNotOptimize(qp::place_vertices(p.topology, *boundary, qp::PositionOptions{}));
+    qp::PositionOptions opts;  // as quadrangulate() sets them for the default boundary
+    opts.convex_boundary = true;
+    benchmark::DoNotOptimize(qp::place_vertices(p.topology, *boundary, opts));
     return 1;
   });
   add("place_vertices_2threads", [](const Prepared& p) {

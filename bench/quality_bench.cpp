@@ -321,8 +321,9 @@ int main(int argc, char** argv) {
         if (!only.empty() && c.shape.name != only) continue;
         const auto t0 = std::chrono::steady_clock::now();
         auto boundary = qp::boundary_positions(c.shape.sides, c.shape.boundary, mode.geometry);
-        qp::PositionOptions po;
+        qp::PositionOptions po;  // as quadrangulate() sets them
         po.geometry = mode.geometry;
+        po.convex_boundary = c.shape.boundary.kind == qp::BoundarySpec::Kind::kDefault;
         auto pos = qp::place_vertices(c.topology, *boundary, po);
         const auto t1 = std::chrono::steady_clock::now();
         row.micros.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
@@ -333,7 +334,7 @@ int main(int argc, char** argv) {
         row.with_straight += r.straight_corners > 0;
         row.with_inverted += r.inverted_quads > 0;
         // Inputs no positions can fill without a fold (boundary_shapes.h's certificate).
-        if (r.inverted_quads > 0 && qp::testing::chord_leaves_polygon(c.topology, *boundary))
+        if (r.inverted_quads > 0 && qp::testing::no_fold_free_fill(c.topology, *boundary, r))
           ++row.impossible;
         row.inverted += r.inverted_quads;
         row.forced += r.forced_nonconvex_quads;
@@ -341,10 +342,10 @@ int main(int argc, char** argv) {
         row.mean_sj_sum += r.mean_scaled_jacobian;
         const std::string name = c.shape.name + " [" + label(c.shape.sides) + "]";
         if (list && (r.inverted_quads > 0 || r.free_poor_quads > 0)) {
-          const bool no_fold_free = qp::testing::chord_leaves_polygon(c.topology, *boundary);
+          const bool no_fold_free = qp::testing::no_fold_free_fill(c.topology, *boundary, r);
           std::fprintf(stderr, "%s %s: %s inverted %d free poor %d min %.3f%s\n", set.c_str(),
                        mode.name.c_str(), name.c_str(), r.inverted_quads, r.free_poor_quads,
-                       r.min_scaled_jacobian, no_fold_free ? " (a chord leaves the polygon)" : "");
+                       r.min_scaled_jacobian, no_fold_free ? " (no fold-free fill exists)" : "");
         }
         if (!svg_dir.empty()) {
           std::string file = set + "_" + c.shape.name + "_" + label(c.shape.sides);

@@ -378,7 +378,7 @@ void FrontalCholesky::eliminate(int t, Lane& lane, int k) {
       const int j = order_[g.adj[e]];
       if (j < nd.begin) continue;  // eliminated below, arrives through an update
       const int l = local[j];
-      if (l > i) lcols[static_cast<size_t>(i) * f + l] = -1.0;
+      if (l > i) lcols[static_cast<size_t>(i) * f + l] = g.weight.empty() ? -1.0 : g.weight[e];
     }
   }
   // Extend-add the children's updates. Local positions grow with the new numbering, so

@@ -205,7 +205,7 @@ class EigenBackend final : public detail::LaplacianSolver {
     for (int u = 0; u < m; ++u) {
       trip.emplace_back(u, u, g.diagonal[u]);
       for (int t = g.start[u]; t < g.start[u + 1]; ++t) {
-        if (g.adj[t] > u) trip.emplace_back(g.adj[t], u, -1.0);
+        if (g.adj[t] > u) trip.emplace_back(g.adj[t], u, g.weight.empty() ? -1.0 : g.weight[t]);
       }
     }
     Eigen::SparseMatrix<double> a(m, m);
@@ -315,9 +315,9 @@ Frame plane_frame(const std::vector<Vec3>& loop) {
     nw[2] += (a[0] - b[0]) * (a[1] + b[1]);
   }
   const double l = norm(nw);
-  double extent = 0;
-  for (const Vec3& p : loop) extent = std::max(extent, norm(sub(p, loop[0])));
-  if (!(l > 1e-12 * extent * extent)) return f;
+  double extent2 = 0;
+  for (const Vec3& p : loop) extent2 = std::max(extent2, dot(sub(p, loop[0]), sub(p, loop[0])));
+  if (!(l > 1e-12 * extent2)) return f;
   f.valid = true;
   if (nw[0] == 0.0 && nw[1] == 0.0) {
     const double s = nw[2] > 0 ? 1.0 : -1.0;
@@ -754,7 +754,7 @@ Result<std::vector<Vec3>> place_vertices(const Topology& topology,
       const Vec3 d = sub(boundary[i], frame.origin);
       layout_boundary[i] = {dot(d, frame.e1), dot(d, frame.e2), dot(d, frame.n) - h0};
     }
-    height_field = is_simple(layout_boundary);
+    height_field = options.convex_boundary || is_simple(layout_boundary);
   }
   if (!height_field) {
     std::vector<std::array<int, 2>> side_ranges;
@@ -779,10 +779,16 @@ Result<std::vector<Vec3>> place_vertices(const Topology& topology,
     // interpolated over itself.
     if (outcome.changed && !flat) mean_value_fill(topology, fixed, layout, layout, {2});
     if (!flat) untwist_heights(topology, fixed, layout);
-    for (Vec3& p : layout) {
-      const double u = p[0], w = p[1], h = p[2] + h0;
-      for (int d = 0; d < 3; ++d)
-        p[d] = frame.origin[d] + u * frame.e1[d] + w * frame.e2[d] + h * frame.n[d];
+    if (frame.n[0] == 0.0 && frame.n[1] == 0.0) {
+      // The plane z = const in its own axes: x as laid out, y and z up to the side's sign.
+      const double s = frame.n[2];
+      for (Vec3& p : layout) p = {p[0], s * p[1], s * (p[2] + h0)};
+    } else {
+      for (Vec3& p : layout) {
+        const double u = p[0], w = p[1], h = p[2] + h0;
+        for (int d = 0; d < 3; ++d)
+          p[d] = frame.origin[d] + u * frame.e1[d] + w * frame.e2[d] + h * frame.n[d];
+      }
     }
     pos = std::move(layout);
   } else {

@@ -68,9 +68,9 @@ std::optional<Error> fill_mesh(Quadrangulation& out, Topology topo, const std::v
   if (options.positions) {
     auto boundary = boundary_positions(sides, *spec, options.geometry);
     if (!boundary) return boundary.error();
-    auto pos = place_vertices(
-        topo, *boundary,
-        PositionOptions{options.geometry, options.position_threads, options.deadline});
+    PositionOptions position_options{options.geometry, options.position_threads, options.deadline};
+    position_options.convex_boundary = spec->kind == BoundarySpec::Kind::kDefault;
+    auto pos = place_vertices(topo, *boundary, position_options);
     if (!pos) return pos.error();
     out.mesh.vertices = std::move(*pos);
     if (!spec->ring.empty()) {

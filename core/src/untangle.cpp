@@ -18,12 +18,14 @@
 // that would invert a corner has infinite energy and is halved away) and improve the shapes.
 #include "untangle.h"
 
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+
+#include "frontal_cholesky.h"
 
 namespace qp::detail {
 namespace {
@@ -31,7 +33,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kAreaWeight = 1.0 / 128;  // theta: a little area keeps sizes from running away
 constexpr int kUntangleRounds = 80;        // eps steps at most
-constexpr int kUntangleNewton = 3;         // Newton steps per eps
 constexpr int kSmoothNewton = 30;          // Newton steps on the barrier at most
 // A Newton run stops once the step would lower the energy by less than this fraction.
 constexpr double kNewtonTolerance = 1e-4;
@@ -213,6 +214,16 @@ class Region {
     return m;
   }
 
+  // Corners of the region with det J <= 0.
+  int inverted_corners(const std::vector<Vec3>& p) const {
+    int count = 0;
+    for (const Corner& c : corners_) {
+      const Edges e = edges(p[c.v[0]], p[c.v[1]], p[c.v[2]]);
+      count += !(e.a * e.d - e.c * e.b > 0.0);
+    }
+    return count;
+  }
+
   double energy(const std::vector<Vec3>& p, double eps) const {
     double e = 0.0;
     Terms t;
@@ -235,7 +246,8 @@ class Region {
       if (!std::isfinite(e)) return true;
       ++steps;
       if (!factorize()) return true;
-      d = llt_.solve(-g);
+      d = -g;
+      chol_.solve(d.data(), 1);
       const double slope = g.dot(d);  // negative for a descent direction
       if (!(slope < -1e-9 * std::max(1.0, e))) return true;
       trial = p;
@@ -304,7 +316,7 @@ class Region {
         }
       }
     }
-    llt_.analyzePattern(h_);
+    build_graph();
   }
 
   // Energy, gradient and projected Hessian (into h_'s values) at p.
@@ -381,17 +393,65 @@ class Region {
     return e;
   }
 
+  // The Hessian's graph for the multifrontal Cholesky (frontal_cholesky.h): one node per
+  // unknown, each off-diagonal of h_ in both nodes' lists; to_graph_[k] says where h_'s k-th
+  // value goes (the diagonal: -1 - node; else the two list positions).
+  void build_graph() {
+    const int n = static_cast<int>(h_.rows());
+    const int* outer = h_.outerIndexPtr();
+    const int* inner = h_.innerIndexPtr();
+    graph_.start.assign(n + 1, 0);
+    for (int col = 0; col < n; ++col) {
+      for (int k = outer[col]; k < outer[col + 1]; ++k) {
+        if (inner[k] == col) continue;
+        ++graph_.start[inner[k] + 1];
+        ++graph_.start[col + 1];
+      }
+    }
+    for (int u = 0; u < n; ++u) graph_.start[u + 1] += graph_.start[u];
+    graph_.adj.resize(graph_.start[n]);
+    graph_.weight.resize(graph_.start[n]);
+    graph_.diagonal.assign(n, 0.0);
+    std::vector<int> fill(graph_.start.begin(), graph_.start.end() - 1);
+    to_graph_.resize(h_.nonZeros());
+    for (int col = 0; col < n; ++col) {
+      for (int k = outer[col]; k < outer[col + 1]; ++k) {
+        const int row = inner[k];
+        if (row == col) {
+          to_graph_[k] = {-1 - col, 0};
+          continue;
+        }
+        const int a = fill[row]++, b = fill[col]++;
+        graph_.adj[a] = col;
+        graph_.adj[b] = row;
+        to_graph_[k] = {a, b};
+      }
+    }
+  }
+
   // Cholesky of the projected Hessian plus a small shift (the projection leaves it only
   // semi-definite); a larger shift when that fails.
   bool factorize() {
-    double* val = h_.valuePtr();
+    const double* val = h_.valuePtr();
+    for (size_t k = 0; k < to_graph_.size(); ++k) {
+      const auto [a, b] = to_graph_[k];
+      if (a < 0) {
+        graph_.diagonal[-1 - a] = val[k];
+      } else {
+        graph_.weight[a] = graph_.weight[b] = val[k];
+      }
+    }
     double top = 0.0;
-    for (int o : diag_) top = std::max(top, val[o]);
+    for (double d : graph_.diagonal) top = std::max(top, d);
     double shift = 1e-10 * top + 1e-300;
     for (int attempt = 0; attempt < 8; ++attempt, shift *= 100.0) {
-      for (int o : diag_) val[o] += shift;
-      llt_.factorize(h_);
-      if (llt_.info() == Eigen::Success) return true;
+      for (double& d : graph_.diagonal) d += shift;
+      try {
+        chol_.factorize(graph_);
+        return true;
+      } catch (const std::runtime_error&) {
+        // not positive definite: try again with a larger shift
+      }
     }
     return false;
   }
@@ -403,22 +463,41 @@ class Region {
   std::vector<Corner> corners_;
   Eigen::SparseMatrix<double> h_;  // lower triangle
   std::vector<int> diag_, offsets_;
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> llt_;
+  LaplacianGraph graph_;
+  std::vector<std::array<int, 2>> to_graph_;
+  FrontalCholesky chol_;
 };
 
+// How eps falls while untangling: Newton steps per value, the least relative decrease, and
+// after how many values without fewer inverted corners to give up (the region is then too
+// small, or the topology admits no untangled fill). A faster pace than Garanzha et al.'s
+// (3 steps, 0.1) costs nothing in robustness on the test and benchmark sets here (Newton
+// steps, not L-BFGS) and a third of the time.
+struct Schedule {
+  int newton_per_eps;
+  double sigma_min;
+  int stall;
+};
+constexpr Schedule kUntangle{1, 0.3, 10};
+
 // Untangles (if needed) then smooths the region; false when the deadline passed.
-bool optimise(Region& region, std::vector<Vec3>& p, const Deadline& deadline, int& steps) {
+bool optimise(Region& region, std::vector<Vec3>& p, const Schedule& schedule,
+              const Deadline& deadline, int& steps) {
   if (region.free_count() == 0) return true;
   double dmin = region.min_det(p);
   if (!(dmin > 0.0)) {
     double eps = std::max(1e-2, std::abs(dmin));
     double e_old = region.energy(p, eps);
-    for (int round = 0; round < kUntangleRounds; ++round) {
-      if (!region.newton(p, eps, kUntangleNewton, deadline, steps)) return false;
+    int fewest = region.inverted_corners(p), stalled = 0;
+    for (int round = 0; round < kUntangleRounds && stalled < schedule.stall; ++round) {
+      if (!region.newton(p, eps, schedule.newton_per_eps, deadline, steps)) return false;
       dmin = region.min_det(p);
       if (dmin > 0.0) break;
+      const int inverted = region.inverted_corners(p);
+      stalled = inverted < fewest ? 0 : stalled + 1;
+      fewest = std::min(fewest, inverted);
       const double e_new = region.energy(p, eps);
-      const double sigma = std::max(1.0 - e_new / e_old, 0.1);
+      const double sigma = std::max(1.0 - e_new / e_old, schedule.sigma_min);
       eps *= 1.0 - sigma;
       e_old = region.energy(p, eps);
     }
@@ -460,7 +539,8 @@ SmoothOutcome smooth(const std::vector<Quad>& faces, const std::vector<char>& fi
 
   std::vector<Vec3> p = pos;
   Verdict now = start;
-  int rings = 2;
+  // A wide fold needs room to untangle: start with more rings the more quads are folded.
+  int rings = 2 + static_cast<int>(std::sqrt(static_cast<double>(start.folds)));
   for (int round = 0; round < 4; ++round) {
     // The region: the quads that want work, grown by `rings` rings of quads.
     std::vector<char> in(nf, 0);
@@ -485,7 +565,7 @@ SmoothOutcome smooth(const std::vector<Quad>& faces, const std::vector<char>& fi
     const bool all = round == 3 || 5 * count >= 3 * nf;
     if (all) std::fill(in.begin(), in.end(), 1);
     Region region(faces, fixed, in, vf_start, vf, half_s);
-    if (!optimise(region, p, deadline, out.newton_steps)) {
+    if (!optimise(region, p, kUntangle, deadline, out.newton_steps)) {
       out.deadline_passed = true;
       return out;
     }

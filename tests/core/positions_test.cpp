@@ -207,6 +207,57 @@ TEST(SolverSeam, frontal_and_eigen_backends_agree_on_catalogue_meshes) {
   }
 }
 
+TEST(SolverSeam, weighted_graphs_solve_alike_in_both_backends) {
+  // A 30 x 30 grid with diagonals (the coupling pattern of the optimiser's Newton systems),
+  // random off-diagonal weights of both signs, diagonally dominant.
+  const int side = 30, n = side * side;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> w(-1.0, 1.0);
+  std::vector<std::vector<std::pair<int, double>>> rows(n);
+  for (int r = 0; r < side; ++r) {
+    for (int c = 0; c < side; ++c) {
+      const int u = r * side + c;
+      for (auto [dr, dc] : {std::pair{0, 1}, {1, 0}, {1, 1}, {1, -1}}) {
+        const int rr = r + dr, cc = c + dc;
+        if (rr >= side || cc < 0 || cc >= side) continue;
+        const double x = w(rng);
+        rows[u].push_back({rr * side + cc, x});
+        rows[rr * side + cc].push_back({u, x});
+      }
+    }
+  }
+  qp::detail::LaplacianGraph g;
+  g.start.push_back(0);
+  for (int u = 0; u < n; ++u) {
+    double sum = 1.0;
+    for (auto [v, x] : rows[u]) {
+      g.adj.push_back(v);
+      g.weight.push_back(x);
+      sum += std::abs(x);
+    }
+    g.diagonal.push_back(sum);
+    g.start.push_back(static_cast<int>(g.adj.size()));
+  }
+  std::vector<double> b(2 * n);
+  for (double& x : b) x = w(rng);
+  std::vector<double> xf = b, xe = b;
+  qp::detail::make_laplacian_solver(qp::detail::SolverBackend::kFrontal)
+      ->factorize_and_solve(g, xf.data(), 2);
+  qp::detail::make_laplacian_solver(qp::detail::SolverBackend::kEigenSimplicial)
+      ->factorize_and_solve(g, xe.data(), 2);
+  double worst = 0, residual = 0;
+  for (int k = 0; k < 2; ++k) {
+    for (int u = 0; u < n; ++u) {
+      worst = std::max(worst, std::abs(xf[k * n + u] - xe[k * n + u]));
+      double ax = g.diagonal[u] * xf[k * n + u];
+      for (int t = g.start[u]; t < g.start[u + 1]; ++t) ax += g.weight[t] * xf[k * n + g.adj[t]];
+      residual = std::max(residual, std::abs(ax - b[k * n + u]));
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(residual, 1e-12);
+}
+
 // ---- default boundary -------------------------------------------------------------------------
 
 TEST(DefaultBoundary, has_equal_edges_on_the_cyclic_polygon_when_it_exists) {
@@ -284,8 +335,9 @@ struct Tally {
       laplacian_inverted = 0;
 };
 
-// Fills `s` both ways; the default must have no fold unless a chord of the topology leaves the
-// polygon (then no positions can be fold-free: boundary_shapes.h).
+// Fills `s` both ways; the default must have no fold unless no positions can avoid one (a chord
+// of the topology leaves the polygon, or the folds are quads fixed by the boundary:
+// boundary_shapes.h).
 void expect_fold_free(const Shape& s, Tally& t) {
   auto smooth = fill(s, Geometry::kSmooth);
   auto paper = fill(s, Geometry::kLaplacian);
@@ -298,7 +350,7 @@ void expect_fold_free(const Shape& s, Tally& t) {
                           smooth->mesh.corners,
                           smooth->mesh.sides,
                           {}};
-  if (qp::testing::chord_leaves_polygon(topo, boundary_loop(smooth->mesh))) {
+  if (qp::testing::no_fold_free_fill(topo, boundary_loop(smooth->mesh), r)) {
     ++t.impossible;
     return;
   }
@@ -375,12 +427,12 @@ TEST(SmoothPositions, random_simple_polygons_are_fold_free_in_2d_and_3d) {
     expect_fold_free(qp::testing::lifted(s, rng, 0.25), lifted);
   }
   std::cout << "2D: " << flat.shapes << " shapes, " << flat.impossible
-            << " with a chord outside; free poor quads " << flat.smooth_free_poor << " (Laplacian "
-            << flat.laplacian_free_poor << ", inverted " << flat.laplacian_inverted
-            << ")\n3D: " << lifted.shapes << " shapes, " << lifted.impossible
-            << " with a chord outside; free poor quads " << lifted.smooth_free_poor
-            << " (Laplacian " << lifted.laplacian_free_poor << ", inverted "
-            << lifted.laplacian_inverted << ")\n";
+            << " with no fold-free fill; free poor quads " << flat.smooth_free_poor
+            << " (Laplacian " << flat.laplacian_free_poor << ", inverted "
+            << flat.laplacian_inverted << ")\n3D: " << lifted.shapes << " shapes, "
+            << lifted.impossible << " with no fold-free fill; free poor quads "
+            << lifted.smooth_free_poor << " (Laplacian " << lifted.laplacian_free_poor
+            << ", inverted " << lifted.laplacian_inverted << ")\n";
   EXPECT_LT(flat.impossible, flat.shapes / 10);
   EXPECT_LT(flat.smooth_free_poor, flat.laplacian_free_poor);
   EXPECT_LT(lifted.smooth_free_poor, lifted.laplacian_free_poor);
@@ -467,6 +519,18 @@ TEST(SmoothPositions, are_deterministic_for_any_thread_count) {
     ASSERT_TRUE(a.ok() && b.ok() && c.ok());
     EXPECT_EQ(fingerprint(a->mesh.vertices), fingerprint(b->mesh.vertices)) << s.name;
     EXPECT_EQ(fingerprint(b->mesh.vertices), fingerprint(c->mesh.vertices)) << s.name;
+  }
+  // Telling the stage the default boundary is convex only skips a check.
+  for (const std::vector<int>& l :
+       std::vector<std::vector<int>>{{1, 10, 3}, {8, 6, 4, 10}, {9, 3}}) {
+    const qp::Topology t = topology_of(l);
+    auto b = qp::boundary_positions(l, {}, Geometry::kSmooth);
+    qp::PositionOptions checked, told;
+    told.convex_boundary = true;
+    EXPECT_EQ(fingerprint(*qp::place_vertices(t, *b, checked)),
+              fingerprint(*qp::place_vertices(t, *b, told)));
+    EXPECT_EQ(fingerprint(*qp::place_vertices(t, *b, told)),
+              fingerprint(fill(l, Geometry::kSmooth)->mesh.vertices));
   }
 }
 

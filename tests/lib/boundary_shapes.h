@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "qp/core/place_vertices.h"
+#include "qp/core/quality.h"
 #include "qp/core/types.h"
 
 namespace qp::testing {
@@ -353,6 +354,26 @@ inline bool chord_leaves_polygon(const Topology& t, const std::vector<Vec3>& bou
     }
   }
   return false;
+}
+
+/// Whether no positions can fill this patch without a fold: a chord leaves the polygon
+/// (chord_leaves_polygon), or every fold `report` counts is a quad whose four vertices all lie
+/// on the boundary (fixed by it: in 3D such a quad can be twisted into a fold by the boundary
+/// alone).
+inline bool no_fold_free_fill(const Topology& t, const std::vector<Vec3>& boundary,
+                              const QualityReport& report) {
+  if (chord_leaves_polygon(t, boundary)) return true;
+  if (report.inverted_faces.empty()) return false;
+  std::vector<char> on_boundary(t.num_vertices, 0);
+  for (const auto& side : t.sides) {
+    for (int v : side) on_boundary[v] = 1;
+  }
+  for (int f : report.inverted_faces) {
+    for (int v : t.faces[f]) {
+      if (!on_boundary[v]) return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace qp::testing

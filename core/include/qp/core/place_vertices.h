@@ -46,6 +46,9 @@ struct PositionOptions {
   int threads = 1;
   /// Checked between optimiser iterations.
   Deadline deadline;
+  /// The caller knows the boundary is a convex, counter-clockwise polygon in the plane z = 0
+  /// (the default boundary): the simplicity test is skipped. The positions are the same.
+  bool convex_boundary = false;
 };
 
 /// Positions of all boundary vertices in order from corner 0 (CCW), `sum(sides)` of them, for
