@@ -33,6 +33,8 @@ options:
   --geometry G    positions: smooth (default; fold-free, equal-edge default boundary) or
                   laplacian (the paper's Eq. 1-2 on the regular N-gon); every form (a JSON
                   body's own "geometry" wins)
+  --prefer P      paper (default), fewest_singularities or quality (positional and batch)
+a JSON request may hold "layout" (from a result or an alternative) to rebuild that mesh
 )";
 
 int emit(const Response& r) {
@@ -81,11 +83,12 @@ bool write_file(const std::string& path, const std::string& text) {
   return static_cast<bool>(out);
 }
 
-// {"sides": [...]} plus "odd" and "geometry" when the flags gave them.
+// {"sides": [...]} plus "odd", "prefer" and "geometry" when the flags gave them.
 std::string request_body(const nlohmann::json& sides, const std::string& odd,
-                         const std::string& geometry) {
+                         const std::string& prefer, const std::string& geometry) {
   nlohmann::json body{{"sides", sides}};
   if (!odd.empty()) body["odd"] = odd;
+  if (!prefer.empty()) body["prefer"] = prefer;
   if (!geometry.empty()) body["geometry"] = geometry;
   return body.dump();
 }
@@ -115,7 +118,7 @@ bool write_renderings(const Handler& handler, const std::string& obj_path,
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   qp::api::ApiConfig config;
-  std::string obj_path, svg_path, odd, geometry;
+  std::string obj_path, svg_path, odd, prefer, geometry;
   std::vector<std::string> positional;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -123,11 +126,13 @@ int main(int argc, char** argv) {
       std::cout << kUsage;
       return 0;
     }
-    if ((a == "--obj" || a == "--svg" || a == "--max-total" || a == "--odd" || a == "--geometry") &&
+    if ((a == "--obj" || a == "--svg" || a == "--max-total" || a == "--odd" || a == "--prefer" ||
+         a == "--geometry") &&
         i + 1 < args.size()) {
       const std::string value = args[++i];
       if (a == "--obj") obj_path = value;
       if (a == "--svg") svg_path = value;
+      if (a == "--prefer") prefer = value;
       if (a == "--odd") {
         if (value != "error" && value != "triangle")
           return usage_error("--odd must be error or triangle");
@@ -178,7 +183,7 @@ int main(int argc, char** argv) {
       if (tokens.empty()) continue;
       auto sides = parse_side_tokens(tokens);
       Response r =
-          sides ? qp::api::handle_quadrangulate(request_body(*sides, odd, geometry), config)
+          sides ? qp::api::handle_quadrangulate(request_body(*sides, odd, prefer, geometry), config)
                 : qp::api::error_response(qp::ErrorCode::kInvalidField,
                                           "a line must hold integers (the side counts)", "sides");
       if (r.status >= 400) status = 2;
@@ -193,7 +198,7 @@ int main(int argc, char** argv) {
   }
   auto sides = parse_side_tokens(positional);
   if (!sides) return usage_error("unknown command " + command + " (see --help)");
-  const std::string body = request_body(*sides, odd, geometry);
+  const std::string body = request_body(*sides, odd, prefer, geometry);
   Response r = qp::api::handle_quadrangulate(body, config);
   const auto render = [&](qp::api::Format f) {
     return qp::api::handle_quadrangulate(body, config, f);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "qp/core/build_topology.h"
+#include "qp/core/choose_layout.h"
 #include "qp/core/continue_surface.h"
 #include "qp/core/select_pattern.h"
 
@@ -107,6 +108,7 @@ Result<Quadrangulation> realise(const std::vector<int>& sides, const PatternChoi
   out.sides = sides;
   out.choice = choice;
   out.pattern = find_pattern(n, choice.id);
+  out.layout.pattern = choice;
   out.irregular_count = out.pattern->irregular_count();
   if (auto err = fill_mesh(out, build_topology(*out.pattern, choice.variables, choice.permutation),
                            sides, options)) {
@@ -122,8 +124,18 @@ Result<Quadrangulation> realise(const std::vector<int>& sides, const Decompositi
   out.irregular_count = decomposition.irregular_count;
   out.decomposition = decomposition.parts;
   out.chords = decomposition.chords;
+  out.layout.decomposed = true;
+  out.layout.decomposition = decomposition.layout;
   if (auto err = fill_mesh(out, decomposition.topology, sides, options)) return *err;
   return out;
+}
+
+Result<Quadrangulation> realise(const std::vector<int>& sides, const Layout& layout,
+                                const QuadrangulateOptions& options) {
+  if (!layout.decomposed) return realise(sides, layout.pattern, options);
+  auto d = build_layout(sides, layout.decomposition, options.limits);
+  if (!d) return d.error();
+  return realise(sides, *d, options);
 }
 
 namespace {
@@ -149,13 +161,36 @@ Result<Quadrangulation> quadrangulate(const std::vector<int>& asked,
                                       const QuadrangulateOptions& options) {
   const auto [sides, opts] = odd_plan(asked, options);
   if (patterns_for(static_cast<int>(sides.size())).empty()) {
-    auto d = decompose(sides, opts.limits);
-    if (!d) return d.error();
-    return realise(sides, *d, opts);
+    DecomposeOptions dopts;
+    dopts.boundary = opts.boundary;
+    dopts.deadline = opts.deadline;
+    if (opts.odd_fill || !opts.boundary.ring.empty()) dopts.boundary = BoundarySpec{};
+    auto ranked = ranked_decompositions(sides, opts.limits, dopts);
+    if (!ranked) return ranked.error();
+    if (ranked->empty()) {
+      return make_error(ErrorCode::kNoPattern, "no decomposition found for these sides", "sides");
+    }
+    return realise(sides, ranked->front().decomposition, opts);
   }
-  auto choice = select_default(sides, opts.limits, opts.selection_cache);
-  if (!choice) return choice.error();
-  return realise(sides, *choice, opts);
+  if (opts.prefer == Prefer::kPaper) {
+    auto choice = select_default(sides, opts.limits, opts.selection_cache);
+    if (!choice) return choice.error();
+    return realise(sides, *choice, opts);
+  }
+  auto layout = preferred_layout(sides, opts);
+  if (!layout) return layout.error();
+  return realise(sides, *layout, opts);
+}
+
+Result<Quadrangulation> quadrangulate(const std::vector<int>& asked, const Layout& layout,
+                                      const QuadrangulateOptions& options) {
+  const auto [sides, opts] = odd_plan(asked, options);
+  if (auto err = validate_sides(sides, opts.limits)) return *err;
+  if (!layout.decomposed) {
+    if (auto err = check_layout(sides, layout, opts.limits)) return *err;
+    return realise(sides, layout.pattern, opts);
+  }
+  return realise(sides, layout, opts);  // build_layout checks the decomposition
 }
 
 Result<Quadrangulation> quadrangulate(const std::vector<int>& asked, const PatternChoice& choice,
