@@ -92,6 +92,18 @@ class FieldReader {
   FieldReader(const json& obj, std::initializer_list<const char*> allowed)
       : obj_(obj), error_(only_fields(obj, allowed, "")) {}
 
+  /// Optional `geometry`: "smooth" (default) or "laplacian".
+  FieldReader& geometry(Geometry& out) {
+    return step([&]() -> std::optional<Error> {
+      const json* v = find("geometry");
+      if (!v) return std::nullopt;
+      if (!v->is_string() || (*v != "smooth" && *v != "laplacian"))
+        return field_error("geometry", "must be \"smooth\" or \"laplacian\"");
+      out = *v == "laplacian" ? Geometry::kLaplacian : Geometry::kSmooth;
+      return std::nullopt;
+    });
+  }
+
   /// Optional `odd`: "error" (default) or "triangle".
   FieldReader& odd(OddMode& out) {
     return step([&]() -> std::optional<Error> {
@@ -570,11 +582,12 @@ Result<json> parse_body(std::string_view body, const ApiConfig& config) {
 
 Result<ResultParams> parse_quadrangulate(const json& body, const ApiConfig& config) {
   ResultParams p;
-  FieldReader r(body, {"sides", "pattern", "layout", "prefer", "boundary", "alternatives",
-                       "controls", "deadline_ms", "odd"});
+  FieldReader r(body, {"sides", "pattern", "layout", "prefer", "boundary", "geometry",
+                       "alternatives", "controls", "deadline_ms", "odd"});
   r.odd(p.odd)
       .sides(config, p.sides, p.odd, &p.odd_fill)
       .boundary(p.boundary)
+      .geometry(p.geometry)
       .flag("alternatives", p.alternatives)
       .flag("controls", p.controls)
       .deadline(p.deadline_ms)
@@ -594,7 +607,7 @@ Result<AdjustParams> parse_adjust(const json& body, const ApiConfig& config) {
   AdjustParams p;
   ResultParams& q = p.result;
   FieldReader r(body, {"sides", "pattern", "layout", "variable", "direction", "boundary",
-                       "controls", "alternatives", "deadline_ms", "odd"});
+                       "geometry", "controls", "alternatives", "deadline_ms", "odd"});
   r.odd(q.odd)
       .sides(config, q.sides, q.odd, &q.odd_fill)
       .choice_or_layout(q.sides, config.limits, true, q.pattern, q.layout);
@@ -605,6 +618,7 @@ Result<AdjustParams> parse_adjust(const json& body, const ApiConfig& config) {
   }
   r.direction(p.direction)
       .boundary(q.boundary)
+      .geometry(q.geometry)
       .flag("alternatives", q.alternatives)
       .flag("controls", q.controls)
       .deadline(q.deadline_ms);
@@ -614,8 +628,8 @@ Result<AdjustParams> parse_adjust(const json& body, const ApiConfig& config) {
 Result<TransferParams> parse_transfer(const json& body, const ApiConfig& config) {
   TransferParams p;
   ResultParams& q = p.result;
-  FieldReader r(body, {"sides", "pattern", "layout", "from", "to", "boundary", "controls",
-                       "alternatives", "deadline_ms", "odd"});
+  FieldReader r(body, {"sides", "pattern", "layout", "from", "to", "boundary", "geometry",
+                       "controls", "alternatives", "deadline_ms", "odd"});
   r.odd(q.odd)
       .sides(config, q.sides, q.odd, &q.odd_fill)
       .choice_or_layout(q.sides, config.limits, true, q.pattern, q.layout);
@@ -625,6 +639,7 @@ Result<TransferParams> parse_transfer(const json& body, const ApiConfig& config)
     r.variable("from", q.sides, q.pattern, p.from).variable("to", q.sides, q.pattern, p.to);
   }
   r.boundary(q.boundary)
+      .geometry(q.geometry)
       .flag("alternatives", q.alternatives)
       .flag("controls", q.controls)
       .deadline(q.deadline_ms);

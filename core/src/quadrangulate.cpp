@@ -61,15 +61,19 @@ std::optional<Error> fill_mesh(Quadrangulation& out, Topology topo, const std::v
   const BoundarySpec* spec = &options.boundary;
   BoundarySpec extended;
   if (options.odd_fill) {
-    auto e = extend_boundary(options.boundary, *options.odd_fill);
+    auto e = extend_boundary(options.boundary, *options.odd_fill, options.geometry);
     if (!e) return e.error();
     extended = std::move(*e);
     spec = &extended;
   }
   if (options.positions) {
-    auto boundary = boundary_positions(sides, *spec);
+    auto boundary = boundary_positions(sides, *spec, options.geometry);
     if (!boundary) return boundary.error();
-    out.mesh.vertices = place_vertices(topo, *boundary, options.position_threads);
+    PositionOptions position_options{options.geometry, options.position_threads, options.deadline};
+    position_options.convex_boundary = spec->kind == BoundarySpec::Kind::kDefault;
+    auto pos = place_vertices(topo, *boundary, position_options);
+    if (!pos) return pos.error();
+    out.mesh.vertices = std::move(*pos);
     if (!spec->ring.empty()) {
       auto lifted = continue_surface(topo, std::move(out.mesh.vertices), spec->ring,
                                      options.position_threads, options.deadline);
