@@ -14,6 +14,7 @@ add_custom_command(
 add_library(qp_core
   src/catalogue.cpp
   src/ilp.cpp
+  src/exact_ilp.cpp
   src/select_pattern.cpp
   src/selection_cache.cpp
   src/build_topology.cpp

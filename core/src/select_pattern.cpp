@@ -2,10 +2,13 @@
 // v >= 0 integer. Cheap exact pre-checks reject most (pattern, permutation) pairs before a
 // solver is built: each is a necessary condition for A.v = b to have a solution v >= 0
 // integer, so a pair they reject is one GLPK would find infeasible (tests/core prove it over
-// the sweep box); pairs they pass go to GLPK unchanged.
+// the sweep box); pairs they pass go to the ILP layer unchanged (ilp.h: an exact certificate
+// where the optimum is unique, GLPK otherwise). Each pattern's recipe programs are built once
+// per thread; a query writes only their right-hand sides and the centring window.
 #include "qp/core/select_pattern.h"
 
 #include <algorithm>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -23,6 +26,10 @@ namespace {
 struct EqualityChecks {
   std::vector<std::vector<int>> farkas;
   std::vector<std::pair<std::vector<int>, int>> congruences;  // (y, modulus)
+  // The same, flattened for the query loop: N entries per vector.
+  std::vector<int> farkas_flat;
+  std::vector<int> congruence_flat;
+  std::vector<int> moduli;
 };
 
 int column_dot(const Pattern& p, const std::vector<int>& y, int j) {
@@ -79,6 +86,11 @@ EqualityChecks derive_checks(const Pattern& p) {
       c.congruences.emplace_back(y, d);
     });
   }
+  for (const auto& y : c.farkas) c.farkas_flat.insert(c.farkas_flat.end(), y.begin(), y.end());
+  for (const auto& [y, d] : c.congruences) {
+    c.congruence_flat.insert(c.congruence_flat.end(), y.begin(), y.end());
+    c.moduli.push_back(d);
+  }
   return c;
 }
 
@@ -97,12 +109,11 @@ const EqualityChecks& checks_for(const Pattern& p) {
   return local;
 }
 
-IntegerProgram base_program(const Pattern& p, const std::vector<long long>& b) {
+IntegerProgram base_program(const Pattern& p) {
   IntegerProgram ip = IntegerProgram::with_vars(p.num_params);
   for (int s = 0; s < p.num_sides; ++s) {
     LinearConstraint row;
     row.relation = LinearConstraint::Relation::kEqual;
-    row.rhs = static_cast<int>(b[s]);
     row.coeffs.resize(p.num_params);
     for (int j = 0; j < p.num_params; ++j) row.coeffs[j] = p.columns[j][s];
     ip.rows.push_back(std::move(row));
@@ -115,6 +126,54 @@ void set_objective(IntegerProgram& ip, const std::vector<int>& coeffs, bool maxi
   ip.maximize = maximize;
 }
 
+// A pattern's recipe programs, built once per thread: a query only writes the right-hand
+// sides b (the first N rows of each) and the centring window. Row order, bounds and
+// objectives are those the recipe always had, so the programs are the same as rebuilt ones.
+struct RecipePrograms {
+  IntegerProgram range;       // A.v = b: the centring stage (integer_range sets its objective)
+  IntegerProgram strict;      // A.v = b, extra constraints, objective; window per query
+  IntegerProgram equalities;  // A.v = b, objective: the fallback
+
+  explicit RecipePrograms(const Pattern& p)
+      : range(base_program(p)), strict(range), equalities(range) {
+    const Recipe& r = p.data.recipe;
+    for (const auto& c : r.extra_constraints) strict.rows.push_back(c);
+    set_objective(strict, r.objective, r.maximize);
+    set_objective(equalities, r.objective, r.maximize);
+  }
+};
+
+void set_rhs(IntegerProgram& ip, const std::vector<long long>& b) {
+  for (size_t s = 0; s < b.size(); ++s) ip.rows[s].rhs = static_cast<int>(b[s]);
+}
+
+RecipePrograms& recipe_programs(const Pattern& p) {
+  const auto& ps = patterns();
+  thread_local std::vector<std::unique_ptr<RecipePrograms>> programs(ps.size());
+  if (&p >= ps.data() && &p < ps.data() + ps.size()) {
+    auto& slot = programs[static_cast<size_t>(&p - ps.data())];
+    if (!slot) slot = std::make_unique<RecipePrograms>(p);
+    return *slot;
+  }
+  // A pattern derived outside the catalogue (tests): built for this call.
+  thread_local std::unique_ptr<RecipePrograms> other;
+  other = std::make_unique<RecipePrograms>(p);
+  return *other;
+}
+
+// The patterns of the default order for N, in that order (derived once).
+const std::vector<const Pattern*>& default_order_patterns(int n) {
+  static const std::vector<std::vector<const Pattern*>> by_n = [] {
+    std::vector<std::vector<const Pattern*>> out(7);
+    for (int k = 2; k <= 6; ++k) {
+      for (int id : default_selection_order(k)) out[k].push_back(find_pattern(k, id));
+    }
+    return out;
+  }();
+  static const std::vector<const Pattern*> none;
+  return n >= 2 && n <= 6 ? by_n[n] : none;
+}
+
 }  // namespace
 
 bool equalities_surely_infeasible(const Pattern& pattern, const std::vector<long long>& b) {
@@ -123,15 +182,18 @@ bool equalities_surely_infeasible(const Pattern& pattern, const std::vector<long
   }
   const EqualityChecks& c = checks_for(pattern);
   const int n = pattern.num_sides;
-  for (const auto& y : c.farkas) {
+  const long long* bb = b.data();
+  for (const int *y = c.farkas_flat.data(), *end = y + c.farkas_flat.size(); y != end; y += n) {
     long long t = 0;
-    for (int s = 0; s < n; ++s) t += y[s] * b[s];
+    for (int s = 0; s < n; ++s) t += y[s] * bb[s];
     if (t < 0) return true;
   }
-  for (const auto& [y, d] : c.congruences) {
+  const int* y = c.congruence_flat.data();
+  for (int d : c.moduli) {
     long long t = 0;
-    for (int s = 0; s < n; ++s) t += y[s] * b[s];
+    for (int s = 0; s < n; ++s) t += y[s] * bb[s];
     if (t % d != 0) return true;
+    y += n;
   }
   return false;
 }
@@ -142,40 +204,42 @@ bool satisfies_equations(const Pattern& pattern, const std::vector<int>& permute
   for (long long v : values) {
     if (v < 0) return false;
   }
-  const auto l = pattern_side_counts(pattern, values);
   for (int s = 0; s < pattern.num_sides; ++s) {
-    if (l[s] != permuted[s]) return false;
+    long long l = pattern.constant[s];
+    for (int j = 0; j < pattern.num_params; ++j) l += values[j] * pattern.columns[j][s];
+    if (l != permuted[s]) return false;
   }
   return true;
 }
 
 std::optional<RecipeOutcome> run_recipe_outcome(const Pattern& p, const std::vector<int>& permuted,
                                                 RecipeMode mode) {
-  std::vector<long long> b(p.num_sides);
+  thread_local std::vector<long long> b;
+  b.resize(p.num_sides);
   for (int s = 0; s < p.num_sides; ++s) b[s] = static_cast<long long>(permuted[s]) - p.constant[s];
   // Every stage includes A.v = b, so when that alone has no solution nothing does.
   if (equalities_surely_infeasible(p, b)) return std::nullopt;
   const Recipe& r = p.data.recipe;
-  IntegerProgram ip = base_program(p, b);
+  RecipePrograms& prog = recipe_programs(p);
+  IntegerProgram& ip = prog.strict;
+  set_rhs(ip, b);
   if (r.centering_index >= 0) {
     const int j = r.centering_index;
     // The centring stage is A.v = b alone: if it fails, so would the fallback. Only the
     // range's end values matter, which any exact method gives identically.
-    auto range = integer_range(ip, j);
+    set_rhs(prog.range, b);
+    auto range = integer_range(prog.range, j);
     if (!range) return std::nullopt;
     const long long mid = (range->first + range->second) / 2;
     ip.lower[j] = std::max(0LL, mid - r.centering_half_width);
     ip.upper[j] = mid + r.centering_half_width;
   }
-  for (const auto& c : r.extra_constraints) ip.rows.push_back(c);
-  set_objective(ip, r.objective, r.maximize);
   RecipeOutcome out;
   auto v = solve_integer_program(ip);
   if (!v && mode == RecipeMode::kFallbackToEqualities) {
     // Drops the centring window as well as the extra constraints: both only shape the default.
-    IntegerProgram equalities_only = base_program(p, b);
-    set_objective(equalities_only, r.objective, r.maximize);
-    v = solve_integer_program(equalities_only);
+    set_rhs(prog.equalities, b);
+    v = solve_integer_program(prog.equalities);
     out.relaxed = v.has_value();
   }
   if (!v) return std::nullopt;
@@ -240,11 +304,13 @@ Result<PatternChoice> select_default(const std::vector<int>& sides, const Limits
     if (auto hit = cache->find(sides)) return std::move(*hit);
   }
   const int n = static_cast<int>(sides.size());
-  for (int id : default_selection_order(n)) {
-    const Pattern* p = find_pattern(n, id);
+  thread_local std::vector<int> permuted;
+  permuted.resize(n);
+  for (const Pattern* p : default_order_patterns(n)) {
     for (int r = 0; r < 2 * n; ++r) {
-      if (auto v = run_recipe(*p, permute_sides(sides, r))) {
-        PatternChoice choice{id, r, std::move(*v)};
+      for (int i = 0; i < n; ++i) permuted[i] = sides[permuted_side(i, r, n)];
+      if (auto v = run_recipe(*p, permuted)) {
+        PatternChoice choice{p->id(), r, std::move(*v)};
         if (cache) cache->insert(sides, choice);
         return choice;
       }

@@ -7,6 +7,7 @@ add_executable(qp_core_tests
   selection_cache_test.cpp
   selection_precheck_test.cpp
   selection_golden_test.cpp
+  ilp_test.cpp
   positions_test.cpp
   frontal_cholesky_test.cpp
   decompose_test.cpp

@@ -1,6 +1,8 @@
 #pragma once
 // Small integer linear programs, solved with GLPK. This is the only seam to GLPK: no other
-// file includes glpk.h.
+// file includes glpk.h. Where an exact certificate proves the optimum unique (or the program
+// infeasible) the answer is given without calling GLPK; it is the answer GLPK gives, since
+// an optimal solver has no other choice (core/src/exact_ilp.h).
 
 #include <optional>
 #include <utility>
@@ -25,16 +27,30 @@ struct IntegerProgram {
   static IntegerProgram with_vars(int n);
 };
 
-/// Solves the program. Returns the optimal integer vector, or nullopt when infeasible.
-/// GLPK prints nothing. Throws std::runtime_error for a solver failure other than
-/// infeasibility (a bug: our programs are small and bounded).
+/// Solves the program. Returns the optimal integer vector, or nullopt when infeasible: the
+/// unique optimum when an exact certificate shows it is unique, else GLPK's glp_intopt
+/// (presolver on) on the same data, so the answer is always what glp_intopt returns. GLPK
+/// prints nothing. Throws std::runtime_error for a solver failure other than infeasibility
+/// (a bug: our programs are small and bounded). Thread-safe.
 std::optional<std::vector<long long>> solve_integer_program(const IntegerProgram& ip);
+
+/// As solve_integer_program, but always by glp_intopt on a freshly built problem: the
+/// reference the faster path is tested against.
+std::optional<std::vector<long long>> solve_integer_program_glpk(const IntegerProgram& ip);
 
 /// The smallest and largest value of variable `var` over the integer points of the program
 /// (its objective is ignored), or nullopt when there are none. Values, not solution vectors,
-/// so they are the same whichever exact method finds them: each end comes from the LP
-/// relaxation when its optimal vertex is an integer point (checked exactly in integers),
-/// else from solve_integer_program. \pre the feasible set is bounded in `var`.
+/// so they are the same whichever exact method finds them: each end comes from the exact
+/// solver (LP bounds checked in integers, branch and bound), else from glp_intopt.
+/// \pre the feasible set is bounded in `var`.
 std::optional<std::pair<long long, long long>> integer_range(const IntegerProgram& ip, int var);
+
+/// How the calling thread's programs have been answered (for tests and benchmarks): by an
+/// exact certificate, or by GLPK. integer_range counts each end.
+struct IlpCounters {
+  long long exact = 0;
+  long long glpk = 0;
+};
+IlpCounters ilp_counters();
 
 }  // namespace qp
