@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # HTTP load measurement on loopback only (bounded in time and requests):
 #  1. wrk, POST /v1/quadrangulate (8,6,4,10) with positions, 64 connections, DURATION s;
+#     then GET /healthz the same way: the ceiling of the HTTP layer on this machine now;
 #  2. a 200-patch /v1/batch of the random set (bench_inputs.txt), timed REPS times;
 #  3. the server's peak resident memory (VmHWM) after both.
 # Usage: bench/http_load.sh [BIN_DIR] [extra server flags...]
@@ -46,6 +47,14 @@ requests=$(awk '/requests in/ {print $1}' "$tmp/wrk.txt")
 # (the machine is shared, so the measured rate depends on what else runs).
 awk -v a="$cpu0" -v b="$cpu1" -v r="$requests" 'BEGIN {
   c = (b - a) / r; printf "server CPU per request %.1f us; 2 cores at that cost: %.0f requests/s\n", c * 1e6, 2 / c }'
+
+echo "== wrk: GET /healthz (the HTTP layer's ceiling), $connections connections, ${duration}s"
+wrk -t"$wrk_threads" -c"$connections" -d"${duration}s" --latency "http://$host:$port/healthz" |
+  tee "$tmp/wrk_healthz.txt"
+awk -v q="$(awk '/Requests\/sec/ {print $2}' "$tmp/wrk.txt")" '/Requests\/sec/ {
+  printf "quadrangulate %.0f requests/s against /healthz %.0f (%.0f %%)\n", q, $2, 100 * q / $2 }' \
+  "$tmp/wrk_healthz.txt"
+cpu1=$(server_cpu)
 
 # The random set as one batch body.
 awk '/^# random200/{on=1; next} /^#/{on=0} on && NF {line=$0; gsub(/ +/, ",", line); printf "%s{\"sides\":[%s]}", (n++ ? "," : ""), line}' \

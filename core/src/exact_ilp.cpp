@@ -310,9 +310,9 @@ struct LpState {
 struct LpResult {
   enum Status { kOptimal, kInfeasible, kFailed } status = kFailed;
   const BasisData* data = nullptr;
-  LpState state;                   // basis in data's row order, exact positions
-  std::array<i128, kMaxRows> X{};  // D x_B, in data's row order
-  i128 value = 0;                  // D c^T x
+  LpState state;                  // basis in data's row order, exact positions
+  std::array<i64, kMaxRows> X{};  // D x_B, in data's row order
+  i128 value = 0;                 // D c^T x
 };
 
 double bound_value(const Bounds& b, int j, Pos p) {
@@ -424,7 +424,6 @@ bool exact_infeasible_row(const Structure& s, const Bounds& b, const i64* rhs, c
 struct Workspace {
   std::array<double, kMaxRows * kMaxRows> binv{};
   std::array<double, kMaxRows> xb{}, y{}, r{}, col{};
-  std::array<double, kMaxCols> dj{}, alpha{};
   BasisData scratch;
 };
 
@@ -594,6 +593,10 @@ LpResult solve_lp(Structure& s, const Bounds& b, const i64* rhs, const BasisData
 }
 
 i128 floor_div(i128 a, i128 b) {  // b > 0
+  if (fits_i64(a) && fits_i64(b)) {  // the usual case, without 128-bit division
+    const i64 x = static_cast<i64>(a), y = static_cast<i64>(b);
+    return x / y - (x % y != 0 && x < 0 ? 1 : 0);
+  }
   i128 q = a / b;
   if (a % b != 0 && a < 0) --q;
   return q;
@@ -686,7 +689,7 @@ ExactStatus exact_solve(const IntegerProgram& ip, bool need_unique, std::vector<
       for (int k = 0; k < s.m; ++k) {
         if (lp.X[k] % D != 0) return ExactStatus::kUnknown;  // not reachable: rows are integer
       }
-      const i128 z = lp.value / D;  // exact: the point is integral
+      const i128 z = floor_div(lp.value, D);  // exact: the point is integral
       std::array<i64, kMaxCols> point{};
       for (int j = 0; j < s.n; ++j) {
         if (!(d.mask >> j & 1)) point[j] = nonbasic_value(node.bounds, j, lp.state.pos[j]);

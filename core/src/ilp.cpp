@@ -43,7 +43,7 @@ struct GlpkThreadState {
     Environment() { glp_term_out(GLP_OFF); }
     ~Environment() { glp_free_env(); }
   } environment;
-  static constexpr size_t kMaxProblems = 8;  // bounded: a few KB each
+  static constexpr size_t kMaxProblems = 6;  // bounded: 5-20 KB each
   std::vector<CachedProblem> problems;
   std::uint64_t clock = 0;
   std::vector<long long> key;  // scratch
