@@ -144,10 +144,14 @@ std::unique_ptr<Structure> make_structure(const IntegerProgram& ip, std::vector<
 
 // The calling thread's recently used structures (pointers into the registry) and, per
 // structure, the basis it last ended at (the warm start of its next query).
+// Queries of one structure tend to branch alike, so the basis each node of the last search
+// ended at (by the node's place in the search order) is the first guess for the same node.
+constexpr int kRememberedNodes = 8;
+
 struct FrontEntry {
   std::uint64_t hash = 0;
   Structure* s = nullptr;
-  const BasisData* last = nullptr;
+  std::array<const BasisData*, kRememberedNodes> last{};
 };
 
 struct ThreadCache {
@@ -179,7 +183,9 @@ FrontEntry* find_structure(const IntegerProgram& ip, ThreadCache& tc) {
   }
   FrontEntry& e = tc.entries[tc.next];
   tc.next = (tc.next + 1) % static_cast<int>(tc.entries.size());
-  e = {h, found, nullptr};
+  e = FrontEntry{};
+  e.hash = h;
+  e.s = found;
   return &e;
 }
 
@@ -326,7 +332,8 @@ i64 nonbasic_value(const Bounds& b, int j, Pos p) { return p == Pos::kLower ? b.
 // Exact evaluation of the basis in `res.data` with nonbasic positions res.state.pos: the
 // positions are corrected to the exact reduced-cost signs, then D x_B is computed and checked
 // against the bounds. False: not an exactly optimal basis for these bounds.
-bool exact_optimal(const Structure& s, const Bounds& b, const i64* rhs, LpResult& res) {
+bool exact_optimal(const Structure& s, const Bounds& b, const i64* rhs, LpResult& res,
+                   int* violated = nullptr) {
   const BasisData& d = *res.data;
   const int m = s.m;
   for (int j = 0; j < s.n; ++j) {
@@ -370,8 +377,11 @@ bool exact_optimal(const Structure& s, const Bounds& b, const i64* rhs, LpResult
       x = static_cast<i64>(wide);
     }
     const int j = d.basic[k];
-    if (static_cast<i128>(x) < static_cast<i128>(b.lo[j]) * d.D) return false;
-    if (!b.hi_inf[j] && static_cast<i128>(x) > static_cast<i128>(b.hi[j]) * d.D) return false;
+    if (static_cast<i128>(x) < static_cast<i128>(b.lo[j]) * d.D ||
+        (!b.hi_inf[j] && static_cast<i128>(x) > static_cast<i128>(b.hi[j]) * d.D)) {
+      if (violated) *violated = j;
+      return false;
+    }
     res.X[k] = x;
     value += static_cast<i128>(s.c[j]) * x;
   }
@@ -439,7 +449,7 @@ void load_inverse(const Structure& s, const BasisData* d, Workspace& w) {
 }
 
 LpResult solve_lp(Structure& s, const Bounds& b, const i64* rhs, const BasisData* warm,
-                  Workspace& w) {
+                  const BasisData* hint, Workspace& w) {
   const int m = s.m, n = s.n;
   LpResult res;
   LpState st;
@@ -456,20 +466,28 @@ LpResult solve_lp(Structure& s, const Bounds& b, const i64* rhs, const BasisData
   // A proven basis is dual feasible for every right-hand side and bounds: when it is also
   // primal feasible for these, it is optimal without a pivot. The warm one first, then the
   // structure's others.
-  auto try_basis = [&](const BasisData* d) {
+  // A basic column outside its bounds may also show, by its row alone, that the node has
+  // no point at all (asked of the remembered and the parent's basis only).
+  auto try_basis = [&](const BasisData* d, bool infeasibility_too) {
     res.data = d;
     for (int j = 0; j < n; ++j) res.state.pos[j] = Pos::kLower;
-    if (exact_optimal(s, b, rhs, res)) {
+    int violated = -1;
+    if (exact_optimal(s, b, rhs, res, &violated)) {
       res.status = LpResult::kOptimal;
+      return true;
+    }
+    if (infeasibility_too && violated >= 0 && exact_infeasible_row(s, b, rhs, *d, violated)) {
+      res.status = LpResult::kInfeasible;
       return true;
     }
     return false;
   };
-  if (warm && try_basis(warm)) return res;
+  if (hint && try_basis(hint, true)) return res;
+  if (warm && warm != hint && try_basis(warm, true)) return res;
   const int used = s.used.load(std::memory_order_acquire);
   for (int k = 0; k < used; ++k) {
     const BasisData* d = s.slots[k].load(std::memory_order_acquire);
-    if (d != warm && try_basis(d)) return res;
+    if (d != warm && d != hint && try_basis(d, false)) return res;
   }
   res = LpResult{};
   load_inverse(s, warm, w);
@@ -592,7 +610,7 @@ LpResult solve_lp(Structure& s, const Bounds& b, const i64* rhs, const BasisData
   return res;
 }
 
-i128 floor_div(i128 a, i128 b) {  // b > 0
+i128 floor_div(i128 a, i128 b) {     // b > 0
   if (fits_i64(a) && fits_i64(b)) {  // the usual case, without 128-bit division
     const i64 x = static_cast<i64>(a), y = static_cast<i64>(b);
     return x / y - (x % y != 0 && x < 0 ? 1 : 0);
@@ -644,7 +662,7 @@ ExactStatus exact_solve(const IntegerProgram& ip, bool need_unique, std::vector<
     root.bounds.hi[j] = 0;
     root.bounds.hi_inf[j] = s.kind[j] == kSlack;
   }
-  root.warm = fe->last;
+  root.warm = nullptr;  // the remembered basis of node 1 is tried first
 
   bool have_best = false;
   i128 best = 0;  // objective value (maximised form), an integer
@@ -662,14 +680,15 @@ ExactStatus exact_solve(const IntegerProgram& ip, bool need_unique, std::vector<
       empty = empty || (!node.bounds.hi_inf[j] && node.bounds.hi[j] < node.bounds.lo[j]);
     }
     if (empty) continue;
-    LpResult lp = solve_lp(s, node.bounds, rhs.data(), node.warm, w);
+    const BasisData* hint = nodes <= kRememberedNodes ? fe->last[nodes - 1] : nullptr;
+    LpResult lp = solve_lp(s, node.bounds, rhs.data(), node.warm, hint, w);
     if (lp.status == LpResult::kFailed && node.warm) {
-      lp = solve_lp(s, node.bounds, rhs.data(), nullptr, w);  // cold start
+      lp = solve_lp(s, node.bounds, rhs.data(), nullptr, nullptr, w);  // cold start
     }
     if (lp.status == LpResult::kFailed) return ExactStatus::kUnknown;
     // A basis in the scratch slot is overwritten by the next solve: it warms nothing.
     const BasisData* keep = lp.data == &w.scratch ? nullptr : lp.data;
-    if (keep && nodes == 1) fe->last = keep;
+    if (keep && nodes <= kRememberedNodes) fe->last[nodes - 1] = keep;
     if (lp.status == LpResult::kInfeasible) continue;
     const BasisData& d = *lp.data;
     const i64 D = d.D;
