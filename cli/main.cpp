@@ -30,6 +30,8 @@ options:
   --max-total N   cap on the sum of the sides (default 2000)
   --odd MODE      an odd total: error (default, odd_total) or triangle (quads and one
                   triangle on the longest side); for the side-count and batch forms
+  --prefer P      paper (default), fewest_singularities or quality (positional and batch)
+a JSON request may hold "layout" (from a result or an alternative) to rebuild that mesh
 )";
 
 int emit(const Response& r) {
@@ -78,10 +80,12 @@ bool write_file(const std::string& path, const std::string& text) {
   return static_cast<bool>(out);
 }
 
-// {"sides": [...]} plus "odd" when the flag gave one.
-std::string request_body(const nlohmann::json& sides, const std::string& odd) {
+// {"sides": [...]} plus "odd" and "prefer" when the flags gave them.
+std::string request_body(const nlohmann::json& sides, const std::string& odd,
+                         const std::string& prefer) {
   nlohmann::json body{{"sides", sides}};
   if (!odd.empty()) body["odd"] = odd;
+  if (!prefer.empty()) body["prefer"] = prefer;
   return body.dump();
 }
 
@@ -90,7 +94,7 @@ std::string request_body(const nlohmann::json& sides, const std::string& odd) {
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   qp::api::ApiConfig config;
-  std::string obj_path, svg_path, odd;
+  std::string obj_path, svg_path, odd, prefer;
   std::vector<std::string> positional;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -98,11 +102,12 @@ int main(int argc, char** argv) {
       std::cout << kUsage;
       return 0;
     }
-    if ((a == "--obj" || a == "--svg" || a == "--max-total" || a == "--odd") &&
+    if ((a == "--obj" || a == "--svg" || a == "--max-total" || a == "--odd" || a == "--prefer") &&
         i + 1 < args.size()) {
       const std::string value = args[++i];
       if (a == "--obj") obj_path = value;
       if (a == "--svg") svg_path = value;
+      if (a == "--prefer") prefer = value;
       if (a == "--odd") {
         if (value != "error" && value != "triangle")
           return usage_error("--odd must be error or triangle");
@@ -137,7 +142,7 @@ int main(int argc, char** argv) {
       if (tokens.empty()) continue;
       auto sides = parse_side_tokens(tokens);
       Response r =
-          sides ? qp::api::handle_quadrangulate(request_body(*sides, odd), config)
+          sides ? qp::api::handle_quadrangulate(request_body(*sides, odd, prefer), config)
                 : qp::api::error_response(qp::ErrorCode::kInvalidField,
                                           "a line must hold integers (the side counts)", "sides");
       if (r.status >= 400) status = 2;
@@ -152,7 +157,7 @@ int main(int argc, char** argv) {
   }
   auto sides = parse_side_tokens(positional);
   if (!sides) return usage_error("unknown command " + command + " (see --help)");
-  const std::string body = request_body(*sides, odd);
+  const std::string body = request_body(*sides, odd, prefer);
   Response r = qp::api::handle_quadrangulate(body, config);
   if (r.status < 400 && !obj_path.empty()) {
     if (!write_file(obj_path,

@@ -23,6 +23,11 @@ add_library(qp_core
   src/quadrangulate.cpp
   src/explore.cpp
   src/decompose.cpp
+  src/layout.cpp
+  src/chord_search.cpp
+  src/rank.cpp
+  src/choose_layout.cpp
+  src/layout_explore.cpp
   src/quality.cpp
   src/continue_surface.cpp
   src/odd_loops.cpp

@@ -147,6 +147,42 @@ bool has_empty_box(const IntegerProgram& ip) {
   return false;
 }
 
+// The LP optimum of the problem's current objective, rounded, when it is an integer point
+// that satisfies every constraint exactly; then it is also an integer optimum (the LP
+// optimum bounds the integer one). nullopt: LP infeasible (so is the integer program) is
+// reported through `lp_infeasible`; otherwise the LP said nothing conclusive.
+std::optional<std::vector<long long>> integral_lp_optimum(glp_prob* p, const IntegerProgram& ip,
+                                                          bool& lp_infeasible) {
+  lp_infeasible = false;
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  if (glp_simplex(p, &parm) != 0) return std::nullopt;
+  const int status = glp_get_status(p);
+  if (status == GLP_NOFEAS) {
+    lp_infeasible = true;
+    return std::nullopt;
+  }
+  if (status != GLP_OPT) return std::nullopt;
+  std::vector<long long> x(ip.num_vars);
+  for (int j = 0; j < ip.num_vars; ++j) {
+    const double v = glp_get_col_prim(p, j + 1);
+    x[j] = std::llround(v);
+    if (std::abs(v - static_cast<double>(x[j])) > 1e-6) return std::nullopt;
+    if (x[j] < ip.lower[j]) return std::nullopt;
+    if (ip.upper[j] != IntegerProgram::kUnbounded && x[j] > ip.upper[j]) return std::nullopt;
+  }
+  for (const auto& row : ip.rows) {
+    long long t = 0;
+    for (int j = 0; j < ip.num_vars; ++j) t += static_cast<long long>(row.coeffs[j]) * x[j];
+    const bool ok = row.relation == LinearConstraint::Relation::kEqual       ? t == row.rhs
+                    : row.relation == LinearConstraint::Relation::kLessEqual ? t <= row.rhs
+                                                                             : t >= row.rhs;
+    if (!ok) return std::nullopt;
+  }
+  return x;
+}
+
 // glp_intopt on `p` (holding ip's data).
 std::optional<std::vector<long long>> run_intopt(glp_prob* p, const IntegerProgram& ip) {
   glp_iocp parm;
@@ -226,6 +262,44 @@ std::optional<std::vector<long long>> solve_integer_program_glpk(const IntegerPr
   if (has_empty_box(ip)) return std::nullopt;
   Problem lp = build_problem(ip);
   return run_intopt(lp.get(), ip);
+}
+
+std::optional<std::vector<long long>> solve_integer_program_within(const IntegerProgram& ip,
+                                                                   const SolveLimits& limits) {
+  glpk_state();
+  if (has_empty_box(ip)) return std::nullopt;
+  Problem lp = build_problem(ip);
+  glp_prob* p = lp.get();
+  if (limits.lp_first) {
+    // An advanced initial basis and the dual simplex take about a third fewer instructions on
+    // the decomposition programs than the primal simplex from the standard basis.
+    glp_adv_basis(p, 0);
+    glp_smcp sp;
+    glp_init_smcp(&sp);
+    sp.msg_lev = GLP_MSG_OFF;
+    sp.meth = GLP_DUALP;
+    glp_simplex(p, &sp);
+    bool lp_infeasible = false;
+    if (auto x = integral_lp_optimum(p, ip, lp_infeasible)) return x;
+    if (lp_infeasible) return std::nullopt;
+  }
+  glp_iocp parm;
+  glp_init_iocp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  // Without the presolver glp_intopt starts from the optimal basis of the relaxation.
+  parm.presolve = limits.lp_first && glp_get_status(p) == GLP_OPT ? GLP_OFF : GLP_ON;
+  parm.mip_gap = limits.relative_gap;
+  if (limits.time_limit_ms > 0) parm.tm_lim = limits.time_limit_ms;
+  const int rc = glp_intopt(p, &parm);
+  if (rc == GLP_ENOPFS || rc == GLP_ENODFS || rc == GLP_ENOFEAS) return std::nullopt;
+  if (rc != 0 && rc != GLP_ETMLIM && rc != GLP_EMIPGAP) {
+    throw std::runtime_error("GLPK glp_intopt failed with code " + std::to_string(rc));
+  }
+  const int status = glp_mip_status(p);
+  if (status != GLP_OPT && status != GLP_FEAS) return std::nullopt;
+  std::vector<long long> x(ip.num_vars);
+  for (int j = 0; j < ip.num_vars; ++j) x[j] = std::llround(glp_mip_col_val(p, j + 1));
+  return x;
 }
 
 std::optional<std::pair<long long, long long>> integer_range(const IntegerProgram& ip, int var) {

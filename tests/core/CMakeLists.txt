@@ -11,6 +11,8 @@ add_executable(qp_core_tests
   positions_test.cpp
   frontal_cholesky_test.cpp
   decompose_test.cpp
+  layout_test.cpp
+  prefer_test.cpp
   quality_test.cpp
   odd_loops_test.cpp
   continue_surface_test.cpp)

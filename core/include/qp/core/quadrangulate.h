@@ -8,6 +8,7 @@
 #include "qp/core/catalogue.h"
 #include "qp/core/deadline.h"
 #include "qp/core/decompose.h"
+#include "qp/core/layout.h"
 #include "qp/core/odd_loops.h"
 #include "qp/core/place_vertices.h"
 #include "qp/core/quality.h"
@@ -17,6 +18,13 @@
 
 namespace qp {
 
+/// Which layout the default selection returns (wire "prefer").
+enum class Prefer {
+  kPaper,                ///< the paper's default pattern (N <= 6), bit-identical to the paper
+  kFewestSingularities,  ///< the best-ranked layout (rank.h) among patterns and decompositions
+  kQuality,              ///< fewest irregular vertices, no straight corner if any, best min SJ
+};
+
 struct QuadrangulateOptions {
   Limits limits;
   BoundarySpec boundary;
@@ -24,7 +32,10 @@ struct QuadrangulateOptions {
   SelectionCache* selection_cache = nullptr;  ///< used by the default selection when set
   /// Threads the positions solve of a large patch may use (1: the calling thread only).
   int position_threads = 2;
-  /// Work past this stops cooperatively with kDeadlineExceeded (default: never).
+  /// Above six sides every preference takes the best-ranked decomposition (rank.h).
+  Prefer prefer = Prefer::kPaper;
+  /// Work past this stops cooperatively with kDeadlineExceeded (default: never); checked by the
+  /// decomposition search and the preference searches too.
   Deadline deadline;
   /// An odd edge total: kOddTotal, or quads and one triangle (used by quadrangulate()).
   OddMode odd = OddMode::kError;
@@ -41,6 +52,7 @@ struct Quadrangulation {
   const Pattern* pattern = nullptr;
   std::vector<SubPatch> decomposition;  ///< sub-patches when decomposed, else empty
   std::vector<Chord> chords;            ///< chords of the decomposition
+  Layout layout;                        ///< what rebuilds exactly this mesh (realise)
   int irregular_count = 0;
   QuadMesh mesh;
   std::vector<Singularity> singularities;
@@ -67,11 +79,24 @@ Result<Quadrangulation> realise(const std::vector<int>& sides, const PatternChoi
 Result<Quadrangulation> realise(const std::vector<int>& sides, const Decomposition& decomposition,
                                 const QuadrangulateOptions& options = {});
 
-/// Default selection then mesh; above six sides (no catalogue pattern) the best decomposition
+/// Builds the mesh of a layout checked by check_layout (pattern or decomposition).
+/// Errors: those of build_layout and boundary_positions.
+Result<Quadrangulation> realise(const std::vector<int>& sides, const Layout& layout,
+                                const QuadrangulateOptions& options = {});
+
+/// Default selection then mesh: for N <= 6 by `options.prefer` (the paper's default unless
+/// asked otherwise); above six sides (no catalogue pattern) the best-ranked decomposition
 /// (decompose.h). With options.odd == OddMode::kTriangle an odd total is filled as
 /// plan_odd_fill(sides) says (selection for the extended sides, one triangle in the answer).
-/// Errors: those of validate_sides, boundary_positions and continue_surface (boundary.ring).
+/// Errors: those of validate_sides, boundary_positions and continue_surface (boundary.ring);
+/// kDeadlineExceeded.
 Result<Quadrangulation> quadrangulate(const std::vector<int>& sides,
+                                      const QuadrangulateOptions& options = {});
+
+/// Explicit layout then mesh (the same vertices and faces every time; with OddMode::kTriangle
+/// and an odd total, the layout is for the extended sides). Errors: those of validate_sides,
+/// check_layout (fields "layout...") and boundary_positions.
+Result<Quadrangulation> quadrangulate(const std::vector<int>& sides, const Layout& layout,
                                       const QuadrangulateOptions& options = {});
 
 /// Explicit choice then mesh (with OddMode::kTriangle and an odd total, `choice` is for the
