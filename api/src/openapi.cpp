@@ -1,6 +1,9 @@
 // The OpenAPI 3 document of the HTTP service. Kept next to the route table so that a change
-// to one is a change to the other; tests/api checks that both list the same routes and
-// tests/server that every path in it answers.
+// to one is a change to the other; tests/api checks that both list the same routes,
+// tests/server that every path in it answers, and tests/integration validates every answer
+// of its run (and the requests it sends) against these schemas with a JSON Schema validator.
+// Every object schema is closed (additionalProperties false): a field the code adds without
+// documenting it here fails that validation.
 #include <nlohmann/json.hpp>
 
 #include "qp/api/errors.h"
@@ -12,37 +15,83 @@ namespace {
 
 using ojson = nlohmann::ordered_json;
 
-ojson ref(const std::string& name) { return {{"$ref", "#/components/schemas/" + name}}; }
+ojson schema_ref(const std::string& name) { return {{"$ref", "#/components/schemas/" + name}}; }
 
 ojson json_content(const ojson& schema) { return {{"application/json", {{"schema", schema}}}}; }
 
-ojson error_responses(std::initializer_list<int> statuses) {
-  ojson out = ojson::object();
-  for (int s : statuses) {
-    std::string codes;
-    for (auto* row = error_table_begin(); row != error_table_end(); ++row) {
-      if (row->http_status == s) codes += (codes.empty() ? "" : ", ") + std::string(row->wire);
-    }
-    out[std::to_string(s)] = {{"description", "error: " + codes},
-                              {"content", json_content(ref("Error"))}};
-  }
-  return out;
+// A closed object: these properties, these required, nothing else.
+ojson object(ojson properties, std::vector<std::string> required = {},
+             const std::string& description = {}) {
+  ojson o = {{"type", "object"}};
+  if (!description.empty()) o["description"] = description;
+  if (!required.empty()) o["required"] = required;
+  o["additionalProperties"] = false;
+  o["properties"] = std::move(properties);
+  return o;
 }
+
+ojson array_of(ojson items) { return {{"type", "array"}, {"items", std::move(items)}}; }
+const ojson kInteger = {{"type", "integer"}};
+const ojson kString = {{"type", "string"}};
+const ojson kBoolean = {{"type", "boolean"}};
+const ojson kNumber = {{"type", "number"}};
+
+// The wire codes answered with this HTTP status.
+std::vector<std::string> codes_of(int status) {
+  std::vector<std::string> codes;
+  for (auto* row = error_table_begin(); row != error_table_end(); ++row) {
+    if (row->http_status == status) codes.emplace_back(row->wire);
+  }
+  return codes;
+}
+
+// The error body; `codes` empty = any code of the table.
+ojson error_schema(std::vector<std::string> codes) {
+  if (codes.empty()) {
+    for (auto* row = error_table_begin(); row != error_table_end(); ++row)
+      codes.emplace_back(row->wire);
+  }
+  ojson code = {{"type", "string"}, {"enum", codes}};
+  return object({{"error", object({{"code", code}, {"message", kString}, {"field", kString}},
+                                  {"code", "message"})}},
+                {"error"});
+}
+
+std::string error_schema_name(int status) { return "Error" + std::to_string(status); }
+
+ojson error_response(int status) {
+  std::string codes;
+  for (const auto& c : codes_of(status)) codes += (codes.empty() ? "" : ", ") + c;
+  ojson r = {{"description", "error: " + codes},
+             {"content", json_content(schema_ref(error_schema_name(status)))}};
+  if (status == 503) {
+    r["headers"]["Retry-After"] = {
+        {"description", "seconds after which a retry may find the service freer"},
+        {"required", true},
+        {"schema", {{"type", "integer"}, {"minimum", 1}}}};
+  }
+  return r;
+}
+
+constexpr int kErrorStatuses[] = {400, 404, 405, 413, 415, 422, 500, 503};
 
 // Adds the error responses of these statuses to `responses`.
 void add_errors(ojson& responses, std::initializer_list<int> statuses) {
-  const ojson errors = error_responses(statuses);
-  for (const auto& item : errors.items()) responses[item.key()] = item.value();
+  for (int s : statuses) responses[std::to_string(s)] = error_response(s);
 }
+
+// What every compute (POST /v1/*) route may answer besides its result.
+void add_compute_errors(ojson& responses) { add_errors(responses, {400, 413, 415, 500, 503}); }
 
 ojson result_responses() {
   ojson r = {{"200",
               {{"description", "the result (JSON, or OBJ / SVG with ?format)"},
                {"content",
-                {{"application/json", {{"schema", ref("Result")}}},
-                 {"text/plain", {{"schema", {{"type", "string"}}}}},
-                 {"image/svg+xml", {{"schema", {{"type", "string"}}}}}}}}}};
-  add_errors(r, {400, 413, 415, 422});
+                {{"application/json", {{"schema", schema_ref("Result")}}},
+                 {"text/plain", {{"schema", kString}}},
+                 {"image/svg+xml", {{"schema", kString}}}}}}}};
+  add_compute_errors(r);
+  add_errors(r, {422});
   return r;
 }
 
@@ -56,148 +105,197 @@ ojson format_parameter(bool result_route) {
 
 ojson post_op(const std::string& summary, const std::string& request_schema, ojson responses,
               bool result_route) {
-  return {{"summary", summary},
-          {"parameters", format_parameter(result_route)},
-          {"requestBody", {{"required", true}, {"content", json_content(ref(request_schema))}}},
-          {"responses", std::move(responses)}};
+  return {
+      {"summary", summary},
+      {"parameters", format_parameter(result_route)},
+      {"requestBody", {{"required", true}, {"content", json_content(schema_ref(request_schema))}}},
+      {"responses", std::move(responses)}};
 }
 
-ojson get_op(const std::string& summary, ojson content) {
-  return {{"summary", summary},
-          {"responses", {{"200", {{"description", "OK"}, {"content", std::move(content)}}}}}};
+ojson get_op(const std::string& summary, ojson content, bool format_query = false) {
+  ojson op = {{"summary", summary}};
+  if (format_query) op["parameters"] = format_parameter(false);
+  op["responses"] = {{"200", {{"description", "OK"}, {"content", std::move(content)}}}};
+  if (format_query) add_errors(op["responses"], {400});
+  return op;
 }
 
-ojson schemas() {
-  const ojson int_array = {{"type", "array"}, {"items", {{"type", "integer"}}}};
-  const ojson point = {
-      {"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 3}};
+ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
+  const ojson int_array = array_of(kInteger);
+  const ojson point = {{"type", "array"}, {"items", kNumber}, {"minItems", 2}, {"maxItems", 3}};
+  const ojson point3 = {{"type", "array"}, {"items", kNumber}, {"minItems", 3}, {"maxItems", 3}};
   const ojson sides = {{"type", "array"},
+                       {"description", "edges per side; GET /v1/limits gives the caps"},
                        {"items", {{"type", "integer"}, {"minimum", 1}}},
-                       {"minItems", 2},
-                       {"maxItems", 6},
+                       {"minItems", config.limits.min_sides},
+                       {"maxItems", config.limits.max_sides},
                        {"example", {8, 6, 4, 10}}};
+  const ojson variables = {{"type", "object"},
+                           {"additionalProperties", {{"type", "integer"}, {"minimum", 0}}}};
+  const ojson nullable_integer = {{"type", "integer"}, {"nullable", true}};
+  const ojson nullable_number = {{"type", "number"}, {"nullable", true}};
   ojson s = ojson::object();
-  s["Error"] = {{"type", "object"},
-                {"required", {"error"}},
-                {"properties",
-                 {{"error",
-                   {{"type", "object"},
-                    {"required", {"code", "message"}},
-                    {"properties",
-                     {{"code", {{"type", "string"}}},
-                      {"message", {{"type", "string"}}},
-                      {"field", {{"type", "string"}}}}}}}}}};
-  s["PatternChoice"] = {
-      {"type", "object"},
-      {"required", {"id", "permutation", "variables"}},
-      {"properties",
-       {{"id", {{"type", "integer"}}},
-        {"key", {{"type", "string"}}},
-        {"permutation", {{"type", "integer"}, {"minimum", 0}}},
-        {"variables",
-         {{"type", "object"}, {"additionalProperties", {{"type", "integer"}, {"minimum", 0}}}}},
-        {"irregular_vertices", {{"type", "integer"}}}}}};
-  s["Boundary"] = {
-      {"type", "object"},
-      {"description", "exactly one of corners (N points) or points (every boundary vertex)"},
-      {"properties",
-       {{"corners", {{"type", "array"}, {"items", point}}},
-        {"points", {{"type", "array"}, {"items", point}}}}}};
-  s["QuadrangulateRequest"] = {{"type", "object"},
-                               {"required", {"sides"}},
-                               {"additionalProperties", false},
-                               {"properties",
-                                {{"sides", sides},
-                                 {"pattern", ref("PatternChoice")},
-                                 {"boundary", ref("Boundary")},
-                                 {"alternatives", {{"type", "boolean"}}},
-                                 {"controls", {{"type", "boolean"}}}}}};
-  s["AlternativesRequest"] = {{"type", "object"},
-                              {"required", {"sides"}},
-                              {"additionalProperties", false},
-                              {"properties", {{"sides", sides}}}};
-  s["AdjustRequest"] = {{"type", "object"},
-                        {"required", {"sides", "pattern", "variable", "direction"}},
-                        {"properties",
-                         {{"sides", sides},
-                          {"pattern", ref("PatternChoice")},
-                          {"variable", {{"type", "string"}}},
-                          {"direction", {{"type", "string"}, {"enum", {"increase", "decrease"}}}},
-                          {"boundary", ref("Boundary")},
-                          {"alternatives", {{"type", "boolean"}}},
-                          {"controls", {{"type", "boolean"}}}}}};
-  s["TransferRequest"] = {{"type", "object"},
-                          {"required", {"sides", "pattern", "from", "to"}},
-                          {"properties",
-                           {{"sides", sides},
-                            {"pattern", ref("PatternChoice")},
-                            {"from", {{"type", "string"}}},
-                            {"to", {{"type", "string"}}},
-                            {"boundary", ref("Boundary")},
-                            {"alternatives", {{"type", "boolean"}}},
-                            {"controls", {{"type", "boolean"}}}}}};
-  s["BatchRequest"] = {
-      {"type", "object"},
-      {"required", {"requests"}},
-      {"properties", {{"requests", {{"type", "array"}, {"items", ref("QuadrangulateRequest")}}}}}};
-  s["Result"] = {
-      {"type", "object"},
-      {"required", {"sides", "pattern", "mesh", "singularities"}},
-      {"properties",
-       {{"sides", int_array},
-        {"pattern", ref("PatternChoice")},
-        {"mesh",
-         {{"type", "object"},
-          {"properties",
-           {{"vertices", {{"type", "array"}, {"items", point}}},
-            {"faces", {{"type", "array"}, {"items", int_array}}},
-            {"corners", int_array},
-            {"sides", {{"type", "array"}, {"items", int_array}}}}}}},
-        {"singularities",
-         {{"type", "array"},
-          {"items",
-           {{"type", "object"},
-            {"properties",
-             {{"vertex", {{"type", "integer"}}}, {"valence", {{"type", "integer"}}}}}}}}},
-        {"alternatives", {{"type", "array"}, {"items", {{"type", "object"}}}}},
-        {"controls", {{"type", "object"}}}}}};
-  s["AlternativesResponse"] = {
-      {"type", "object"},
-      {"properties",
-       {{"sides", int_array},
-        {"alternatives", {{"type", "array"}, {"items", {{"type", "object"}}}}}}}};
-  s["BatchResponse"] = {
-      {"type", "object"},
-      {"properties",
-       {{"results",
-         {{"type", "array"},
-          {"items", {{"oneOf", ojson::array({ref("Result"), ref("Error")})}}}}}}}};
-  s["Patterns"] = {{"type", "object"},
-                   {"properties",
-                    {{"patterns",
-                      {{"type", "array"},
-                       {"items",
-                        {{"type", "object"},
-                         {"properties",
-                          {{"key", {{"type", "string"}}},
-                           {"sides", {{"type", "integer"}}},
-                           {"id", {{"type", "integer"}}},
-                           {"variables", {{"type", "array"}, {"items", {{"type", "string"}}}}},
-                           {"columns", {{"type", "array"}, {"items", int_array}}},
-                           {"constant", int_array},
-                           {"irregular_vertices", {{"type", "integer"}}},
-                           {"default_order", {{"type", "integer"}, {"nullable", true}}}}}}}}}}}};
+  s["Error"] = error_schema({});
+  for (int status : kErrorStatuses) s[error_schema_name(status)] = error_schema(codes_of(status));
+
+  // Requests.
+  s["PatternChoice"] =
+      object({{"id", {{"type", "integer"}, {"minimum", 0}}},
+              {"key", kString},
+              {"permutation", {{"type", "integer"}, {"minimum", 0}}},
+              {"variables", variables},
+              {"irregular_vertices", kInteger}},
+             {"id", "permutation", "variables"},
+             "a catalogue pattern, its permutation (0..2N-1) and every variable (the pattern of a "
+             "result can be sent back as it is)");
+  ojson boundary = object({{"corners", array_of(point)}, {"points", array_of(point)}}, {},
+                          "exactly one of corners (N points) or points (every boundary vertex)");
+  boundary["minProperties"] = 1;
+  boundary["maxProperties"] = 1;
+  s["Boundary"] = boundary;
+  s["QuadrangulateRequest"] = object({{"sides", sides},
+                                      {"pattern", schema_ref("PatternChoice")},
+                                      {"boundary", schema_ref("Boundary")},
+                                      {"alternatives", kBoolean},
+                                      {"controls", kBoolean}},
+                                     {"sides"});
+  s["AlternativesRequest"] = object({{"sides", sides}}, {"sides"});
+  s["AdjustRequest"] =
+      object({{"sides", sides},
+              {"pattern", schema_ref("PatternChoice")},
+              {"variable", kString},
+              {"direction", {{"type", "string"}, {"enum", {"increase", "decrease"}}}},
+              {"boundary", schema_ref("Boundary")},
+              {"alternatives", kBoolean},
+              {"controls", kBoolean}},
+             {"sides", "pattern", "variable", "direction"});
+  s["TransferRequest"] = object({{"sides", sides},
+                                 {"pattern", schema_ref("PatternChoice")},
+                                 {"from", kString},
+                                 {"to", kString},
+                                 {"boundary", schema_ref("Boundary")},
+                                 {"alternatives", kBoolean},
+                                 {"controls", kBoolean}},
+                                {"sides", "pattern", "from", "to"});
+  ojson requests = array_of(schema_ref("QuadrangulateRequest"));
+  requests["maxItems"] = config.max_batch;
+  s["BatchRequest"] = object({{"requests", requests}}, {"requests"});
+
+  // Answers.
+  s["ChosenPattern"] = object({{"id", kInteger},
+                               {"key", kString},
+                               {"permutation", kInteger},
+                               {"variables", variables},
+                               {"irregular_vertices", kInteger}},
+                              {"id", "key", "permutation", "variables", "irregular_vertices"});
+  s["ResultPattern"] = object(
+      {{"id", nullable_integer},
+       {"key", kString},
+       {"permutation", nullable_integer},
+       {"variables", variables},
+       {"irregular_vertices", kInteger}},
+      {"id", "key", "permutation", "variables", "irregular_vertices"},
+      "the pattern used; above six sides {id: null, key: \"decomposition\", permutation: null, "
+      "variables: {}} and the result carries decomposition and chords");
+  s["SubPatch"] = object(
+      {{"sides", int_array}, {"corners", int_array}, {"pattern", schema_ref("ChosenPattern")}},
+      {"sides", "corners", "pattern"});
+  s["Chord"] =
+      object({{"from", kInteger}, {"to", kInteger}, {"edges", kInteger}}, {"from", "to", "edges"});
+  s["Mesh"] = object({{"vertices", array_of(point3)},
+                      {"faces", array_of(int_array)},
+                      {"corners", int_array},
+                      {"sides", array_of(int_array)}},
+                     {"vertices", "faces", "corners", "sides"});
+  s["Singularity"] = object({{"vertex", kInteger}, {"valence", kInteger}}, {"vertex", "valence"});
+  s["Quality"] =
+      object({{"min_scaled_jacobian", nullable_number},
+              {"mean_scaled_jacobian", nullable_number},
+              {"poor_quads", kInteger},
+              {"inverted_quads", kInteger},
+              {"forced_nonconvex_quads", kInteger},
+              {"straight_corners", kInteger},
+              {"max_valence", kInteger},
+              {"poor_faces", kInteger}},
+             {"min_scaled_jacobian", "mean_scaled_jacobian", "poor_quads", "inverted_quads",
+              "forced_nonconvex_quads", "straight_corners", "max_valence", "poor_faces"});
+  s["Alternative"] =
+      object({{"id", nullable_integer},
+              {"key", kString},
+              {"permutation", nullable_integer},
+              {"variables", variables},
+              {"irregular_vertices", kInteger},
+              {"faces", kInteger},
+              {"vertices", kInteger},
+              {"relaxed", kBoolean},
+              {"plain", kBoolean},
+              {"decomposition", array_of(schema_ref("SubPatch"))},
+              {"chords", array_of(schema_ref("Chord"))}},
+             {"id", "key", "permutation", "variables", "irregular_vertices", "faces", "vertices",
+              "relaxed"},
+             "a pattern layout, or (key decomposition) a decomposition with its parts and chords");
+  s["Controls"] = object(
+      {{"variables",
+        {{"type", "object"},
+         {"additionalProperties",
+          object({{"increase", kBoolean}, {"decrease", kBoolean}}, {"increase", "decrease"})}}},
+       {"transfers", array_of(object({{"from", kString}, {"to", kString}}, {"from", "to"}))}},
+      {"variables", "transfers"});
+  s["Result"] = object({{"sides", int_array},
+                        {"pattern", schema_ref("ResultPattern")},
+                        {"decomposition", array_of(schema_ref("SubPatch"))},
+                        {"chords", array_of(schema_ref("Chord"))},
+                        {"mesh", schema_ref("Mesh")},
+                        {"singularities", array_of(schema_ref("Singularity"))},
+                        {"quality", schema_ref("Quality")},
+                        {"alternatives", array_of(schema_ref("Alternative"))},
+                        {"controls", schema_ref("Controls")}},
+                       {"sides", "pattern", "mesh", "singularities"});
+  s["AlternativesResponse"] =
+      object({{"sides", int_array}, {"alternatives", array_of(schema_ref("Alternative"))}},
+             {"sides", "alternatives"});
+  s["BatchResponse"] =
+      object({{"results",
+               array_of({{"oneOf", ojson::array({schema_ref("Result"), schema_ref("Error")})}})}},
+             {"results"});
+  s["Patterns"] =
+      object({{"patterns", array_of(object({{"key", kString},
+                                            {"sides", kInteger},
+                                            {"id", kInteger},
+                                            {"variables", array_of(kString)},
+                                            {"columns", array_of(int_array)},
+                                            {"constant", int_array},
+                                            {"irregular_vertices", kInteger},
+                                            {"default_order", nullable_integer}},
+                                           {"key", "sides", "id", "variables", "columns",
+                                            "constant", "irregular_vertices", "default_order"}))}},
+             {"patterns"});
+  s["Limits"] = object(
+      {{"max_sides", {{"type", "integer"}, {"example", config.limits.max_sides}}},
+       {"max_total", {{"type", "integer"}, {"example", config.limits.max_total}}},
+       {"max_batch", {{"type", "integer"}, {"example", config.max_batch}}},
+       {"batch_budget", {{"type", "number"}, {"example", limits.batch_budget}}},
+       {"max_body_bytes", {{"type", "integer"}, {"example", limits.max_body_bytes}}},
+       {"deadline_seconds", {{"type", "number"}, {"example", limits.deadline_seconds}}}},
+      {"max_sides", "max_total", "max_batch", "batch_budget", "max_body_bytes", "deadline_seconds"},
+      "the limits of this server: most sides, largest edge total (else too_large), most "
+      "entries of a batch and its budget in largest requests, largest body in bytes "
+      "(payload_too_large), and the deadline of a request (deadline_exceeded)");
+  s["Health"] =
+      object({{"status", {{"type", "string"}, {"enum", {"ok"}}}}, {"limits", schema_ref("Limits")}},
+             {"status", "limits"});
   return s;
 }
 
-std::string build() {
+std::string build(const ApiConfig& config, const RouteLimits& limits) {
   ojson paths = ojson::object();
   paths["/v1/quadrangulate"]["post"] =
       post_op("Fill a patch with quads", "QuadrangulateRequest", result_responses(), true);
   ojson alt_responses = {{"200",
                           {{"description", "every feasible layout"},
-                           {"content", json_content(ref("AlternativesResponse"))}}}};
-  add_errors(alt_responses, {400, 413, 415, 422});
+                           {"content", json_content(schema_ref("AlternativesResponse"))}}}};
+  add_compute_errors(alt_responses);
+  add_errors(alt_responses, {422});
   paths["/v1/alternatives"]["post"] =
       post_op("List the feasible layouts", "AlternativesRequest", alt_responses, false);
   paths["/v1/adjust"]["post"] =
@@ -206,19 +304,20 @@ std::string build() {
                                           "TransferRequest", result_responses(), true);
   ojson batch_responses = {{"200",
                             {{"description", "one result or error per request, in order"},
-                             {"content", json_content(ref("BatchResponse"))}}}};
-  add_errors(batch_responses, {400, 413, 415});
+                             {"content", json_content(schema_ref("BatchResponse"))}}}};
+  add_compute_errors(batch_responses);
   paths["/v1/batch"]["post"] = post_op("Many quadrangulations, computed in parallel",
                                        "BatchRequest", batch_responses, false);
-  paths["/v1/patterns"]["get"] = get_op("The pattern catalogue", json_content(ref("Patterns")));
-  paths["/healthz"]["get"] = get_op(
-      "Liveness",
-      json_content({{"type", "object"}, {"properties", {{"status", {{"type", "string"}}}}}}));
-  paths["/metrics"]["get"] =
-      get_op("Prometheus metrics", {{"text/plain", {{"schema", {{"type", "string"}}}}}});
+  paths["/v1/patterns"]["get"] =
+      get_op("The pattern catalogue", json_content(schema_ref("Patterns")), true);
+  paths["/v1/limits"]["get"] =
+      get_op("The limits of this server", json_content(schema_ref("Limits")), true);
+  paths["/healthz"]["get"] =
+      get_op("Liveness, and the limits of this server", json_content(schema_ref("Health")));
+  paths["/metrics"]["get"] = get_op("Prometheus metrics", {{"text/plain", {{"schema", kString}}}});
   paths["/openapi.json"]["get"] = get_op("This document", json_content({{"type", "object"}}));
   paths["/"]["get"] =
-      get_op("The web editor (static files)", {{"text/html", {{"schema", {{"type", "string"}}}}}});
+      get_op("The web editor (static files)", {{"text/html", {{"schema", kString}}}});
   ojson doc = {{"openapi", "3.0.3"},
                {"info",
                 {{"title", "quadpatch"},
@@ -226,16 +325,22 @@ std::string build() {
                  {"description",
                   "Pattern-based quadrangulation of N-sided patches (Takayama, Panozzo, "
                   "Sorkine-Hornung 2014). Every error is {\"error\": {code, message, field?}}; "
-                  "docs/errors.md lists the codes."}}},
+                  "docs/errors.md lists the codes. Any path answers 404 not_found when it has "
+                  "no route or file, and 405 method_not_allowed for a method it does not take "
+                  "(schemas Error404, Error405)."}}},
                {"paths", paths},
-               {"components", {{"schemas", schemas()}}}};
+               {"components", {{"schemas", schemas(config, limits)}}}};
   return dump(doc);
 }
 
 }  // namespace
 
+std::string openapi_document(const ApiConfig& config, const RouteLimits& limits) {
+  return build(config, limits);
+}
+
 const std::string& openapi_document() {
-  static const std::string doc = build();
+  static const std::string doc = build(ApiConfig{}, RouteLimits{});
   return doc;
 }
 

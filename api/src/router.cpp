@@ -1,8 +1,11 @@
 #include "qp/api/router.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "qp/api/errors.h"
@@ -56,47 +59,83 @@ std::optional<Format> query_format(const HttpRequest& request, bool result_route
   return format;
 }
 
-// SAX pass over {"requests": [{"sides": [...]}, ...]} summing (edge total)^2 per entry. A
-// DOM is not built, so neither size nor nesting can hurt; anything odd stops the scan.
-class BatchCostScan : public nlohmann::json_sax<nlohmann::json> {
+// One SAX pass over a request body that collects what admission and the batch budget need,
+// without building a DOM (neither size nor nesting can hurt; anything odd stops the scan):
+// the top-level "sides", "alternatives" and "deadline_ms", and per entry of a top-level
+// "requests" array its "sides" and "alternatives". Side values are capped at `cap` (larger
+// ones fail on their own, too_large, and cost little), negative ones count 0 and floats are
+// not counted (the handler rejects them).
+struct ScannedPatch {
+  long long sides = 0;  // number of entries in the sides array
+  long long total = 0;  // their sum, capped at the cap
+  bool alternatives = false;
+};
+
+class RequestScan : public nlohmann::json_sax<nlohmann::json> {
  public:
-  BatchCostScan(long long cap, std::size_t max_depth) : cap_(cap), max_depth_(max_depth) {}
-  long double cost() const { return cost_; }
+  RequestScan(long long cap, std::size_t max_depth) : cap_(cap), max_depth_(max_depth) {}
+
+  ScannedPatch top;
+  std::vector<ScannedPatch> entries;  // the "requests" array, in order
+  bool has_requests = false;
+  double deadline_ms = 0;
 
   bool null() override { return true; }
-  bool boolean(bool) override { return true; }
-  bool number_integer(number_integer_t v) override { return add(v < 0 ? 0 : v); }
+  bool boolean(bool v) override {
+    if (v && depth_ == 1 && key_[1] == "alternatives") top.alternatives = true;
+    if (v && depth_ == 3 && in_entry_ && key_[3] == "alternatives")
+      entries.back().alternatives = true;
+    return true;
+  }
+  bool number_integer(number_integer_t v) override {
+    number(static_cast<double>(v));
+    return add(v < 0 ? 0 : v);
+  }
   bool number_unsigned(number_unsigned_t v) override {
+    number(static_cast<double>(v));
     return add(v > static_cast<number_unsigned_t>(cap_) ? cap_ : static_cast<long long>(v));
   }
-  bool number_float(number_float_t, const string_t&) override { return true; }
-  bool string(string_t&) override { return true; }
+  bool number_float(number_float_t v, const string_t&) override {
+    number(v);
+    if (ScannedPatch* p = sides_target()) ++p->sides;
+    return true;
+  }
+  bool string(string_t&) override {
+    if (ScannedPatch* p = sides_target()) ++p->sides;
+    return true;
+  }
   bool binary(binary_t&) override { return true; }
-  bool start_object(std::size_t) override { return ++depth_ <= max_depth_; }
+  bool start_object(std::size_t) override {
+    ++depth_;
+    if (depth_ == 3 && in_requests_) {
+      entries.emplace_back();
+      in_entry_ = true;
+    }
+    return depth_ <= max_depth_;
+  }
   bool end_object() override {
+    if (depth_ == 3) in_entry_ = false;
     --depth_;
     return true;
   }
   bool key(string_t& k) override {
-    if (depth_ == 1) top_key_ = k;
-    if (depth_ == 3) entry_key_ = k;
+    if (depth_ < key_.size()) key_[depth_] = k;
     return true;
   }
   bool start_array(std::size_t) override {
     ++depth_;
-    if (depth_ == 2 && top_key_ == "requests") in_requests_ = true;
-    if (depth_ == 4 && in_requests_ && entry_key_ == "sides") {
-      in_sides_ = true;
-      total_ = 0;
+    if (depth_ == 2 && key_[1] == "requests") {
+      in_requests_ = true;
+      has_requests = true;
     }
+    if (depth_ == 2 && key_[1] == "sides") in_top_sides_ = true;
+    if (depth_ == 3 && in_requests_) entries.emplace_back();  // an entry that is no object
+    if (depth_ == 4 && in_entry_ && key_[3] == "sides") in_entry_sides_ = true;
     return depth_ <= max_depth_;
   }
   bool end_array() override {
-    if (depth_ == 4 && in_sides_) {
-      cost_ += static_cast<long double>(total_) * static_cast<long double>(total_);
-      in_sides_ = false;
-    }
-    if (depth_ == 2) in_requests_ = false;
+    if (depth_ == 4) in_entry_sides_ = false;
+    if (depth_ == 2) in_requests_ = in_top_sides_ = false;
     --depth_;
     return true;
   }
@@ -105,28 +144,91 @@ class BatchCostScan : public nlohmann::json_sax<nlohmann::json> {
   }
 
  private:
+  // The patch whose sides array holds the value being read now, if any.
+  ScannedPatch* sides_target() {
+    if (depth_ == 2 && in_top_sides_) return &top;
+    if (depth_ == 4 && in_entry_sides_) return &entries.back();
+    return nullptr;
+  }
+  void number(double v) {
+    if (depth_ == 1 && key_[1] == "deadline_ms" && std::isfinite(v) && v > 0) deadline_ms = v;
+  }
   bool add(long long v) {
-    if (in_sides_ && depth_ == 4) total_ = std::min(cap_, total_ + std::min(v, cap_));
+    if (ScannedPatch* p = sides_target()) {
+      ++p->sides;
+      p->total = std::min(cap_, p->total + std::min(v, cap_));
+    }
     return true;
   }
   long long cap_;
   std::size_t max_depth_;
   std::size_t depth_ = 0;
-  std::string top_key_, entry_key_;
-  bool in_requests_ = false, in_sides_ = false;
-  long long total_ = 0;
-  long double cost_ = 0;
+  std::array<std::string, 4> key_;  // the last key read at depths 1..3
+  bool in_requests_ = false, in_entry_ = false, in_top_sides_ = false, in_entry_sides_ = false;
 };
+
+// Faces a patch of `n` sides and `total` edges is expected to have (fitted on the catalogue's
+// defaults and the decompositions: within about 30 % from 4 to 16 sides).
+double expected_faces(long long n, long long total) {
+  if (n < 2 || total <= 0) return 0;
+  const double k = n >= 7 ? 0.25 : 0.19;
+  return k * static_cast<double>(total) * static_cast<double>(total) /
+         std::pow(static_cast<double>(n), 0.8);
+}
+
+// Work of one patch in microseconds (RequestCost): selection plus positions and output for one
+// pattern; the search plus a merged mesh for a decomposition (measured 3-5 us and 8-19 us a
+// face on this project's machine, the search about 10 ms).
+double patch_work(const ScannedPatch& p, int max_sides) {
+  const long long n = std::min<long long>(p.sides, max_sides);
+  const double faces = expected_faces(n, p.total);
+  double work = n >= 7 ? 10'000 + 12 * faces : 30 + 3 * faces;
+  if (p.alternatives) work *= 2;
+  return work;
+}
 
 }  // namespace
 
 double batch_cost(std::string_view body, long long max_total, std::size_t max_depth) {
   if (max_total <= 0) return 0;
   // Entries over the cap fail on their own (too_large) and cost little: count them at the cap.
-  BatchCostScan scan(max_total, max_depth);
+  RequestScan scan(max_total, max_depth);
   if (!nlohmann::json::sax_parse(body.begin(), body.end(), &scan)) return 0;
+  long double cost = 0;
+  for (const auto& e : scan.entries) cost += static_cast<long double>(e.total) * e.total;
   const long double unit = static_cast<long double>(max_total) * max_total;
-  return static_cast<double>(scan.cost() / unit);
+  return static_cast<double>(cost / unit);
+}
+
+RequestCost request_cost(std::string_view path, std::string_view body, const ApiConfig& config) {
+  RequestCost out;
+  out.work_us = 30;
+  RequestScan scan(config.limits.max_total, config.max_depth);
+  if (!nlohmann::json::sax_parse(body.begin(), body.end(), &scan)) return out;
+  out.deadline_ms = scan.deadline_ms;
+  const int max_sides = config.limits.max_sides;
+  if (path == "/v1/batch") {
+    double work = 0;
+    for (const auto& e : scan.entries) work += patch_work(e, max_sides);
+    out.work_us = std::max(out.work_us, work);
+    const auto n = static_cast<unsigned>(std::min<std::size_t>(scan.entries.size(), 1u << 16));
+    out.threads = std::max(1u, std::min(config.batch_threads, n));
+    return out;
+  }
+  ScannedPatch top = scan.top;
+  if (path == "/v1/alternatives") top.alternatives = false;  // the list is all it computes
+  out.work_us = std::max(out.work_us, patch_work(top, max_sides));
+  const long long n = std::min<long long>(top.sides, max_sides);
+  if (path != "/v1/alternatives" && expected_faces(n, top.total) >= 2048) out.threads = 2;
+  return out;
+}
+
+std::string limits_json(const ApiConfig& config, const RouteLimits& limits) {
+  nlohmann::ordered_json j = {
+      {"max_sides", config.limits.max_sides},    {"max_total", config.limits.max_total},
+      {"max_batch", config.max_batch},           {"batch_budget", limits.batch_budget},
+      {"max_body_bytes", limits.max_body_bytes}, {"deadline_seconds", limits.deadline_seconds}};
+  return dump(j);
 }
 
 bool is_json_media_type(std::string_view content_type) {
@@ -173,7 +275,7 @@ std::string Router::label(std::string_view method, std::string_view path) const 
   return "unmatched";
 }
 
-Response Router::dispatch(const HttpRequest& request) const {
+std::optional<Response> Router::precheck(const HttpRequest& request) const {
   const std::string_view method = effective_method(request.method);
   bool path_known = false;
   for (const auto& r : routes_) {
@@ -188,7 +290,7 @@ Response Router::dispatch(const HttpRequest& request) const {
               : "Content-Type " + request.content_type + " is not supported; send application/json",
           "Content-Type");
     }
-    return r.handler(request);
+    return std::nullopt;
   }
   if (path_known) {
     if (method == "OPTIONS") {
@@ -204,8 +306,17 @@ Response Router::dispatch(const HttpRequest& request) const {
         ErrorCode::kMethodNotAllowed,
         request.method + " is not allowed on " + request.path + " (allowed: " + allowed + ")");
   }
-  if (fallback_ && method == "GET") return fallback_(request);
+  if (fallback_ && method == "GET") return std::nullopt;
   return error_response(ErrorCode::kNotFound, "no route " + request.path);
+}
+
+Response Router::dispatch(const HttpRequest& request) const {
+  if (auto answer = precheck(request)) return std::move(*answer);
+  const std::string_view method = effective_method(request.method);
+  for (const auto& r : routes_) {
+    if (r.path == request.path && r.method == method) return r.handler(request);
+  }
+  return fallback_(request);  // precheck passed without a route: a GET with a fallback
 }
 
 Router make_api_router(const ApiConfig& config, const RouteLimits& limits) {
@@ -262,14 +373,25 @@ Router make_api_router(const ApiConfig& config, const RouteLimits& limits) {
     if (!query_format(request, false, error)) return error;
     return handle_patterns();
   });
-  router.add("GET", "/healthz", [](const HttpRequest&) {
+  // Both answers are fixed for the life of the router: built once.
+  const std::string limits_body = limits_json(config, limits);
+  router.add("GET", "/v1/limits", [limits_body](const HttpRequest& request) {
+    Response error;
+    if (!query_format(request, false, error)) return error;
     Response r;
-    r.body = R"({"status":"ok"})";
+    r.body = limits_body;
     return r;
   });
-  router.add("GET", "/openapi.json", [](const HttpRequest&) {
+  router.add("GET", "/healthz",
+             [health = R"({"status":"ok","limits":)" + limits_body + "}"](const HttpRequest&) {
+               Response r;
+               r.body = health;
+               return r;
+             });
+  auto document = std::make_shared<const std::string>(openapi_document(config, limits));
+  router.add("GET", "/openapi.json", [document](const HttpRequest&) {
     Response r;
-    r.body = openapi_document();
+    r.body = *document;
     return r;
   });
   return router;
