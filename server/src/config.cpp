@@ -89,10 +89,41 @@ const Setting kSettings[] = {
      [](ServerConfig& c, const std::string& v) {
        return set_int(c.threads, v, 1, 1024, "threads");
      }},
-    {"--max-compute", "QP_MAX_COMPUTE", "/v1 requests computing at once; others wait (default 4)",
+    {"--max-compute", "QP_MAX_COMPUTE",
+     "cores /v1 requests compute on at once (a request takes one per thread it runs); others "
+     "wait (default 4)",
      [](ServerConfig& c, const std::string& v) {
        return set_int(c.max_compute, v, 1, 1024, "max-compute");
      }},
+    {"--small-reserve", "QP_SMALL_RESERVE",
+     "of those, cores only small requests may use (at most max-compute - 1; default 1)",
+     [](ServerConfig& c, const std::string& v) {
+       return set_int(c.small_reserve, v, 0, 1023, "small-reserve");
+     }},
+    {"--small-cost", "QP_SMALL_COST",
+     "expected work in microseconds up to which a request is small: it goes first and never "
+     "waits behind a heavy one (default 25000)",
+     [](ServerConfig& c, const std::string& v) -> std::string {
+       try {
+         size_t used = 0;
+         const double us = std::stod(v, &used);
+         if (used == v.size() && std::isfinite(us) && us >= 0 && us <= 1e12) {
+           c.small_cost_us = us;
+           return {};
+         }
+       } catch (const std::exception&) {
+       }
+       return "small-cost must be a number of microseconds between 0 and 1e12, got '" + v + "'";
+     }},
+    {"--heavy-wait", "QP_HEAVY_WAIT",
+     "seconds after which a waiting heavy request goes before small ones (default 1)",
+     [](ServerConfig& c, const std::string& v) {
+       return set_seconds(c.heavy_wait, v, "heavy-wait");
+     }},
+    {"--deadline", "QP_DEADLINE",
+     "seconds a /v1 request may take from its arrival, waiting included, else 503 "
+     "deadline_exceeded; deadline_ms in a body may only shorten it (default 10)",
+     [](ServerConfig& c, const std::string& v) { return set_seconds(c.deadline, v, "deadline"); }},
     {"--max-body-bytes", "QP_MAX_BODY_BYTES", "largest request body, else 413 (default 1048576)",
      [](ServerConfig& c, const std::string& v) {
        return set_int(c.max_body_bytes, v, 64, 1LL << 30, "max-body-bytes");
@@ -187,10 +218,23 @@ std::string usage() {
       "usage: quadpatch-server [options]\n"
       "HTTP JSON service for pattern-based quadrangulation. Options (environment variable in\n"
       "brackets; flags win over the environment):\n";
+  // Help texts are wrapped at 100 columns, continued under their first line.
+  constexpr size_t kIndent = 53, kWidth = 100;
   for (const auto& s : kSettings) {
-    std::string left = std::string("  ") + s.flag + " VALUE [" + s.env + "]";
-    if (left.size() < 52) left.resize(52, ' ');
-    out += left + " " + s.help + "\n";
+    std::string line = std::string("  ") + s.flag + " VALUE [" + s.env + "]";
+    if (line.size() < kIndent - 1) line.resize(kIndent - 1, ' ');
+    std::stringstream words(s.help);
+    std::string word;
+    bool first = true;
+    while (words >> word) {
+      if (!first && line.size() + 1 + word.size() > kWidth) {
+        out += line + "\n";
+        line = std::string(kIndent - 1, ' ');
+      }
+      line += " " + word;
+      first = false;
+    }
+    out += line + "\n";
   }
   out += "  -h, --help                                         this text\n";
   return out;

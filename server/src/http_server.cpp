@@ -19,6 +19,8 @@
 
 #include "qp/api/errors.h"
 #include "qp/api/router.h"
+#include "qp/server/admission.h"
+#include "qp/server/compression.h"
 #include "qp/server/static_files.h"
 
 namespace qp::server {
@@ -34,6 +36,8 @@ struct RequestContext {
   std::string id;
   bool counted = false;  // metrics recorded (before the answer is written)
   double seconds = 0;
+  std::string content_type;  // the request's, as sent (see keep_headers_from_library)
+  bool accepts_gzip = false;
 };
 thread_local RequestContext t_request;
 
@@ -86,66 +90,56 @@ api::Response transport_error(int status, bool headers_read, const std::string& 
   return api::error_response(ErrorCode::kInternal, "internal error");
 }
 
-// Counts the requests computing now; acquire() waits for a free slot.
-// At most n holders at once, granted in arrival order: a released slot is handed straight to
-// the longest waiter (one wake-up, no barging), so under a burst no request waits through
-// more than its share of turns (a plain condition variable lets newcomers and arbitrary
-// waiters win, which shows as a long latency tail).
+// The backlog bind() listens with: cpp-httplib's own is 5, which a burst of new connections
+// overflows (the kernel caps this at net.core.somaxconn).
 constexpr int kListenBacklog = 1024;
 
-class ComputeSlots {
- public:
-  explicit ComputeSlots(unsigned n) : free_(n) {}
-  void acquire() {
-    std::unique_lock lock(mutex_);
-    if (free_ > 0 && waiting_.empty()) {
-      --free_;
-      return;
-    }
-    Waiter me;
-    waiting_.push_back(&me);
-    me.turn.wait(lock, [&me] { return me.granted; });
+// cpp-httplib acts on two request headers by itself, both against this service: it parses a
+// multipart/form-data body with its own parser (a body that is no valid multipart then reads
+// as a framing error, 400 malformed_json, where the route answers 415), and it compresses
+// answers with Brotli at quality 11 for a client that accepts br (seconds for a large mesh).
+// The server keeps both headers (RequestContext) and takes them from the library's view: the
+// body is read as bytes, the router refuses the type, and compression is ours (set_body).
+// The Request is a non-const local of the library's connection loop, handed to the hooks as
+// const; nothing but these hooks reads the two headers.
+void keep_headers_from_library(const httplib::Request& req) {
+  auto& headers = const_cast<httplib::Headers&>(req.headers);
+  if (req.is_multipart_form_data()) headers.erase("Content-Type");
+  headers.erase("Accept-Encoding");  // the multimap compares keys case-insensitively
+}
+
+std::string all_values(const httplib::Request& req, const char* name) {
+  std::string out;
+  auto range = req.headers.equal_range(name);
+  for (auto it = range.first; it != range.second; ++it) {
+    out += (out.empty() ? "" : ",") + it->second;
   }
-  void release() {
-    std::lock_guard lock(mutex_);
-    if (waiting_.empty()) {
-      ++free_;
-      return;
-    }
-    Waiter* next = waiting_.front();
-    waiting_.pop_front();
-    next->granted = true;
-    next->turn.notify_one();  // under the lock: `next` lives on its waiter's stack
-  }
-
- private:
-  struct Waiter {
-    std::condition_variable turn;
-    bool granted = false;
-  };
-  std::mutex mutex_;
-  std::deque<Waiter*> waiting_;
-  unsigned free_;
-};
-
-class SlotGuard {
- public:
-  explicit SlotGuard(ComputeSlots& slots) : slots_(slots) { slots_.acquire(); }
-  ~SlotGuard() { slots_.release(); }
-  SlotGuard(const SlotGuard&) = delete;
-  SlotGuard& operator=(const SlotGuard&) = delete;
-
- private:
-  ComputeSlots& slots_;
-};
+  return out;
+}
 
 }  // namespace
+
+AdmissionConfig admission_config(const ServerConfig& c) {
+  AdmissionConfig a;
+  a.cores = c.max_compute;
+  a.small_reserved = c.small_reserve;
+  a.small_cost_us = c.small_cost_us;
+  a.heavy_wait = c.heavy_wait;
+  return a;
+}
+
+api::RouteLimits route_limits(const ServerConfig& c) {
+  api::RouteLimits limits = c.routes;
+  limits.max_body_bytes = c.max_body_bytes;
+  limits.deadline_seconds = std::chrono::duration<double>(c.deadline).count();
+  return limits;
+}
 
 struct HttpServer::Impl {
   ServerConfig config;
   api::Router router;
   Metrics metrics;
-  ComputeSlots compute_slots;
+  Admission admission;
   httplib::Server svr;
   std::string id_prefix;
   std::atomic<std::uint64_t> next_id{0};
@@ -155,8 +149,8 @@ struct HttpServer::Impl {
 
   explicit Impl(ServerConfig c)
       : config(std::move(c)),
-        router(api::make_api_router(config.api, config.routes)),
-        compute_slots(config.max_compute) {
+        router(api::make_api_router(config.api, route_limits(config))),
+        admission(admission_config(config)) {
     std::random_device rd;
     std::ostringstream prefix;
     prefix << std::hex << (rd() & 0xffffffu);
@@ -181,7 +175,8 @@ struct HttpServer::Impl {
   void add_server_routes() {
     router.add("GET", "/metrics", [this](const api::HttpRequest&) {
       api::Response r;
-      r.body = metrics.render() + render_cache_metrics(config.api.selection_cache.get());
+      r.body = metrics.render() + render_admission_metrics(admission.snapshot()) +
+               render_cache_metrics(config.api.selection_cache.get());
       r.content_type = "text/plain; version=0.0.4; charset=utf-8";
       return r;
     });
@@ -201,20 +196,61 @@ struct HttpServer::Impl {
     });
   }
 
+  // An answer, and the Retry-After it needs (0 = none).
+  struct Answer {
+    api::Response response;
+    int retry_after = 0;
+  };
+
+  // A compute request: priced, admitted in its lane within its deadline, then run.
+  Answer compute(const api::HttpRequest& request) {
+    const api::RequestCost cost = api::request_cost(request.path, request.body, config.api);
+    // The deadline runs from the request's arrival: reading the body and waiting count.
+    auto budget = std::chrono::duration_cast<Clock::duration>(config.deadline);
+    if (cost.deadline_ms > 0 &&
+        cost.deadline_ms < std::chrono::duration<double, std::milli>(budget).count()) {
+      budget = std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double, std::milli>(cost.deadline_ms));
+    }
+    const Deadline deadline(t_request.start + budget);
+    const Lane lane = admission.lane_for(cost.work_us);
+    Admission::Outcome admitted = admission.acquire(lane, cost.threads, cost.work_us, deadline);
+    metrics.admission_waited(lane, admitted.waited_seconds, admitted.ticket.has_value());
+    Answer out;
+    if (!admitted.ticket) {
+      metrics.deadline_exceeded("queue");
+      out.response = api::error_response(ErrorCode::kDeadlineExceeded,
+                                         deadline_error("the wait for free cores").message);
+    } else {
+      out.response = router.dispatch(request);
+      admitted.ticket.reset();
+      if (out.response.status == 503) metrics.deadline_exceeded("compute");
+    }
+    if (out.response.status == 503) out.retry_after = admission.retry_after_seconds(lane);
+    return out;
+  }
+
   void handle(const httplib::Request& req, httplib::Response& res, std::string_view body) {
     api::HttpRequest request;
     request.method = req.method;
     request.path = req.path;
     for (const auto& [k, v] : req.params) request.query.emplace(k, v);
-    request.content_type = req.get_header_value("Content-Type");
+    request.content_type = t_request.content_type;
     request.body = body;
-    // The geometry routes wait for a compute slot; health, metrics and files never do.
-    std::optional<SlotGuard> slot;
-    if (req.method == "POST" && req.path.rfind("/v1/", 0) == 0) slot.emplace(compute_slots);
-    api::Response out = router.dispatch(request);
-    slot.reset();
+    // The geometry routes are admitted (admission.h); health, metrics and files never wait.
+    // Routing errors (404, 405, 415) are answered without pricing or waiting.
+    Answer answer;
+    if (auto early = router.precheck(request)) {
+      answer.response = std::move(*early);
+    } else if (req.method == "POST" && req.path.rfind("/v1/", 0) == 0) {
+      answer = compute(request);
+    } else {
+      answer.response = router.dispatch(request);
+    }
+    api::Response& out = answer.response;
     res.status = out.status;
     if (out.status != 204) set_body(res, out);
+    if (answer.retry_after > 0) res.set_header("Retry-After", std::to_string(answer.retry_after));
     if (out.status == 405 || req.method == "OPTIONS") {
       res.set_header("Allow", join(router.allowed_methods(req.path)));
     }
@@ -232,15 +268,14 @@ struct HttpServer::Impl {
     set_body(res, out);
   }
 
-  // Debian's cpp-httplib is built with Brotli and compresses (at quality 11) every body whose
-  // type is exactly application/json or image/svg+xml when the client accepts br, which every
-  // browser does: a 10,000-face result then takes seconds to compress. The same types with
-  // their (standard) charset parameter are not compressed.
+  // The body and its Content-Type, gzip-compressed (zlib's fastest level) when it is text of
+  // at least kCompressMinBytes and the client accepts gzip. cpp-httplib's own compression
+  // never runs (keep_headers_from_library hides Accept-Encoding from it).
+  // JSON and SVG carry their (standard) charset parameter.
   // The body is moved, not copied (this cpp-httplib has no set_content for an rvalue): a
   // batch answer is about a megabyte.
   static void set_body(httplib::Response& res, api::Response& out) {
     const std::string& type = out.content_type;
-    res.body = std::move(out.body);
     auto old = res.headers.equal_range("Content-Type");
     res.headers.erase(old.first, old.second);
     if (type == "application/json" || type == "image/svg+xml") {
@@ -248,6 +283,17 @@ struct HttpServer::Impl {
     } else {
       res.set_header("Content-Type", type);
     }
+    if (out.body.size() >= kCompressMinBytes && compressible_type(type)) {
+      res.set_header("Vary", "Accept-Encoding");
+      if (t_request.accepts_gzip) {
+        if (auto packed = gzip(out.body, 1)) {
+          res.body = std::move(*packed);
+          res.set_header("Content-Encoding", "gzip");
+          return;
+        }
+      }
+    }
+    res.body = std::move(out.body);
   }
 
   void configure() {
@@ -278,6 +324,9 @@ struct HttpServer::Impl {
       t_request.id =
           valid_client_id(client_id) ? client_id : id_prefix + "-" + std::to_string(++next_id);
       metrics.request_started();
+      t_request.content_type = req.get_header_value("Content-Type");
+      t_request.accepts_gzip = accepts_gzip(all_values(req, "Accept-Encoding"));
+      keep_headers_from_library(req);
       // Without Content-Length or chunked framing a request has no body (RFC 9112 6.3), but
       // cpp-httplib would wait for one until the read timeout: answer it now, bodiless.
       if (method_takes_body(req.method) && !req.has_header("Content-Length") &&

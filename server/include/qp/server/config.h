@@ -17,9 +17,17 @@ struct ServerConfig {
   std::string host = "127.0.0.1";
   int port = 8080;         ///< 0 = any free port
   unsigned threads = 128;  ///< HTTP worker threads (one per open connection)
-  /// Requests computing at once (/v1/* POSTs); the others wait. Bounds CPU and memory (a
-  /// request of 2000 edges peaks near 200 MB) independently of the connection count.
+  /// Cores the compute requests (/v1/* POSTs) may use at once: a request takes as many as it
+  /// runs threads (a batch's workers, a two-thread positions solve); the others wait. Bounds
+  /// CPU and memory (a request of 2000 edges peaks near 200 MB) independently of the
+  /// connection count. See admission.h for the lanes.
   unsigned max_compute = 4;
+  unsigned small_reserve = 1;  ///< cores only small requests may take (capped at max_compute - 1)
+  double small_cost_us = 25'000;  ///< expected work (us) up to which a request is small
+  std::chrono::milliseconds heavy_wait{1000};  ///< a heavy request waiting this long goes first
+  /// Each /v1 request must be answered within this (from its arrival, the wait for cores
+  /// included), else 503 deadline_exceeded; its `deadline_ms` may only shorten it.
+  std::chrono::milliseconds deadline{10'000};
   std::size_t max_body_bytes = 1 << 20;
   std::chrono::milliseconds read_timeout{5000};
   std::chrono::milliseconds write_timeout{5000};
@@ -40,9 +48,11 @@ struct ConfigOutcome {
 };
 
 /// Reads the environment through `getenv` (PORT, QP_HOST, QP_THREADS, QP_MAX_COMPUTE,
-/// QP_MAX_BODY_BYTES, QP_MAX_TOTAL, QP_MAX_SIDES, QP_MAX_BATCH, QP_BATCH_THREADS, QP_READ_TIMEOUT,
-/// QP_BATCH_BUDGET, QP_WRITE_TIMEOUT, QP_STATIC_DIR, QP_CORS_ORIGINS, SPDLOG_LEVEL), then the flags
-/// in `args` (argv without the program name). Flags win over the environment. Never exits.
+/// QP_SMALL_RESERVE, QP_SMALL_COST, QP_HEAVY_WAIT, QP_DEADLINE, QP_MAX_BODY_BYTES, QP_MAX_TOTAL,
+/// QP_MAX_SIDES, QP_MAX_BATCH, QP_CACHE_SIZE, QP_BATCH_THREADS, QP_BATCH_BUDGET,
+/// QP_READ_TIMEOUT, QP_WRITE_TIMEOUT, QP_KEEP_ALIVE_TIMEOUT, QP_KEEP_ALIVE_MAX, QP_STATIC_DIR,
+/// QP_CORS_ORIGINS, SPDLOG_LEVEL), then the flags in `args` (argv without the program name).
+/// Flags win over the environment. Never exits.
 ConfigOutcome parse_config(const std::vector<std::string>& args,
                            const std::function<const char*(const char*)>& getenv);
 
