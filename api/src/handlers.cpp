@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "qp/api/errors.h"
 #include "qp/api/formats.h"
@@ -66,13 +66,20 @@ Deadline effective_deadline(const RequestContext& context, const std::optional<l
   return context.deadline.earliest(Deadline(context.received + std::chrono::milliseconds(*ms)));
 }
 
+// Threads a positions solve may use: the core's default, or at most the granted cores.
+int position_threads(const RequestContext& context) {
+  const int fallback = QuadrangulateOptions{}.position_threads;
+  return context.cores == 0 ? fallback : std::min<int>(fallback, static_cast<int>(context.cores));
+}
+
 QuadrangulateOptions options_for(const ResultParams& p, const ApiConfig& config,
-                                 const Deadline& deadline) {
+                                 const Deadline& deadline, int threads) {
   QuadrangulateOptions opts;
   opts.limits = config.limits;
   opts.boundary = p.boundary;
   opts.selection_cache = config.selection_cache.get();
   opts.deadline = deadline;
+  opts.position_threads = threads;
   return opts;
 }
 
@@ -130,8 +137,9 @@ Response respond(const Quadrangulation& q, const ResultParams& p, const PatternC
 
 // The mesh of a checked choice and its extras.
 Response respond_with_choice(const ResultParams& p, const PatternChoice& choice,
-                             const ApiConfig& config, const Deadline& deadline, Format format) {
-  auto q = realise(p.sides, choice, options_for(p, config, deadline));
+                             const ApiConfig& config, const Deadline& deadline, int threads,
+                             Format format) {
+  auto q = realise(p.sides, choice, options_for(p, config, deadline, threads));
   if (!q) return from_error(q.error());
   return respond(*q, p, &choice, nullptr, config, deadline, format);
 }
@@ -139,9 +147,9 @@ Response respond_with_choice(const ResultParams& p, const PatternChoice& choice,
 // /v1/quadrangulate (and each batch entry): an explicit pattern, else the default selection,
 // else (above six sides) the best decomposition.
 Response compute_result(const ResultParams& p, const ApiConfig& config, const Deadline& deadline,
-                        Format format) {
+                        int threads, Format format) {
   if (deadline.expired()) return from_error(deadline_error("the queue"));
-  if (p.pattern) return respond_with_choice(p, *p.pattern, config, deadline, format);
+  if (p.pattern) return respond_with_choice(p, *p.pattern, config, deadline, threads, format);
   if (patterns_for(static_cast<int>(p.sides.size())).empty()) {
     DecomposeOptions decompose_options;
     decompose_options.deadline = deadline;
@@ -151,20 +159,21 @@ Response compute_result(const ResultParams& p, const ApiConfig& config, const De
       return from_error(
           make_error(ErrorCode::kNoPattern, "no decomposition found for these sides", "sides"));
     }
-    auto q = realise(p.sides, candidates.front(), options_for(p, config, deadline));
+    auto q = realise(p.sides, candidates.front(), options_for(p, config, deadline, threads));
     if (!q) return from_error(q.error());
     return respond(*q, p, nullptr, &candidates, config, deadline, format);
   }
   auto selected = select_default(p.sides, config.limits, config.selection_cache.get());
   if (!selected) return from_error(selected.error());
-  return respond_with_choice(p, *selected, config, deadline, format);
+  return respond_with_choice(p, *selected, config, deadline, threads, format);
 }
 
 Response quadrangulate_json(const json& body, const ApiConfig& config, Format format,
                             const RequestContext& context) {
   auto p = parse_quadrangulate(body, config);
   if (!p) return from_error(p.error());
-  return compute_result(*p, config, effective_deadline(context, p->deadline_ms), format);
+  return compute_result(*p, config, effective_deadline(context, p->deadline_ms),
+                        position_threads(context), format);
 }
 
 }  // namespace
@@ -205,7 +214,8 @@ Response handle_adjust(std::string_view body, const ApiConfig& config, Format fo
   const ResultParams& q = p->result;
   auto next = adjust(q.sides, *q.pattern, p->variable, p->direction);
   if (!next) return from_error(next.error());
-  return respond_with_choice(q, *next, config, effective_deadline(context, q.deadline_ms), format);
+  return respond_with_choice(q, *next, config, effective_deadline(context, q.deadline_ms),
+                             position_threads(context), format);
 }
 
 Response handle_transfer(std::string_view body, const ApiConfig& config, Format format,
@@ -215,7 +225,8 @@ Response handle_transfer(std::string_view body, const ApiConfig& config, Format 
   const ResultParams& q = p->result;
   auto next = transfer(q.sides, *q.pattern, p->from, p->to);
   if (!next) return from_error(next.error());
-  return respond_with_choice(q, *next, config, effective_deadline(context, q.deadline_ms), format);
+  return respond_with_choice(q, *next, config, effective_deadline(context, q.deadline_ms),
+                             position_threads(context), format);
 }
 
 Response handle_batch(std::string_view body, const ApiConfig& config,
@@ -228,9 +239,10 @@ Response handle_batch(std::string_view body, const ApiConfig& config,
   const json& reqs = *p->requests;
   RequestContext entry_context = context;
   entry_context.deadline = effective_deadline(context, p->deadline_ms);
+  entry_context.cores = 1;  // each worker solves its entries on its own thread
   std::vector<std::string> parts(reqs.size());
   std::atomic<size_t> next{0};
-  auto work = [&] {
+  const std::function<void()> work = [&] {
     for (size_t i = next++; i < reqs.size(); i = next++) {
       const json& r = reqs[i];
       try {
@@ -247,12 +259,16 @@ Response handle_batch(std::string_view body, const ApiConfig& config,
       }
     }
   };
-  const unsigned threads =
-      std::max(1u, std::min<unsigned>(config.batch_threads, static_cast<unsigned>(reqs.size())));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  // This thread plus helpers from the shared pool: at most batch_threads, the granted cores
+  // and one per entry.
+  unsigned threads = std::min<unsigned>(config.batch_threads, static_cast<unsigned>(reqs.size()));
+  if (context.cores > 0) threads = std::min(threads, context.cores);
+  threads = std::max(1u, threads);
+  if (config.workers && threads > 1) {
+    config.workers->run(work, threads - 1);
+  } else {
+    work();
+  }
   // Results are already serialised; splice them instead of re-parsing.
   size_t size = 16;
   for (const auto& part : parts) size += part.size() + 1;

@@ -133,6 +133,12 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
   const ojson variables = {{"type", "object"},
                            {"additionalProperties", {{"type", "integer"}, {"minimum", 0}}}};
   const ojson nullable_integer = {{"type", "integer"}, {"nullable", true}};
+  const ojson deadline_ms = {
+      {"type", "integer"},
+      {"minimum", 1},
+      {"description",
+       "milliseconds from the request's arrival within which it must be answered, else 503 "
+       "deadline_exceeded; may only shorten the server's deadline (GET /v1/limits)"}};
   const ojson nullable_number = {{"type", "number"}, {"nullable", true}};
   ojson s = ojson::object();
   s["Error"] = error_schema({});
@@ -157,9 +163,10 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                                       {"pattern", schema_ref("PatternChoice")},
                                       {"boundary", schema_ref("Boundary")},
                                       {"alternatives", kBoolean},
-                                      {"controls", kBoolean}},
+                                      {"controls", kBoolean},
+                                      {"deadline_ms", deadline_ms}},
                                      {"sides"});
-  s["AlternativesRequest"] = object({{"sides", sides}}, {"sides"});
+  s["AlternativesRequest"] = object({{"sides", sides}, {"deadline_ms", deadline_ms}}, {"sides"});
   s["AdjustRequest"] =
       object({{"sides", sides},
               {"pattern", schema_ref("PatternChoice")},
@@ -167,7 +174,8 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
               {"direction", {{"type", "string"}, {"enum", {"increase", "decrease"}}}},
               {"boundary", schema_ref("Boundary")},
               {"alternatives", kBoolean},
-              {"controls", kBoolean}},
+              {"controls", kBoolean},
+              {"deadline_ms", deadline_ms}},
              {"sides", "pattern", "variable", "direction"});
   s["TransferRequest"] = object({{"sides", sides},
                                  {"pattern", schema_ref("PatternChoice")},
@@ -175,11 +183,12 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                                  {"to", kString},
                                  {"boundary", schema_ref("Boundary")},
                                  {"alternatives", kBoolean},
-                                 {"controls", kBoolean}},
+                                 {"controls", kBoolean},
+                                 {"deadline_ms", deadline_ms}},
                                 {"sides", "pattern", "from", "to"});
   ojson requests = array_of(schema_ref("QuadrangulateRequest"));
   requests["maxItems"] = config.max_batch;
-  s["BatchRequest"] = object({{"requests", requests}}, {"requests"});
+  s["BatchRequest"] = object({{"requests", requests}, {"deadline_ms", deadline_ms}}, {"requests"});
 
   // Answers.
   s["ChosenPattern"] = object({{"id", kInteger},

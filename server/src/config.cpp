@@ -151,7 +151,9 @@ const Setting kSettings[] = {
        }
        return e;
      }},
-    {"--batch-threads", "QP_BATCH_THREADS", "threads computing one batch (default 2)",
+    {"--batch-threads", "QP_BATCH_THREADS",
+     "most threads computing one batch: its own and helpers from one pool of batch-threads - 1 "
+     "shared by all batches (default 2)",
      [](ServerConfig& c, const std::string& v) {
        return set_int(c.api.batch_threads, v, 1, 256, "batch-threads");
      }},
@@ -289,6 +291,8 @@ ConfigOutcome parse_config(const std::vector<std::string>& args,
       return out;
     }
   }
+  // One pool of batch helpers for the whole server, sized by the final --batch-threads.
+  out.config.api.workers = std::make_shared<api::WorkerPool>(out.config.api.batch_threads - 1);
   return out;
 }
 

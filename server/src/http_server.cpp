@@ -203,10 +203,11 @@ struct HttpServer::Impl {
   };
 
   // A compute request: priced, admitted in its lane within its deadline, then run.
-  Answer compute(const api::HttpRequest& request) {
+  Answer compute(api::HttpRequest& request) {
     const api::RequestCost cost = api::request_cost(request.path, request.body, config.api);
     // The deadline runs from the request's arrival: reading the body and waiting count.
-    auto budget = std::chrono::duration_cast<Clock::duration>(config.deadline);
+    const auto server_budget = std::chrono::duration_cast<Clock::duration>(config.deadline);
+    auto budget = server_budget;
     if (cost.deadline_ms > 0 &&
         cost.deadline_ms < std::chrono::duration<double, std::milli>(budget).count()) {
       budget = std::chrono::duration_cast<Clock::duration>(
@@ -222,6 +223,11 @@ struct HttpServer::Impl {
       out.response = api::error_response(ErrorCode::kDeadlineExceeded,
                                          deadline_error("the wait for free cores").message);
     } else {
+      // The handler applies the body's deadline_ms itself (from the same arrival time) and
+      // runs no more threads than the cores granted.
+      request.context.received = t_request.start;
+      request.context.deadline = Deadline(t_request.start + server_budget);
+      request.context.cores = admitted.ticket->cores();
       out.response = router.dispatch(request);
       admitted.ticket.reset();
       if (out.response.status == 503) metrics.deadline_exceeded("compute");

@@ -161,7 +161,115 @@ TEST(Router, fallback_serves_unmatched_gets_only) {
   EXPECT_EQ(r.dispatch(get("/index.html")).body, "file /index.html");
   EXPECT_EQ(r.label("GET", "/index.html"), "static");
   EXPECT_EQ(r.dispatch(post("/index.html", "{}")).status, 404);
-  EXPECT_EQ(r.dispatch(get("/healthz")).body, R"({"status":"ok"})");
+  EXPECT_EQ(json::parse(r.dispatch(get("/healthz")).body)["status"], "ok");
+}
+
+TEST(Router, precheck_answers_routing_errors_without_the_body) {
+  // A body that would not parse: precheck never looks at it.
+  EXPECT_FALSE(router().precheck(post("/v1/quadrangulate", "{not json")).has_value());
+  EXPECT_FALSE(router().precheck(get("/healthz")).has_value());
+  const auto media = router().precheck(post("/v1/batch", "{}", "multipart/form-data; boundary=x"));
+  ASSERT_TRUE(media.has_value());
+  EXPECT_EQ(media->status, 415);
+  EXPECT_EQ(code_of(*media), "unsupported_media_type");
+  const auto missing = router().precheck(post("/v2/nothing", "{}"));
+  ASSERT_TRUE(missing.has_value());
+  EXPECT_EQ(missing->status, 404);
+  const auto method = router().precheck(get("/v1/adjust"));
+  ASSERT_TRUE(method.has_value());
+  EXPECT_EQ(method->status, 405);
+  HttpRequest options = get("/v1/adjust");
+  options.method = "OPTIONS";
+  EXPECT_EQ(router().precheck(options)->status, 204);
+  // dispatch gives the same answers.
+  EXPECT_EQ(router().dispatch(post("/v1/batch", "{}", "multipart/form-data; boundary=x")).body,
+            media->body);
+}
+
+TEST(Router, limits_route_and_health_state_the_configured_limits) {
+  qp::api::ApiConfig config;
+  config.limits.max_sides = 12;
+  config.limits.max_total = 900;
+  config.max_batch = 17;
+  qp::api::RouteLimits limits;
+  limits.batch_budget = 2.5;
+  limits.max_body_bytes = 4096;
+  limits.deadline_seconds = 1.5;
+  const qp::api::Router r = qp::api::make_api_router(config, limits);
+  const json expected = {{"max_sides", 12},        {"max_total", 900},
+                         {"max_batch", 17},        {"batch_budget", 2.5},
+                         {"max_body_bytes", 4096}, {"deadline_seconds", 1.5}};
+  const Response answer = r.dispatch(get("/v1/limits"));
+  ASSERT_EQ(answer.status, 200);
+  EXPECT_EQ(json::parse(answer.body), expected);
+  const json health = json::parse(r.dispatch(get("/healthz")).body);
+  EXPECT_EQ(health["status"], "ok");
+  EXPECT_EQ(health["limits"], expected);
+  // The document carries the configured side cap.
+  const json doc = json::parse(r.dispatch(get("/openapi.json")).body);
+  EXPECT_EQ(doc["components"]["schemas"]["QuadrangulateRequest"]["properties"]["sides"]["maxItems"],
+            12);
+}
+
+TEST(RequestCost, prices_patches_decompositions_alternatives_and_batches) {
+  const qp::api::ApiConfig config;
+  auto cost = [&](const char* path, const char* body) {
+    return qp::api::request_cost(path, body, config);
+  };
+  const auto small = cost("/v1/quadrangulate", R"({"sides":[8,6,4,10]})");
+  EXPECT_LT(small.work_us, 1000);
+  EXPECT_EQ(small.threads, 1u);
+  EXPECT_EQ(small.deadline_ms, 0);
+  // Cost grows with the square of the total; a large patch is solved on two threads.
+  const auto large = cost("/v1/quadrangulate", R"({"sides":[100,100,100,100]})");
+  EXPECT_GT(large.work_us, 100 * small.work_us);
+  EXPECT_EQ(large.threads, 2u);
+  // A decomposition (seven sides and more) costs more than one pattern of the same total.
+  const auto seven = cost("/v1/quadrangulate", R"({"sides":[4,4,4,4,4,4,4]})");
+  const auto four = cost("/v1/quadrangulate", R"({"sides":[7,7,7,7]})");
+  EXPECT_GT(seven.work_us, 10 * four.work_us);
+  // The alternatives list doubles a result's cost.
+  EXPECT_DOUBLE_EQ(
+      cost("/v1/quadrangulate", R"({"sides":[100,100,100,100],"alternatives":true})").work_us,
+      2 * large.work_us);
+  // A batch is the sum of its entries, with one thread per entry up to batch_threads.
+  const auto batch = cost(
+      "/v1/batch",
+      R"({"requests":[{"sides":[100,100,100,100]},{"sides":[8,6,4,10]},{"sides":[8,6,4,10],"alternatives":true}]})");
+  EXPECT_DOUBLE_EQ(batch.work_us, large.work_us + 3 * small.work_us);
+  EXPECT_EQ(batch.threads, config.batch_threads);
+  EXPECT_EQ(cost("/v1/batch", R"({"requests":[{"sides":[8,6,4,10]}]})").threads, 1u);
+  // The heaviest request the default limits allow is thousands of times a small one.
+  const auto heavy = cost("/v1/quadrangulate",
+                          R"({"sides":[125,125,125,125,125,125,125,125,125,125,125,125,125,125,)"
+                          R"(125,125]})");
+  EXPECT_GT(heavy.work_us, 500'000);
+  // Sides over the cap count at the cap.
+  EXPECT_DOUBLE_EQ(cost("/v1/quadrangulate", R"({"sides":[99999999,1]})").work_us,
+                   cost("/v1/quadrangulate", R"({"sides":[2000,1]})").work_us);
+}
+
+TEST(RequestCost, reads_a_positive_top_level_deadline_only) {
+  const qp::api::ApiConfig config;
+  auto deadline = [&](const char* body) {
+    return qp::api::request_cost("/v1/quadrangulate", body, config).deadline_ms;
+  };
+  EXPECT_EQ(deadline(R"({"sides":[8,6,4,10],"deadline_ms":250})"), 250);
+  EXPECT_EQ(deadline(R"({"deadline_ms":12.5,"sides":[8,6,4,10]})"), 12.5);
+  EXPECT_EQ(deadline(R"({"sides":[8,6,4,10],"deadline_ms":0})"), 0);
+  EXPECT_EQ(deadline(R"({"sides":[8,6,4,10],"deadline_ms":-3})"), 0);
+  EXPECT_EQ(deadline(R"({"sides":[8,6,4,10],"deadline_ms":"250"})"), 0);
+  EXPECT_EQ(deadline(R"({"sides":[8,6,4,10],"pattern":{"deadline_ms":250}})"), 0);
+  EXPECT_EQ(
+      qp::api::request_cost(
+          "/v1/batch", R"({"requests":[{"sides":[2,2],"deadline_ms":5}],"deadline_ms":40})", config)
+          .deadline_ms,
+      40);
+  // A body that does not scan costs the minimum and has no deadline.
+  const auto broken = qp::api::request_cost("/v1/quadrangulate", R"({"sides":[8,6)", config);
+  EXPECT_EQ(broken.deadline_ms, 0);
+  EXPECT_EQ(broken.threads, 1u);
+  EXPECT_LT(broken.work_us, 100);
 }
 
 TEST(BatchBudget, counts_squared_totals_in_units_of_the_largest_request) {

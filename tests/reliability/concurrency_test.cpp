@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <functional>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -92,6 +94,7 @@ TEST(Concurrency, threaded_batch_equals_one_thread_batch) {
   ApiConfig one, many;
   one.batch_threads = 1;
   many.batch_threads = 4;
+  many.workers = std::make_shared<qp::api::WorkerPool>(3);  // shared by the three batches
   const Response serial = qp::api::handle_batch(body, one);
   ASSERT_EQ(serial.status, 200);
   std::vector<Response> parallel(3);
@@ -102,6 +105,41 @@ TEST(Concurrency, threaded_batch_equals_one_thread_batch) {
     EXPECT_EQ(r.status, 200);
     EXPECT_EQ(r.body, serial.body);
   }
+  EXPECT_LE(many.workers->started(), 3u);
+}
+
+// Many callers share a pool of two helpers: every index of every run is done exactly once,
+// the pool never holds more threads than its capacity, and a run returns only after the
+// helpers inside it are out (its task lives on the caller's stack: ASan and TSan would see a
+// helper touching it late).
+TEST(Concurrency, worker_pool_is_shared_bounded_and_exact) {
+  qp::api::WorkerPool pool(2);
+  constexpr int kCallers = 8, kRuns = 20, kItems = 64;
+  std::vector<std::thread> callers;
+  std::atomic<int> wrong{0};
+  for (int c = 0; c < kCallers; ++c) {
+    callers.emplace_back([&, c] {
+      for (int run = 0; run < kRuns; ++run) {
+        std::vector<std::atomic<int>> done(kItems);
+        std::atomic<int> next{0};
+        const std::function<void()> task = [&] {
+          for (int i = next++; i < kItems; i = next++) done[i] += 1;
+        };
+        pool.run(task, (c + run) % 4);  // 0..3 helpers asked, at most 2 given
+        for (auto& d : done) wrong += d.load() != 1;
+      }
+    });
+  }
+  for (auto& t : callers) t.join();
+  EXPECT_EQ(wrong.load(), 0);
+  EXPECT_LE(pool.started(), 2u);
+  EXPECT_EQ(pool.capacity(), 2u);
+  // A pool of none runs everything on the caller.
+  qp::api::WorkerPool none(0);
+  int count = 0;
+  none.run([&] { ++count; }, 3);
+  EXPECT_EQ(count, 1);
+  EXPECT_EQ(none.started(), 0u);
 }
 
 }  // namespace

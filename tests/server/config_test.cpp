@@ -60,6 +60,11 @@ TEST(ServerConfig, bad_values_are_errors_not_exits) {
                                                                 {"--read-timeout", "nan"},
                                                                 {"--log-level", "loud"},
                                                                 {"--max-sides", "1"},
+                                                                {"--deadline", "0"},
+                                                                {"--deadline", "soon"},
+                                                                {"--small-cost", "-1"},
+                                                                {"--small-reserve", "x"},
+                                                                {"--heavy-wait", "0"},
                                                                 {"--bogus", "1"},
                                                                 {"positional"}}) {
     auto out = parse_config(args, env({}));
@@ -73,10 +78,32 @@ TEST(ServerConfig, help_lists_every_flag) {
   EXPECT_TRUE(parse_config({"--help"}, env({})).help);
   EXPECT_TRUE(parse_config({"-h"}, env({})).help);
   const std::string text = qp::server::usage();
-  for (const char* flag :
-       {"--host", "--port", "--threads", "--max-body-bytes", "--max-total", "--max-sides",
-        "--max-batch", "--read-timeout", "--write-timeout", "--log-level", "--static-dir",
-        "--cors-origins", "PORT", "SPDLOG_LEVEL"}) {
+  for (const char* flag : {"--host",
+                           "--port",
+                           "--threads",
+                           "--max-body-bytes",
+                           "--max-total",
+                           "--max-sides",
+                           "--max-batch",
+                           "--read-timeout",
+                           "--write-timeout",
+                           "--log-level",
+                           "--static-dir",
+                           "--cors-origins",
+                           "--max-compute",
+                           "--small-reserve",
+                           "--small-cost",
+                           "--heavy-wait",
+                           "--deadline",
+                           "--batch-threads",
+                           "--batch-budget",
+                           "--cache-size",
+                           "--keep-alive-timeout",
+                           "--keep-alive-max",
+                           "PORT",
+                           "QP_DEADLINE",
+                           "QP_SMALL_COST",
+                           "SPDLOG_LEVEL"}) {
     EXPECT_NE(text.find(flag), std::string::npos) << flag;
   }
 }
@@ -98,6 +125,39 @@ TEST(ServerConfig, cache_size_sets_or_turns_off_the_selection_cache) {
   EXPECT_FALSE(off.config.api.selection_cache);
   EXPECT_FALSE(parse_config({"--cache-size", "-1"}, env({})).error.empty());
   EXPECT_FALSE(parse_config({"--cache-size", "lots"}, env({})).error.empty());
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ServerConfig, deadline_and_admission_settings) {
+  auto def = parse_config({}, env({}));
+  ASSERT_TRUE(def.error.empty()) << def.error;
+  EXPECT_EQ(def.config.deadline.count(), 10'000);
+  EXPECT_EQ(def.config.max_compute, 4u);
+  EXPECT_EQ(def.config.small_reserve, 1u);
+  EXPECT_EQ(def.config.small_cost_us, 25'000);
+  EXPECT_EQ(def.config.heavy_wait.count(), 1000);
+  auto set = parse_config({"--deadline", "2.5", "--small-cost=500", "--heavy-wait", "0.2"},
+                          env({{"QP_DEADLINE", "30"}, {"QP_SMALL_RESERVE", "2"}}));
+  ASSERT_TRUE(set.error.empty()) << set.error;
+  EXPECT_EQ(set.config.deadline.count(), 2500);  // the flag wins over QP_DEADLINE
+  EXPECT_EQ(set.config.small_reserve, 2u);
+  EXPECT_EQ(set.config.small_cost_us, 500);
+  EXPECT_EQ(set.config.heavy_wait.count(), 200);
+}
+
+TEST(ServerConfig, batch_threads_size_one_shared_pool) {
+  auto def = parse_config({}, env({}));
+  ASSERT_TRUE(def.config.api.workers);
+  EXPECT_EQ(def.config.api.workers->capacity(), 1u);  // two threads a batch: itself + one
+  auto four = parse_config({"--batch-threads", "4"}, env({}));
+  ASSERT_TRUE(four.config.api.workers);
+  EXPECT_EQ(four.config.api.workers->capacity(), 3u);
+  // Copies of the config (one per route) share the pool.
+  qp::api::ApiConfig copy = four.config.api;
+  EXPECT_EQ(copy.workers.get(), four.config.api.workers.get());
 }
 
 }  // namespace

@@ -7,7 +7,9 @@
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <unistd.h>
+#include <zlib.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -116,6 +118,32 @@ RawReply raw(int port, const std::vector<std::string>& parts, double limit = 5,
   return reply;
 }
 
+std::string gunzip(const std::string& data) {
+  z_stream z{};
+  if (inflateInit2(&z, 15 + 16) != Z_OK) return {};
+  std::string out;
+  char buf[65536];
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  z.avail_in = static_cast<uInt>(data.size());
+  int rc = Z_OK;
+  while (rc == Z_OK) {
+    z.next_out = reinterpret_cast<Bytef*>(buf);
+    z.avail_out = sizeof buf;
+    rc = inflate(&z, Z_NO_FLUSH);
+    out.append(buf, sizeof buf - z.avail_out);
+  }
+  inflateEnd(&z);
+  return rc == Z_STREAM_END ? out : std::string();
+}
+
+// The value of one unlabelled or labelled sample in a Prometheus text, -1 when absent.
+double sample(const std::string& text, const std::string& name) {
+  const std::string key = "\n" + name + " ";
+  const auto pos = text.find(key);
+  if (pos == std::string::npos) return -1;
+  return std::stod(text.substr(pos + key.size()));
+}
+
 std::string code_of(const std::string& body) {
   const json j = json::parse(body, nullptr, false);
   return j.is_discarded() || !j.contains("error") ? "" : j["error"]["code"].get<std::string>();
@@ -156,7 +184,9 @@ TEST_F(Server, answers_health_with_a_request_id) {
   auto res = s.client().Get("/healthz");
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 200);
-  EXPECT_EQ(res->body, R"({"status":"ok"})");
+  const json health = json::parse(res->body);
+  EXPECT_EQ(health["status"], "ok");
+  EXPECT_EQ(health["limits"]["max_body_bytes"], 64 * 1024);  // the config of this fixture
   EXPECT_EQ(res->get_header_value("Content-Type"), "application/json; charset=utf-8");
   const std::string id = res->get_header_value("X-Request-Id");
   EXPECT_FALSE(id.empty());
@@ -523,6 +553,196 @@ TEST_F(Server, compute_limit_leaves_health_and_files_free) {
   EXPECT_EQ(s.client().Get("/")->status, 200);
   for (auto& t : clients) t.join();
   EXPECT_EQ(statuses, (std::vector<int>{200, 200}));
+}
+
+TEST_F(Server, non_json_types_get_415_on_every_post_route) {
+  RunningServer s(config());
+  const std::vector<std::string> routes = {"/v1/quadrangulate", "/v1/alternatives", "/v1/adjust",
+                                           "/v1/transfer", "/v1/batch"};
+  // cpp-httplib would parse multipart bodies itself (a JSON body under a multipart type read
+  // as a framing error, 400 malformed_json): the router must see them and answer 415.
+  const std::vector<std::string> types = {
+      "multipart/form-data; boundary=x",   "multipart/form-data", "text/plain",
+      "application/x-www-form-urlencoded", "application/xml",     "text/json"};
+  auto client = s.client();
+  client.set_keep_alive(true);
+  client.set_tcp_nodelay(true);  // else each body write waits for a delayed ACK
+  for (const auto& route : routes) {
+    for (const auto& type : types) {
+      SCOPED_TRACE(route + " " + type);
+      auto res = client.Post(route.c_str(), R"({"sides":[8,6,4,10]})", type.c_str());
+      ASSERT_TRUE(res);
+      EXPECT_EQ(res->status, 415);
+      EXPECT_EQ(code_of(res->body), "unsupported_media_type");
+    }
+    // A well-formed multipart upload, as a browser form sends it.
+    httplib::MultipartFormDataItems items = {{"sides", "[8,6,4,10]", "", ""},
+                                             {"file", R"({"sides":[8,6,4,10]})", "p.json", kJson}};
+    auto form = client.Post(route.c_str(), items);
+    ASSERT_TRUE(form);
+    EXPECT_EQ(form->status, 415) << route;
+    EXPECT_EQ(code_of(form->body), "unsupported_media_type");
+    // The body was read as bytes: the same connection goes on with the next request.
+    auto next = client.Post(route == "/v1/batch" ? "/v1/quadrangulate" : route.c_str(),
+                            route == "/v1/alternatives" || route == "/v1/quadrangulate"
+                                ? R"({"sides":[8,6,4,10]})"
+                                : R"({"sides":[3,5,2,4]})",
+                            kJson);
+    ASSERT_TRUE(next);
+    EXPECT_NE(next->status, 415);
+  }
+  EXPECT_EQ(s.server().metrics().internal_errors(), 0u);
+}
+
+TEST_F(Server, limits_route_states_the_configured_limits) {
+  ServerConfig c = config();
+  c.api.limits.max_total = 900;
+  c.api.max_batch = 12;
+  c.routes.batch_budget = 3;
+  c.deadline = std::chrono::milliseconds(2500);
+  RunningServer s(c);
+  auto res = s.client().Get("/v1/limits");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_EQ(json::parse(res->body), json({{"max_sides", 16},
+                                          {"max_total", 900},
+                                          {"max_batch", 12},
+                                          {"batch_budget", 3.0},
+                                          {"max_body_bytes", 64 * 1024},
+                                          {"deadline_seconds", 2.5}}));
+  EXPECT_EQ(json::parse(s.client().Get("/healthz")->body)["limits"], json::parse(res->body));
+  EXPECT_EQ(s.client().Get("/v1/limits?format=svg")->status, 400);
+}
+
+TEST_F(Server, large_answers_are_gzipped_for_clients_that_take_gzip) {
+  std::ofstream(dir_ / "web" / "big.js") << std::string(20000, 'x');
+  RunningServer s(config());
+  auto client = s.client();
+  client.set_decompress(false);                               // see the bytes as sent
+  const std::string body = R"({"sides":[100,100,100,100]})";  // 10,000 faces
+  for (const char* format : {"obj", "json", "svg"}) {
+    SCOPED_TRACE(format);
+    const std::string path = std::string("/v1/quadrangulate?format=") + format;
+    auto plain = client.Post(path.c_str(), body, kJson);
+    ASSERT_TRUE(plain);
+    ASSERT_EQ(plain->status, 200);
+    EXPECT_FALSE(plain->has_header("Content-Encoding"));
+    EXPECT_EQ(plain->get_header_value("Vary"), "Accept-Encoding");
+    // What a browser sends: br first. The answer is gzip, never Brotli.
+    auto packed = client.Post(path.c_str(), {{"Accept-Encoding", "br, gzip"}}, body, kJson);
+    ASSERT_TRUE(packed);
+    ASSERT_EQ(packed->status, 200);
+    EXPECT_EQ(packed->get_header_value("Content-Encoding"), "gzip");
+    EXPECT_EQ(packed->get_header_value("Content-Type"), plain->get_header_value("Content-Type"));
+    EXPECT_LT(packed->body.size(), plain->body.size() / 3);
+    EXPECT_EQ(gunzip(packed->body), plain->body);
+    auto br_only = client.Post(path.c_str(), {{"Accept-Encoding", "br"}}, body, kJson);
+    ASSERT_TRUE(br_only);
+    EXPECT_FALSE(br_only->has_header("Content-Encoding"));
+    EXPECT_EQ(br_only->body, plain->body);
+  }
+  auto obj =
+      client.Post("/v1/quadrangulate?format=obj", {{"Accept-Encoding", "gzip"}}, body, kJson);
+  const std::string text = gunzip(obj->body);
+  size_t faces = 0;
+  for (size_t pos = text.find("\nf "); pos != std::string::npos; pos = text.find("\nf ", pos + 1))
+    ++faces;
+  EXPECT_EQ(faces, 10000u);
+  // Small answers go as they are; static files are compressed like the API's answers.
+  auto small = client.Get("/healthz", {{"Accept-Encoding", "gzip"}});
+  EXPECT_FALSE(small->has_header("Content-Encoding"));
+  auto js = client.Get("/big.js", {{"Accept-Encoding", "gzip, deflate, br"}});
+  EXPECT_EQ(js->get_header_value("Content-Encoding"), "gzip");
+  EXPECT_EQ(gunzip(js->body), std::string(20000, 'x'));
+  auto js_br = client.Get("/big.js", {{"Accept-Encoding", "br"}});
+  EXPECT_FALSE(js_br->has_header("Content-Encoding"));
+}
+
+TEST_F(Server, a_request_that_gets_no_core_before_its_deadline_gets_503) {
+  ServerConfig c = config();
+  c.max_compute = 1;  // and so no reserve: the small request waits behind the heavy one
+  RunningServer s(c);
+  std::atomic<bool> heavy_done{false};
+  std::thread heavy([&] {
+    auto res = s.client().Post("/v1/quadrangulate", R"({"sides":[300,300,300,300]})", kJson);
+    heavy_done = true;
+  });
+  auto in_use = [&] {
+    return sample(s.client().Get("/metrics")->body, R"(qp_admission_cores_in_use{lane="heavy"})");
+  };
+  for (int i = 0; i < 500 && in_use() < 1; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_EQ(in_use(), 1);
+  auto late =
+      s.client().Post("/v1/quadrangulate", R"({"sides":[8,6,4,10],"deadline_ms":100})", kJson);
+  ASSERT_TRUE(late);
+  const bool heavy_was_running = !heavy_done;
+  EXPECT_EQ(late->status, 503);
+  EXPECT_EQ(code_of(late->body), "deadline_exceeded");
+  ASSERT_TRUE(late->has_header("Retry-After"));
+  EXPECT_GE(std::stoi(late->get_header_value("Retry-After")), 1);
+  heavy.join();
+  EXPECT_TRUE(heavy_was_running) << "the heavy request ended first: the test proved nothing";
+  const std::string m = s.client().Get("/metrics")->body;
+  EXPECT_EQ(sample(m, R"(qp_deadline_exceeded_total{stage="queue"})"), 1) << m;
+  EXPECT_EQ(sample(m, R"(qp_admission_rejected_total{lane="small"})"), 1);
+  EXPECT_EQ(sample(m, R"(qp_admission_queue_depth{lane="heavy"})"), 0);
+  EXPECT_GE(sample(m, R"(qp_admission_wait_seconds_count{lane="small"})"), 1);
+}
+
+// The work stops at the deadline where the handlers check it (between stages; inside the
+// decomposition search and the positions solve once those check it too): here after the
+// positions of 90,000 faces, well before the answer is rendered and sent.
+TEST_F(Server, a_tiny_deadline_on_a_large_patch_stops_it_with_503) {
+  RunningServer s(config());
+  auto res = s.client().Post("/v1/quadrangulate?format=obj",
+                             R"({"sides":[300,300,300,300],"deadline_ms":1})", kJson);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 503) << res->body.substr(0, 200);
+  EXPECT_EQ(code_of(res->body), "deadline_exceeded");
+  EXPECT_TRUE(res->has_header("Retry-After"));
+  // A batch answers 200 with the error in the place of each entry that ran out of time.
+  auto batch = s.client().Post(
+      "/v1/batch",
+      R"({"requests":[{"sides":[200,200,200,200]},{"sides":[8,6,4,10]}],"deadline_ms":1})", kJson);
+  ASSERT_TRUE(batch);
+  EXPECT_EQ(batch->status, 200);
+  const json results = json::parse(batch->body)["results"];
+  EXPECT_EQ(results[0]["error"]["code"], "deadline_exceeded");
+  // The small entry may have been done within its millisecond, by another worker.
+  EXPECT_TRUE(results[1].contains("mesh") || results[1]["error"]["code"] == "deadline_exceeded")
+      << results[1].dump().substr(0, 200);
+  const std::string m = s.client().Get("/metrics")->body;
+  EXPECT_EQ(sample(m, R"(qp_deadline_exceeded_total{stage="compute"})"), 1) << m;
+}
+
+TEST_F(Server, small_requests_pass_heavy_ones_waiting_for_cores) {
+  ServerConfig c = config();
+  c.max_compute = 2;
+  c.small_reserve = 1;  // heavy requests get one core, small ones the other
+  RunningServer s(c);
+  std::vector<std::thread> heavy;
+  std::atomic<int> heavy_ok{0};
+  for (int i = 0; i < 3; ++i) {
+    heavy.emplace_back([&] {
+      auto res = s.client().Post("/v1/quadrangulate", R"({"sides":[250,250,250,250]})", kJson);
+      if (res && res->status == 200) ++heavy_ok;
+    });
+  }
+  auto queued = [&] {
+    return sample(s.client().Get("/metrics")->body, R"(qp_admission_queue_depth{lane="heavy"})");
+  };
+  for (int i = 0; i < 1000 && queued() < 2; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_EQ(queued(), 2);  // one computes, two wait
+  for (int i = 0; i < 5; ++i) {
+    auto small = s.client().Post("/v1/quadrangulate", R"({"sides":[8,6,4,10]})", kJson);
+    ASSERT_TRUE(small);
+    EXPECT_EQ(small->status, 200);
+  }
+  EXPECT_GE(queued(), 1) << "the small requests waited until the heavy queue drained";
+  for (auto& t : heavy) t.join();
+  EXPECT_EQ(heavy_ok.load(), 3);  // the heavy ones finish too
 }
 
 // Runs last in this file: every input above left the last-resort handler untouched except

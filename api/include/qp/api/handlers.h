@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "qp/api/worker_pool.h"
 #include "qp/core/deadline.h"
 #include "qp/core/result.h"
 #include "qp/core/selection_cache.h"
@@ -32,11 +33,15 @@ std::optional<Format> parse_format(std::string_view name);
 struct ApiConfig {
   Limits limits;
   std::size_t max_batch = 1000;  ///< requests in one /v1/batch
-  unsigned batch_threads = 2;    ///< workers computing one batch
+  unsigned batch_threads = 2;    ///< most threads computing one batch (its own + helpers)
   std::size_t max_depth = 32;    ///< JSON nesting depth
   /// Default selections shared by every copy of this config (bounded LRU, thread-safe);
   /// nullptr, or a capacity of 0, turns caching off. Its stats() feed the server's metrics.
   std::shared_ptr<SelectionCache> selection_cache = std::make_shared<SelectionCache>();
+  /// Helper threads shared by every batch of every copy of this config (a batch runs on its
+  /// caller's thread plus up to batch_threads - 1 of these); nullptr = batches run on their
+  /// caller's thread alone. The server sizes it from --batch-threads.
+  std::shared_ptr<WorkerPool> workers = std::make_shared<WorkerPool>(1);
 };
 
 /// What the transport knows about one request beyond its body.
@@ -46,6 +51,10 @@ struct RequestContext {
   /// The server's own deadline for this request (default: none). A body's `deadline_ms` may
   /// only shorten it.
   Deadline deadline;
+  /// Cores the server's admission granted this request: the most threads it may run (a
+  /// batch's workers, a positions solve on two threads). 0 = not counted: up to
+  /// batch_threads for a batch, two for a solve.
+  unsigned cores = 0;
 };
 
 /// POST /v1/quadrangulate. Errors: every code of the core and of request decoding, and
