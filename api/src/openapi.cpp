@@ -225,7 +225,7 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
               {"forced_nonconvex_quads", kInteger},
               {"straight_corners", kInteger},
               {"max_valence", kInteger},
-              {"poor_faces", kInteger}},
+              {"poor_faces", array_of(kInteger)}},
              {"min_scaled_jacobian", "mean_scaled_jacobian", "poor_quads", "inverted_quads",
               "forced_nonconvex_quads", "straight_corners", "max_valence", "poor_faces"});
   s["Alternative"] =

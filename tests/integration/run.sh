@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
 # The HTTP contract from outside: starts the built quadpatch-server on a free loopback port,
 # drives every endpoint and error with curl, checks statuses and bodies with jq, and stops it.
+# Every answer (and the request of every 2xx answer) is then validated against the server's
+# own /openapi.json with a JSON Schema validator (openapi_check.py, python3-jsonschema): a
+# field, status or error code the code answers but the document does not state fails here.
 # Usage: tests/integration/run.sh [BIN_DIR]
 set -uo pipefail
 bin="${1:-build/bin}/quadpatch-server"
 tmp=$(mktemp -d)
 source "$(dirname "$0")/../lib/check.sh"
 server_pid=""
+loaders=()
 cleanup() {
+  if [ ${#loaders[@]} -gt 0 ]; then kill "${loaders[@]}" 2>/dev/null; fi
   if [ -n "$server_pid" ] && kill -0 "$server_pid" 2>/dev/null; then kill -TERM "$server_pid"; fi
   rm -rf "$tmp"
 }
@@ -42,16 +47,37 @@ stop_server() {
   return $rc
 }
 
-# req METHOD PATH [BODY [CONTENT_TYPE]]: sets $status, $body ($tmp/body) and $seconds.
+# Every exchange made through req (and record) is kept for openapi_check.py.
+answers="$tmp/answers"
+mkdir -p "$answers"
+recorded=0
+# record METHOD PATH [REQUEST_FILE]: keeps the last answer ($status, $tmp/headers, $tmp/body).
+record() {
+  recorded=$((recorded + 1))
+  local r="$answers/$recorded"
+  echo "$1 $2 $status" >"$r.meta"
+  cp "$tmp/headers" "$r.headers"
+  cp "$tmp/body" "$r.body"
+  if [ -n "${3-}" ]; then cp "$3" "$r.request"; fi
+}
+
+# req METHOD PATH [BODY [CONTENT_TYPE [HEADER]]]: sets $status, $body ($tmp/body) and $seconds.
 req() {
-  local method=$1 path=$2 data=${3-} type=${4-application/json}
+  local method=$1 path=$2 data=${3-} type=${4-application/json} extra=${5-}
   local args=(-s --path-as-is -o "$tmp/body" -D "$tmp/headers" -w '%{http_code} %{time_total}' -X "$method")
-  if [ $# -ge 3 ]; then args+=(-H "Content-Type: $type" --data-binary "$data"); fi
+  local sent=""
+  if [ $# -ge 3 ]; then
+    printf '%s' "$data" >"$tmp/request"
+    args+=(-H "Content-Type: $type" --data-binary @"$tmp/request")
+    sent="$tmp/request"
+  fi
+  if [ -n "$extra" ]; then args+=(-H "$extra"); fi
   local out
-  out=$(curl "${args[@]}" --max-time 10 "$base$path")
+  out=$(curl "${args[@]}" --max-time 20 "$base$path")
   status=${out%% *}
   seconds=${out##* }
   body=$(cat "$tmp/body")
+  record "$method" "$path" "$sent"
 }
 code() { jq -r '.error.code // empty' "$tmp/body" 2>/dev/null; }
 header() { grep -i "^$1:" "$tmp/headers" | head -1 | cut -d' ' -f2- | tr -d '\r'; }
@@ -77,12 +103,23 @@ start_server "$tmp/server.log" --read-timeout 0.5 --max-body-bytes 65536 --stati
   --cors-origins http://editor.example --threads 4
 
 choice='{"id":1,"permutation":3,"variables":{"p0":1,"p1":2,"p2":2,"p3":3,"x":3}}'
+head -c 100000 /dev/zero | tr '\0' ' ' >"$tmp/big.json"
+echo '{"sides":[8,6,4,10]}' >"$tmp/part.json"
 
 # --- endpoints ---
 req GET /healthz
 check "healthz 200" test "$status" = 200
-check "healthz body" test "$(jq -c . "$tmp/body")" = '{"status":"ok"}'
+check "healthz status" test "$(jq -r .status "$tmp/body")" = ok
+check "healthz limits" test "$(jq .limits.max_body_bytes "$tmp/body")" = 65536
 check "request id header" test -n "$(header X-Request-Id)"
+
+req GET /v1/limits
+check "limits 200" test "$status" = 200
+check "limits state the flags and defaults" test "$(jq \
+  '. == {"max_sides":16,"max_total":2000,"max_batch":256,"batch_budget":4,"max_body_bytes":65536,"deadline_seconds":10}' \
+  "$tmp/body")" = true
+healthz_limits=$(curl -s "$base/healthz" | jq -c .limits)
+check "healthz carries the same limits" test "$healthz_limits" = "$(jq -c . "$tmp/body")"
 
 req POST /v1/quadrangulate '{"sides":[8,6,4,10]}'
 check "quadrangulate 200" test "$status" = 200
@@ -171,11 +208,21 @@ expect_error "method not allowed" GET /v1/quadrangulate '' 405 method_not_allowe
 check "405 lists Allow" test "$(header Allow)" = "POST, OPTIONS"
 expect_error "unsupported media type" POST /v1/quadrangulate '{"sides":[2,2]}' 415 unsupported_media_type text/plain
 expect_error "form post" POST /v1/quadrangulate 'sides=2,2' 415 unsupported_media_type application/x-www-form-urlencoded
-head -c 100000 /dev/zero | tr '\0' ' ' >"$tmp/big.json"
-out=$(curl -s -o "$tmp/body" -w '%{http_code} %{time_total}' -H 'Content-Type: application/json' \
+# cpp-httplib parses multipart bodies by itself; the routes still answer 415, on every POST route.
+for route in /v1/quadrangulate /v1/alternatives /v1/adjust /v1/transfer /v1/batch; do
+  expect_error "multipart JSON on $route" POST "$route" '{"sides":[8,6,4,10]}' 415 unsupported_media_type \
+    'multipart/form-data; boundary=x'
+  out=$(curl -s -o "$tmp/body" -D "$tmp/headers" -w '%{http_code}' -F 'sides=[8,6,4,10]' -F "file=@$tmp/part.json" \
+    --max-time 10 "$base$route" 2>/dev/null || true)
+  status=$out
+  record POST "$route"
+  check "multipart upload on $route: 415 (got $status)" test "$status" = 415 -a "$(code)" = unsupported_media_type
+done
+out=$(curl -s -o "$tmp/body" -D "$tmp/headers" -w '%{http_code} %{time_total}' -H 'Content-Type: application/json' \
   --data-binary @"$tmp/big.json" --max-time 10 "$base/v1/quadrangulate")
 status=${out%% *}
 seconds=${out##* }
+record POST /v1/quadrangulate
 check "oversized body 413" test "$status" = 413
 check "oversized body code" test "$(code)" = payload_too_large
 check "oversized body quick" quick
@@ -230,13 +277,46 @@ check "preflight allows POST" grep -qi '^Access-Control-Allow-Methods:.*POST' "$
 curl -s -o /dev/null -D "$tmp/headers" -H 'Origin: http://other.example' "$base/healthz"
 check "other origins get no CORS header" test -z "$(header Access-Control-Allow-Origin)"
 
+# --- compression: gzip (fast) for a client that takes it, never Brotli, nothing without ---
+big4='{"sides":[100,100,100,100]}'  # 10,000 faces
+for fmt in obj json svg; do
+  curl -s -o "$tmp/plain.$fmt" -D "$tmp/headers" -H 'Content-Type: application/json' \
+    --data-binary "$big4" "$base/v1/quadrangulate?format=$fmt"
+  check "$fmt: no Content-Encoding without Accept-Encoding" test -z "$(header Content-Encoding)"
+  out=$(curl -s -o "$tmp/packed.$fmt" -D "$tmp/headers" -w '%{http_code} %{time_total}' \
+    -H 'Accept-Encoding: br, gzip' -H 'Content-Type: application/json' --data-binary "$big4" \
+    "$base/v1/quadrangulate?format=$fmt")
+  status=${out%% *}
+  seconds=${out##* }
+  check "$fmt: 200 with br, gzip" test "$status" = 200
+  check "$fmt: gzip-compressed, not Brotli (got '$(header Content-Encoding)')" test "$(header Content-Encoding)" = gzip
+  check "$fmt: compressed fast (${seconds}s; Brotli at quality 11 took 1.6 s)" \
+    awk -v s="$seconds" 'BEGIN { exit !(s < 0.5) }'
+  check "$fmt: decompresses to the plain answer" cmp -s <(gunzip -c "$tmp/packed.$fmt") "$tmp/plain.$fmt"
+  check "$fmt: at most a third of the plain size" \
+    test "$(stat -c %s "$tmp/packed.$fmt")" -lt "$(($(stat -c %s "$tmp/plain.$fmt") / 3))"
+done
+check "obj has 10,000 faces" test "$(grep -c '^f ' "$tmp/plain.obj")" = 10000
+check "json has 10,000 faces" test "$(jq '.mesh.faces | length' "$tmp/plain.json")" = 10000
+req POST /v1/quadrangulate "$big4" application/json 'Accept-Encoding: br'
+check "br alone gets no compression" test -z "$(header Content-Encoding)"
+
+# --- deadlines: a tiny deadline_ms on a large patch stops it with 503 and Retry-After ---
+req POST '/v1/quadrangulate?format=obj' '{"sides":[300,300,300,300],"deadline_ms":1}'
+check "tiny deadline: 503" test "$status" = 503
+check "tiny deadline: deadline_exceeded" test "$(code)" = deadline_exceeded
+check "tiny deadline: Retry-After" test -n "$(header Retry-After)"
+expect_error "deadline_ms must be positive" POST /v1/quadrangulate '{"sides":[8,6,4,10],"deadline_ms":0}' 400 invalid_field
+req POST /v1/quadrangulate '{"sides":[8,6,4,10],"deadline_ms":60000}'
+check "a long deadline_ms is fine" test "$status" = 200
+
 # --- metrics, and the last-resort handler was never reached ---
 req GET /metrics
 check "metrics text" test "$(header Content-Type | cut -d';' -f1)" = text/plain
 check "metrics count requests" grep -q '^qp_http_requests_total{route="/v1/quadrangulate",method="POST",status="422"} ' "$tmp/body"
 check "metrics latency histogram" grep -q '^qp_http_request_duration_seconds_bucket{route="/v1/batch",le="+Inf"} ' "$tmp/body"
 check "metrics in flight" grep -q '^qp_http_requests_in_flight 1$' "$tmp/body"
-check "no 500 on any input" test "$(grep -c 'status="5' "$tmp/body")" = 0
+check "no 500 on any input" test "$(grep -c 'status="500' "$tmp/body")" = 0
 check "internal handler never ran" grep -q '^qp_http_internal_errors_total 0$' "$tmp/body"
 
 # --- access log and SIGTERM ---
@@ -263,10 +343,54 @@ check "second server explains" grep -q 'cannot listen' "$tmp/second.log"
 check "first server still answers" curl -sf "$base/healthz" -o /dev/null
 stop_server
 
+# --- deadlines under load: the one core busy with a large patch ---
+start_server "$tmp/server4.log" --max-compute 1
+curl -s -o "$tmp/heavy.out" -w '%{http_code}' --max-time 20 -H 'Content-Type: application/json' \
+  -d '{"sides":[500,500,500,500]}' "$base/v1/quadrangulate" >"$tmp/heavy.status" &
+loaders+=($!)
+for _ in $(seq 1 500); do
+  curl -s "$base/metrics" | grep -q '^qp_admission_cores_in_use{lane="heavy"} 1$' && break
+  sleep 0.01
+done
+expect_error "no core within deadline_ms" POST /v1/quadrangulate '{"sides":[8,6,4,10],"deadline_ms":100}' 503 deadline_exceeded
+check "queued 503 has Retry-After" test "$(header Retry-After)" -ge 1
+check "queued 503 answered at its deadline, not after the large patch" awk -v s="$seconds" 'BEGIN { exit !(s < 0.35) }'
+expect_error "batch without a core in time" POST /v1/batch '{"requests":[{"sides":[8,6,4,10]}],"deadline_ms":100}' 503 deadline_exceeded
+check "the large patch was computing all along" kill -0 "${loaders[0]}"
+wait "${loaders[@]}"
+loaders=()
+check "the large patch itself finished (got $(cat "$tmp/heavy.status"))" test "$(cat "$tmp/heavy.status")" = 200
+req GET /metrics
+check "deadline metric counts the queue" awk '$1 == "qp_deadline_exceeded_total{stage=\"queue\"}" && $2 >= 2 { ok = 1 } END { exit !ok }' "$tmp/body"
+check "queue depth gauge" grep -q '^qp_admission_queue_depth{lane="heavy"} ' "$tmp/body"
+check "wait histogram per lane" grep -q '^qp_admission_wait_seconds_bucket{lane="small",le="+Inf"} ' "$tmp/body"
+check "rejected for time per lane" grep -q '^qp_admission_rejected_total{lane="small"} ' "$tmp/body"
+stop_server
+
+# --- every answer above against the OpenAPI document ---
+if python3 -c 'import jsonschema' 2>/dev/null; then
+  python3 "$(dirname "$0")/openapi_check.py" "$tmp/openapi.json" "$answers" \
+    --ignore-codes internal,no_pattern >"$tmp/openapi_check.out"
+  rc=$?
+  cat "$tmp/openapi_check.out"
+  check "every answer matches the OpenAPI document" test "$rc" -eq 0
+  # The check can fail: a document that lost a field the answers carry is caught.
+  jq 'del(.components.schemas.Result.properties.quality)' "$tmp/openapi.json" >"$tmp/drifted.json"
+  python3 "$(dirname "$0")/openapi_check.py" "$tmp/drifted.json" "$answers" \
+    --ignore-codes internal,no_pattern >"$tmp/drifted.out"
+  check "a drifted document fails the check" test $? -eq 1
+  check "and names the field" grep -q "'quality' was unexpected" "$tmp/drifted.out"
+else
+  check "python3-jsonschema is installed (scripts/install-deps.sh)" false
+fi
+
 # --- configuration errors ---
 "$bin" --port 70000 >/dev/null 2>"$tmp/err"
 check "bad port exits 2" test $? -eq 2
 check "bad port explained" grep -q 'port' "$tmp/err"
 check "help lists flags" bash -c "'$bin' --help | grep -q -- --max-body-bytes"
+for flag in --deadline --small-cost --small-reserve --heavy-wait --max-compute QP_DEADLINE; do
+  check "help lists $flag" bash -c "'$bin' --help | grep -q -- $flag"
+done
 
 finish
