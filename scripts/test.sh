@@ -12,6 +12,7 @@ bash tests/integration/run.sh build/bin
 bash tests/web/run.sh build/bin
 bash tests/security/run.sh build/bin
 bash tests/load/run.sh build/bin
+bash tests/load/fair.sh build/bin
 bash tests/deploy/run.sh build/bin
 bash tests/fuzz/run.sh "${QP_FUZZ_SECONDS:-30}"
 bash tests/sanitize/run.sh tsan

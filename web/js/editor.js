@@ -7,7 +7,7 @@
 //   POST /v1/transfer        move a singularity between variables
 //   POST /v1/quadrangulate?format=obj|svg   downloads
 
-import {fetchFormat, postJson, quadrangulate, quadrangulateBatch} from './api.js';
+import {fetchFormat, getJson, postJson, quadrangulate, quadrangulateBatch} from './api.js';
 import {bounds, drawMesh, drawThumbnail, frameAround, frameContains, placeCorner, pointerToWorld} from './mesh_svg.js';
 import {meetsInputRules, nearestValidSides} from './suggest.js';
 
@@ -16,7 +16,7 @@ const DRAG_DELAY_MS = 60;   // re-smoothing while a corner is dragged
 const THUMBNAIL_FACE_LIMIT = 1500;  // larger alternatives are listed without a picture
 const THUMBNAIL_BATCH = 32;         // well under the server's batch limit
 const SUGGESTION_CHECK_TOTAL = 400; // above this, suggestions are not computed by the server
-const PROBE_MAX_SIDES = 64;         // the largest side count asked of the server
+const HASH_MAX_SIDES = 64;          // the most sides a #sides= URL may name (the server's cap is less)
 
 const $ = (id) => document.getElementById(id);
 
@@ -522,35 +522,20 @@ function readHash() {
   const m = /sides=([0-9,]+)/.exec(location.hash);
   if (!m) return null;
   const sides = m[1].split(',').filter(Boolean).map(Number);
-  return sides.length >= 2 && sides.length <= PROBE_MAX_SIDES ? sides : null;
+  return sides.length >= 2 && sides.length <= HASH_MAX_SIDES ? sides : null;
 }
 
 // ---------- start ----------
 
 /**
- * The side counts the server accepts, asked of the server itself: its limit is a runtime
- * setting (--max-sides, and above six sides the patch may be decomposed), so no catalogue
- * or document states it. One-entry batches of patches with two edges per side, binary search
- * on the typed unsupported_sides error; a batch answers 200, so probing logs nothing.
+ * The side counts the server accepts: its limit is a runtime setting (--max-sides), stated by
+ * GET /v1/limits. Without an answer the defaults stay; the first update shows what is wrong.
  */
-async function probeSideRange() {
-  // true: accepted; false: unsupported_sides; null: no answer (keep the defaults)
-  const accepts = async (n) => {
-    const answer = await quadrangulate({sides: new Array(n).fill(2)});
-    if (answer.ok) return true;
-    if (!answer.entry) return null;
-    return answer.error.code !== 'unsupported_sides';
-  };
-  let lo = state.minSides, hi = PROBE_MAX_SIDES;
-  const low = await accepts(lo);
-  if (low !== true) return;  // keep the defaults; the first update shows what is wrong
-  while (lo < hi) {
-    const mid = Math.ceil((lo + hi) / 2);
-    const ok = await accepts(mid);
-    if (ok === null) return;
-    if (ok) lo = mid; else hi = mid - 1;
+async function loadSideRange() {
+  const answer = await getJson('/v1/limits');
+  if (answer.ok && Number.isInteger(answer.body.max_sides) && answer.body.max_sides >= state.minSides) {
+    state.maxSides = answer.body.max_sides;
   }
-  state.maxSides = lo;
 }
 
 function showSideRange() {
@@ -563,7 +548,7 @@ function showSideRange() {
 async function start() {
   // The first patch is drawn while the side range is asked for; a count the server does not
   // take from the URL is answered with its unsupported_sides message.
-  const probing = probeSideRange().then(() => {
+  const probing = loadSideRange().then(() => {
     showSideRange();
     $('side-count').dataset.probed = 'true';
   });
