@@ -196,14 +196,16 @@ struct HttpServer::Impl {
     });
   }
 
-  // An answer, and the Retry-After it needs (0 = none).
+  // An answer, the Retry-After it needs (0 = none), and the cores of a compute request, held
+  // until its body is compressed too.
   struct Answer {
     api::Response response;
     int retry_after = 0;
+    std::optional<Admission::Ticket> cores;
   };
 
   // A compute request: priced, admitted in its lane within its deadline, then run.
-  Answer compute(api::HttpRequest& request) {
+  void compute(api::HttpRequest& request, Answer& out) {
     const api::RequestCost cost = api::request_cost(request.path, request.body, config.api);
     // The deadline runs from the request's arrival: reading the body and waiting count.
     const auto server_budget = std::chrono::duration_cast<Clock::duration>(config.deadline);
@@ -217,7 +219,6 @@ struct HttpServer::Impl {
     const Lane lane = admission.lane_for(cost.work_us);
     Admission::Outcome admitted = admission.acquire(lane, cost.threads, cost.work_us, deadline);
     metrics.admission_waited(lane, admitted.waited_seconds, admitted.ticket.has_value());
-    Answer out;
     if (!admitted.ticket) {
       metrics.deadline_exceeded("queue");
       out.response = api::error_response(ErrorCode::kDeadlineExceeded,
@@ -229,11 +230,10 @@ struct HttpServer::Impl {
       request.context.deadline = Deadline(t_request.start + server_budget);
       request.context.cores = admitted.ticket->cores();
       out.response = router.dispatch(request);
-      admitted.ticket.reset();
+      out.cores.emplace(std::move(*admitted.ticket));
       if (out.response.status == 503) metrics.deadline_exceeded("compute");
     }
     if (out.response.status == 503) out.retry_after = admission.retry_after_seconds(lane);
-    return out;
   }
 
   void handle(const httplib::Request& req, httplib::Response& res, std::string_view body) {
@@ -249,13 +249,14 @@ struct HttpServer::Impl {
     if (auto early = router.precheck(request)) {
       answer.response = std::move(*early);
     } else if (req.method == "POST" && req.path.rfind("/v1/", 0) == 0) {
-      answer = compute(request);
+      compute(request, answer);
     } else {
       answer.response = router.dispatch(request);
     }
     api::Response& out = answer.response;
     res.status = out.status;
     if (out.status != 204) set_body(res, out);
+    answer.cores.reset();
     if (answer.retry_after > 0) res.set_header("Retry-After", std::to_string(answer.retry_after));
     if (out.status == 405 || req.method == "OPTIONS") {
       res.set_header("Allow", join(router.allowed_methods(req.path)));
