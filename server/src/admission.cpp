@@ -12,6 +12,18 @@ Admission::Ticket::Ticket(Ticket&& other) noexcept
   other.owner_ = nullptr;
 }
 
+Admission::Ticket& Admission::Ticket::operator=(Ticket&& other) noexcept {
+  if (this != &other) {
+    if (owner_) owner_->release(lane_, cores_, work_us_);
+    owner_ = other.owner_;
+    lane_ = other.lane_;
+    cores_ = other.cores_;
+    work_us_ = other.work_us_;
+    other.owner_ = nullptr;
+  }
+  return *this;
+}
+
 Admission::Ticket::~Ticket() {
   if (owner_) owner_->release(lane_, cores_, work_us_);
 }
@@ -23,6 +35,39 @@ Admission::Admission(AdmissionConfig config) : config_(config) {
 
 Lane Admission::lane_for(double work_us) const {
   return work_us <= config_.small_cost_us ? Lane::kSmall : Lane::kHeavy;
+}
+
+namespace {
+// Observations before expected durations are used, the weight of the newest one, and the
+// share of the expected duration that must fit in what is left of a deadline (the estimate is
+// a mean: a request a little over it may still make it).
+constexpr unsigned kWarmup = 3;
+constexpr double kNewest = 0.25;
+constexpr double kMustFit = 0.8;
+}  // namespace
+
+void Admission::observe(Lane lane, double work_us, double seconds) {
+  if (work_us <= 0 || !(seconds >= 0)) return;
+  std::lock_guard lock(mutex_);
+  const int l = static_cast<int>(lane);
+  const double rate = seconds / work_us;
+  seconds_per_work_us_[l] =
+      observed_[l] == 0 ? rate : (1 - kNewest) * seconds_per_work_us_[l] + kNewest * rate;
+  ++observed_[l];
+}
+
+double Admission::expected_seconds(Lane lane, double work_us) const {
+  std::lock_guard lock(mutex_);
+  const int l = static_cast<int>(lane);
+  return observed_[l] < kWarmup ? 0 : work_us * seconds_per_work_us_[l];
+}
+
+bool Admission::hopeless_locked(Lane lane, double work_us, const Deadline& deadline,
+                                Deadline::Clock::time_point now) const {
+  const int l = static_cast<int>(lane);
+  if (lane != Lane::kHeavy || !deadline.is_set() || observed_[l] < kWarmup) return false;
+  const double left = std::chrono::duration<double>(deadline.at() - now).count();
+  return kMustFit * work_us * seconds_per_work_us_[l] > left;
 }
 
 void Admission::grant_locked(Deadline::Clock::time_point now) {
@@ -45,6 +90,13 @@ void Admission::grant_locked(Deadline::Clock::time_point now) {
       next = heavy.front();
       heavy.pop_front();
       room = std::min(free, heavy_room);
+      if (hopeless_locked(Lane::kHeavy, next->work_us, next->deadline, now)) {
+        // Its turn came too late: refuse it now and give the core to the next one.
+        next->hopeless = true;
+        queued_work_[1] -= next->work_us;
+        next->turn.notify_one();
+        continue;
+      }
     } else {
       return;
     }
@@ -61,29 +113,39 @@ Admission::Outcome Admission::acquire(Lane lane, unsigned want, double work_us,
                                       const Deadline& deadline) {
   const auto start = Deadline::Clock::now();
   const int l = static_cast<int>(lane);
-  Waiter me{lane, std::max(1u, want), work_us, start};
+  Waiter me{lane, std::max(1u, want), work_us, start, deadline};
   std::unique_lock lock(mutex_);
+  if (hopeless_locked(lane, work_us, deadline, start)) return Outcome{};  // cannot make it
   queues_[l].push_back(&me);
   queued_work_[l] += work_us;
   grant_locked(start);
-  while (me.granted == 0) {
+  auto waited = [&] {
+    return std::chrono::duration<double>(Deadline::Clock::now() - start).count();
+  };
+  while (me.granted == 0 && !me.hopeless) {
     if (!deadline.is_set()) {
       me.turn.wait(lock);
       continue;
     }
-    if (me.turn.wait_until(lock, deadline.at()) == std::cv_status::timeout && me.granted == 0) {
+    if (me.turn.wait_until(lock, deadline.at()) == std::cv_status::timeout && me.granted == 0 &&
+        !me.hopeless) {
       // Leaving frees nothing: a request waits only while no core it may take is free.
       auto& q = queues_[l];
       q.erase(std::find(q.begin(), q.end(), &me));
       queued_work_[l] -= work_us;
       Outcome out;
-      out.waited_seconds = std::chrono::duration<double>(Deadline::Clock::now() - start).count();
+      out.waited_seconds = waited();
       return out;
     }
   }
+  if (me.hopeless) {  // refused at its turn (grant_locked took it off the queue)
+    Outcome out;
+    out.waited_seconds = waited();
+    return out;
+  }
   Outcome out;
   out.ticket.emplace(Ticket(this, lane, me.granted, work_us));
-  out.waited_seconds = std::chrono::duration<double>(Deadline::Clock::now() - start).count();
+  out.waited_seconds = waited();
   return out;
 }
 

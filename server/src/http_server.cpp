@@ -229,7 +229,14 @@ struct HttpServer::Impl {
       request.context.received = t_request.start;
       request.context.deadline = Deadline(t_request.start + server_budget);
       request.context.cores = admitted.ticket->cores();
+      const auto started = Clock::now();
       out.response = router.dispatch(request);
+      // Complete answers tell how long work takes now; one stopped at its deadline took at
+      // least this long (a low estimate, so it never makes refusals more eager).
+      if (out.response.status == 200 || out.response.status == 503) {
+        admission.observe(lane, cost.work_us,
+                          std::chrono::duration<double>(Clock::now() - started).count());
+      }
       out.cores.emplace(std::move(*admitted.ticket));
       if (out.response.status == 503) metrics.deadline_exceeded("compute");
     }

@@ -180,6 +180,42 @@ TEST(ServerAdmission, reserve_leaves_heavy_requests_a_core_and_retry_after_is_bo
   EXPECT_EQ(a.snapshot().running_work_us[1], 90e6);
 }
 
+TEST(ServerAdmission, learns_durations_and_refuses_heavy_requests_that_cannot_finish_in_time) {
+  Admission a(config(1, 0, 60'000ms));
+  EXPECT_EQ(a.expected_seconds(Lane::kHeavy, 1e6), 0);  // nothing learnt yet: no refusals
+  auto early = a.acquire(Lane::kHeavy, 1, 1e6, Deadline::after(10ms));
+  ASSERT_TRUE(early.ticket);
+  early.ticket.reset();
+  for (int i = 0; i < 3; ++i) a.observe(Lane::kHeavy, 1e6, 2.0);  // 2 s per 1e6 us of work
+  EXPECT_NEAR(a.expected_seconds(Lane::kHeavy, 1e6), 2.0, 1e-9);
+  EXPECT_NEAR(a.expected_seconds(Lane::kHeavy, 5e5), 1.0, 1e-9);
+  // At arrival: 2 s expected, 1 s left. Refused at once although a core is free.
+  auto refused = a.acquire(Lane::kHeavy, 1, 1e6, Deadline::after(1s));
+  EXPECT_FALSE(refused.ticket);
+  EXPECT_LT(refused.waited_seconds, 0.5);
+  // Small requests are never refused for their expected time.
+  a.observe(Lane::kSmall, 1, 100.0);
+  a.observe(Lane::kSmall, 1, 100.0);
+  a.observe(Lane::kSmall, 1, 100.0);
+  EXPECT_TRUE(a.acquire(Lane::kSmall, 1, 1, Deadline::after(1s)).ticket);
+  // At its turn: it fitted when it came (2.5 s left), not when the core freed a second later;
+  // it is refused then, and the core goes to the next request.
+  auto holder = a.acquire(Lane::kHeavy, 1, 1, Deadline());
+  ASSERT_TRUE(holder.ticket);
+  std::optional<Admission::Outcome> late, next;
+  std::thread t_late([&] { late = a.acquire(Lane::kHeavy, 1, 1e6, Deadline::after(2500ms)); });
+  wait_queued(a, Lane::kHeavy, 1);
+  std::thread t_next([&] { next = a.acquire(Lane::kHeavy, 1, 1, Deadline()); });
+  wait_queued(a, Lane::kHeavy, 2);
+  std::this_thread::sleep_for(1s);
+  holder.ticket.reset();
+  t_late.join();
+  t_next.join();
+  EXPECT_FALSE(late->ticket);
+  EXPECT_LT(late->waited_seconds, 2.4) << "it waited for its deadline instead";
+  EXPECT_TRUE(next->ticket);
+}
+
 // Many threads through a small admission at once: never more cores in use than there are,
 // every request served (no deadlines), and the counters back at zero afterwards.
 TEST(ServerAdmission, concurrent_requests_never_oversubscribe) {

@@ -692,11 +692,11 @@ TEST_F(Server, a_request_that_gets_no_core_before_its_deadline_gets_503) {
 
 // The work stops at the deadline where the handlers check it (between stages; inside the
 // decomposition search and the positions solve once those check it too): here after the
-// positions of 90,000 faces, well before the answer is rendered and sent.
+// positions of 40,000 faces, before the answer is rendered and sent.
 TEST_F(Server, a_tiny_deadline_on_a_large_patch_stops_it_with_503) {
   RunningServer s(config());
   auto res = s.client().Post("/v1/quadrangulate?format=obj",
-                             R"({"sides":[300,300,300,300],"deadline_ms":1})", kJson);
+                             R"({"sides":[200,200,200,200],"deadline_ms":1})", kJson);
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 503) << res->body.substr(0, 200);
   EXPECT_EQ(code_of(res->body), "deadline_exceeded");
@@ -704,7 +704,7 @@ TEST_F(Server, a_tiny_deadline_on_a_large_patch_stops_it_with_503) {
   // A batch answers 200 with the error in the place of each entry that ran out of time.
   auto batch = s.client().Post(
       "/v1/batch",
-      R"({"requests":[{"sides":[200,200,200,200]},{"sides":[8,6,4,10]}],"deadline_ms":1})", kJson);
+      R"({"requests":[{"sides":[150,150,150,150]},{"sides":[8,6,4,10]}],"deadline_ms":1})", kJson);
   ASSERT_TRUE(batch);
   EXPECT_EQ(batch->status, 200);
   const json results = json::parse(batch->body)["results"];
@@ -719,22 +719,24 @@ TEST_F(Server, a_tiny_deadline_on_a_large_patch_stops_it_with_503) {
 TEST_F(Server, small_requests_pass_heavy_ones_waiting_for_cores) {
   ServerConfig c = config();
   c.max_compute = 2;
-  c.small_reserve = 1;  // heavy requests get one core, small ones the other
+  c.small_reserve = 1;     // heavy requests get one core, small ones the other
+  c.small_cost_us = 1000;  // (120,120,120,120) is heavy, (8,6,4,10) small
+  c.threads = 16;          // a connection per HTTP worker: the heavy ones and the probes
   RunningServer s(c);
   std::vector<std::thread> heavy;
   std::atomic<int> heavy_ok{0};
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < 4; ++i) {
     heavy.emplace_back([&] {
-      auto res = s.client().Post("/v1/quadrangulate", R"({"sides":[250,250,250,250]})", kJson);
+      auto res = s.client().Post("/v1/quadrangulate", R"({"sides":[120,120,120,120]})", kJson);
       if (res && res->status == 200) ++heavy_ok;
     });
   }
   auto queued = [&] {
     return sample(s.client().Get("/metrics")->body, R"(qp_admission_queue_depth{lane="heavy"})");
   };
-  for (int i = 0; i < 1000 && queued() < 2; ++i)
+  for (int i = 0; i < 2000 && queued() < 2; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  ASSERT_EQ(queued(), 2);  // one computes, two wait
+  ASSERT_GE(queued(), 2);  // one computes, the others wait in turn
   for (int i = 0; i < 5; ++i) {
     auto small = s.client().Post("/v1/quadrangulate", R"({"sides":[8,6,4,10]})", kJson);
     ASSERT_TRUE(small);
@@ -742,7 +744,7 @@ TEST_F(Server, small_requests_pass_heavy_ones_waiting_for_cores) {
   }
   EXPECT_GE(queued(), 1) << "the small requests waited until the heavy queue drained";
   for (auto& t : heavy) t.join();
-  EXPECT_EQ(heavy_ok.load(), 3);  // the heavy ones finish too
+  EXPECT_EQ(heavy_ok.load(), 4);  // the heavy ones finish too
 }
 
 // Runs last in this file: every input above left the last-resort handler untouched except

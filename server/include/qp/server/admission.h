@@ -13,7 +13,12 @@
 // positions solve) and is granted between one and that many, as many as are free: it then
 // runs that many threads, so `cores` bounds the threads computing at once.
 // Every wait ends at the request's deadline: no grant by then is an answer of its own (503
-// deadline_exceeded from the server).
+// deadline_exceeded from the server). A heavy request is also refused as soon as it is clear
+// that it cannot finish in time: when the time it is expected to take (its priced work times
+// the seconds per unit of work heavy requests have lately taken, learned from their answers)
+// is more than what is left of its deadline, at arrival or when its turn comes. Under
+// overload a first-come-first-served queue with deadlines otherwise computes requests that
+// have waited so long that their answer comes too late, and finishes none.
 
 #include <array>
 #include <chrono>
@@ -46,7 +51,7 @@ class Admission {
   class Ticket {
    public:
     Ticket(Ticket&& other) noexcept;
-    Ticket& operator=(Ticket&&) = delete;
+    Ticket& operator=(Ticket&& other) noexcept;  ///< gives back its own cores first
     Ticket(const Ticket&) = delete;
     ~Ticket();
     unsigned cores() const { return cores_; }
@@ -86,8 +91,15 @@ class Admission {
 
   /// The lane of a request of this expected work.
   Lane lane_for(double work_us) const;
-  /// Waits for between one and `want` cores in `lane` until `deadline`.
+  /// Waits for between one and `want` cores in `lane` until `deadline` (or, heavy, until it
+  /// is clear the request cannot finish by then).
   Outcome acquire(Lane lane, unsigned want, double work_us, const Deadline& deadline);
+  /// A request of `lane` priced at `work_us` took `seconds` to compute (a complete answer):
+  /// feeds the expected duration of the next ones.
+  void observe(Lane lane, double work_us, double seconds);
+  /// Seconds a request of this lane and work is expected to take now; 0 while too few
+  /// requests have been observed.
+  double expected_seconds(Lane lane, double work_us) const;
 
   Snapshot snapshot() const;
   /// A Retry-After for a request of `lane` that could not be served in time: the work queued
@@ -97,15 +109,21 @@ class Admission {
 
  private:
   struct Waiter {
-    Waiter(Lane l, unsigned w, double work, Deadline::Clock::time_point t)
-        : lane(l), want(w), work_us(work), since(t) {}
+    Waiter(Lane l, unsigned w, double work, Deadline::Clock::time_point t, const Deadline& d)
+        : lane(l), want(w), work_us(work), since(t), deadline(d) {}
     Lane lane;
     unsigned want;
     double work_us;
     Deadline::Clock::time_point since;
-    unsigned granted = 0;  // cores handed over; 0 while waiting
+    Deadline deadline;
+    unsigned granted = 0;   // cores handed over; 0 while waiting
+    bool hopeless = false;  // refused at its turn: it could not finish in time
     std::condition_variable turn;
   };
+
+  // Would a request of this lane and work, starting at `now`, miss `deadline`?
+  bool hopeless_locked(Lane lane, double work_us, const Deadline& deadline,
+                       Deadline::Clock::time_point now) const;
 
   void release(Lane lane, unsigned cores, double work_us);
   // Hands free cores to waiters (caller holds mutex_).
@@ -118,6 +136,9 @@ class Admission {
   std::array<unsigned, kLaneCount> in_use_{};
   std::array<double, kLaneCount> queued_work_{};
   std::array<double, kLaneCount> running_work_{};
+  // Seconds per microsecond of priced work, by lane (moving average of complete answers).
+  std::array<double, kLaneCount> seconds_per_work_us_{};
+  std::array<unsigned, kLaneCount> observed_{};
 };
 
 }  // namespace qp::server
