@@ -3,7 +3,8 @@
 # the 16-sided patch with sides of 125 (2,000 edges, the most --max-total allows) while 4
 # connections send (8,6,4,10). Fails if a small request's p99 latency is over 250 ms, or if
 # any answer is a 5xx other than the documented 503 deadline_exceeded with Retry-After, or on
-# socket errors. Server with its defaults; wall time about 20 s.
+# socket errors; and checks that heavy requests still finish. Server with its defaults; wall
+# time about 20 s.
 # Usage: tests/load/fair.sh [BIN_DIR]   (default build/bin)
 # Knobs: QP_FAIR_SECONDS (small-client run, default 10), QP_FAIR_P99_MS (default 250).
 set -uo pipefail
@@ -22,8 +23,9 @@ SPDLOG_LEVEL=warn start_server_or_fail "$tmp/server.log" "$bin/quadpatch-server"
 url="http://127.0.0.1:$server_port"
 
 # The heavy clients start first and fill every core they may take and the queue; the small
-# clients run in the middle of that flood. wrk's timeout is above the 10 s deadline.
-QP_FAIR_BODY="$heavy_body" wrk -t1 -c16 -d"$((seconds + 4))s" --timeout 30s \
+# clients run in the middle of that flood, which lasts long enough for the first heavy
+# requests to finish on a busy two-core machine. wrk's timeout is above the 10 s deadline.
+QP_FAIR_BODY="$heavy_body" wrk -t1 -c16 -d"$((seconds + 8))s" --timeout 30s \
   -s tests/load/fair.lua "$url" >"$tmp/heavy.out" 2>&1 &
 heavy_pid=$!
 sleep 2
