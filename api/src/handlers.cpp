@@ -80,6 +80,7 @@ QuadrangulateOptions options_for(const ResultParams& p, const ApiConfig& config,
   opts.selection_cache = config.selection_cache.get();
   opts.deadline = deadline;
   opts.position_threads = threads;
+  opts.odd_fill = p.odd_fill;
   return opts;
 }
 

@@ -154,16 +154,28 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
              {"id", "permutation", "variables"},
              "a catalogue pattern, its permutation (0..2N-1) and every variable (the pattern of a "
              "result can be sent back as it is)");
-  ojson boundary = object({{"corners", array_of(point)}, {"points", array_of(point)}}, {},
-                          "exactly one of corners (N points) or points (every boundary vertex)");
-  boundary["minProperties"] = 1;
-  boundary["maxProperties"] = 1;
+  // Exactly one of corners or points, and ring optionally.
+  ojson boundary = object(
+      {{"corners", array_of(point)}, {"points", array_of(point)}, {"ring", array_of(point)}}, {},
+      "exactly one of corners (N points) or points (every boundary vertex); optionally ring: "
+      "one point per boundary vertex, in order from corner 0, the surface just outside the "
+      "boundary, which the interior then continues with matching tangents");
+  boundary["oneOf"] =
+      ojson::array({{{"required", {"corners"}}, {"not", {{"required", {"points"}}}}},
+                    {{"required", {"points"}}, {"not", {{"required", {"corners"}}}}}});
   s["Boundary"] = boundary;
+  const ojson odd = {{"type", "string"},
+                     {"enum", {"error", "triangle"}},
+                     {"description",
+                      "an odd edge total: error (odd_total, the default) or triangle (quads and "
+                      "one triangle; pattern, alternatives and controls are then those of "
+                      "extended_sides)"}};
   s["QuadrangulateRequest"] = object({{"sides", sides},
                                       {"pattern", schema_ref("PatternChoice")},
                                       {"boundary", schema_ref("Boundary")},
                                       {"alternatives", kBoolean},
                                       {"controls", kBoolean},
+                                      {"odd", odd},
                                       {"deadline_ms", deadline_ms}},
                                      {"sides"});
   s["AlternativesRequest"] = object({{"sides", sides}, {"deadline_ms", deadline_ms}}, {"sides"});
@@ -175,6 +187,7 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
               {"boundary", schema_ref("Boundary")},
               {"alternatives", kBoolean},
               {"controls", kBoolean},
+              {"odd", odd},
               {"deadline_ms", deadline_ms}},
              {"sides", "pattern", "variable", "direction"});
   s["TransferRequest"] = object({{"sides", sides},
@@ -184,6 +197,7 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                                  {"boundary", schema_ref("Boundary")},
                                  {"alternatives", kBoolean},
                                  {"controls", kBoolean},
+                                 {"odd", odd},
                                  {"deadline_ms", deadline_ms}},
                                 {"sides", "pattern", "from", "to"});
   ojson requests = array_of(schema_ref("QuadrangulateRequest"));
@@ -211,23 +225,28 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       {"sides", "corners", "pattern"});
   s["Chord"] =
       object({{"from", kInteger}, {"to", kInteger}, {"edges", kInteger}}, {"from", "to", "edges"});
-  s["Mesh"] = object({{"vertices", array_of(point3)},
-                      {"faces", array_of(int_array)},
-                      {"corners", int_array},
-                      {"sides", array_of(int_array)}},
-                     {"vertices", "faces", "corners", "sides"});
+  s["Mesh"] = object(
+      {{"vertices", array_of(point3)},
+       {"faces",
+        {{"type", "array"},
+         {"description", "quads (4 ids), and the one triangle (3 ids) of an odd fill"},
+         {"items", {{"type", "array"}, {"items", kInteger}, {"minItems", 3}, {"maxItems", 4}}}}},
+       {"corners", int_array},
+       {"sides", array_of(int_array)}},
+      {"vertices", "faces", "corners", "sides"});
   s["Singularity"] = object({{"vertex", kInteger}, {"valence", kInteger}}, {"vertex", "valence"});
-  s["Quality"] =
-      object({{"min_scaled_jacobian", nullable_number},
-              {"mean_scaled_jacobian", nullable_number},
-              {"poor_quads", kInteger},
-              {"inverted_quads", kInteger},
-              {"forced_nonconvex_quads", kInteger},
-              {"straight_corners", kInteger},
-              {"max_valence", kInteger},
-              {"poor_faces", array_of(kInteger)}},
-             {"min_scaled_jacobian", "mean_scaled_jacobian", "poor_quads", "inverted_quads",
-              "forced_nonconvex_quads", "straight_corners", "max_valence", "poor_faces"});
+  s["Quality"] = object(
+      {{"min_scaled_jacobian", nullable_number},
+       {"mean_scaled_jacobian", nullable_number},
+       {"poor_quads", kInteger},
+       {"inverted_quads", kInteger},
+       {"forced_nonconvex_quads", kInteger},
+       {"straight_corners", kInteger},
+       {"max_valence", kInteger},
+       {"triangles", kInteger},
+       {"poor_faces", array_of(kInteger)}},
+      {"min_scaled_jacobian", "mean_scaled_jacobian", "poor_quads", "inverted_quads",
+       "forced_nonconvex_quads", "straight_corners", "max_valence", "triangles", "poor_faces"});
   s["Alternative"] =
       object({{"id", nullable_integer},
               {"key", kString},
@@ -256,6 +275,14 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                         {"chords", array_of(schema_ref("Chord"))},
                         {"mesh", schema_ref("Mesh")},
                         {"singularities", array_of(schema_ref("Singularity"))},
+                        {"triangles",
+                         {{"type", "array"},
+                          {"description", "face ids of triangles (only with odd: triangle)"},
+                          {"items", kInteger}}},
+                        {"extended_sides",
+                         {{"type", "array"},
+                          {"description", "with odd: triangle, the even sides the layout is for"},
+                          {"items", kInteger}}},
                         {"quality", schema_ref("Quality")},
                         {"alternatives", array_of(schema_ref("Alternative"))},
                         {"controls", schema_ref("Controls")}},

@@ -147,6 +147,17 @@ check "svg marks valence 3 and 5" test "$(grep -o 'data-valence="[35]"' "$tmp/bo
 req POST /v1/quadrangulate '{"sides":[8,6,4,10],"alternatives":true,"controls":true}'
 check "alternatives and controls added" test "$(jq '(.alternatives | length) > 0 and (.controls.variables | length) == 5' "$tmp/body")" = true
 
+req POST /v1/quadrangulate '{"sides":[3,5,2,3],"odd":"triangle"}'
+check "odd triangle fill 200" test "$status" = 200
+check "odd fill names its triangle" test "$(jq '.triangles | length' "$tmp/body")" = 1
+req POST /v1/quadrangulate '{"sides":[2,2,2,1],"odd":"triangle","boundary":{"points":[[0,0,0],[1,0,0],[2,0,0],[2,1,0],[2,2,1],[1,2,0],[0,2,0]],"ring":[[-1,-1,1],[1,-1,1],[3,-1,1],[3,1,1],[3,3,1],[1,3,1],[-1,3,1]]}}'
+check "boundary points with a ring 200" test "$status" = 200
+req POST /v1/quadrangulate '{"sides":[2,2,2,2],"boundary":{"corners":[[0,0],[2,0],[2,2],[0,2]]},"controls":true}'
+check "boundary corners 200" test "$status" = 200
+req POST /v1/quadrangulate '{"sides":[3,5,2,4,6,3,1],"alternatives":true,"controls":true}'
+check "decomposition with alternatives 200" test "$status" = 200
+check "decomposition has parts and chords" test "$(jq '(.decomposition | length) > 1 and (.chords | length) > 0' "$tmp/body")" = true
+
 req POST /v1/alternatives '{"sides":[3,5,2,4]}'
 check "alternatives 200" test "$status" = 200
 check "alternatives listed" test "$(jq '.alternatives | length > 0' "$tmp/body")" = true
