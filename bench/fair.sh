@@ -7,7 +7,8 @@
 #     completions per second (to compare with 2);
 #  4. with a baseline build: 3 again against it (the small requests' latency before).
 # Usage: bench/fair.sh [BIN_DIR] [BASELINE_BIN_DIR] [extra server flags...]
-# Env: DURATION (seconds of 2 and 3, default 60), ROUTE_SECONDS (default 5). Prints Markdown.
+# Env: DURATION (seconds of 2 and 3, default 60), ROUTE_SECONDS (default 5), PARTS (default
+# "routes mix": either or both). Prints Markdown.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin="${1:-build/bin}"
@@ -16,6 +17,7 @@ shift $(($# >= 2 ? 2 : $#)) || true
 extra=("$@")
 duration="${DURATION:-60}"
 route_seconds="${ROUTE_SECONDS:-5}"
+parts="${PARTS:-routes mix}"
 source tests/lib/server.sh
 server_suite_setup
 value() { awk -v k="$1" '$1 == k {print $2}' "$2"; }
@@ -54,6 +56,7 @@ routes=(
 )
 builds=("$bin")
 [ -n "$base_bin" ] && builds+=("$base_bin")
+[[ " $parts " == *" routes "* ]] || routes=()
 echo "| route | build | requests/s | p50 ms | p99 ms | non-2xx |"
 echo "|---|---|---|---|---|---|"
 for r in "${routes[@]}"; do
@@ -98,6 +101,10 @@ row() {  # row LABEL
     "$(value status_2xx "$tmp/heavy.out") | $(value ok_throughput "$tmp/heavy.out") |" \
     "$(value status_503_deadline "$tmp/heavy.out") | $(value status_other_5xx "$tmp/heavy.out")$(value status_other_5xx "$tmp/small.out") |"
 }
+if [[ " $parts " != *" mix "* ]]; then
+  echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+  exit 0
+fi
 echo "Heavy: 16 connections, 16 x 125 for $((duration + 4)) s; small: 4 connections, (8,6,4,10) for $duration s from 2 s in."
 echo
 echo "| run | small p50 ms | small p99 ms | small max ms | small req/s | heavy done | heavy done/s | heavy 503 deadline | other 5xx |"
