@@ -76,8 +76,7 @@ class RequestScan : public nlohmann::json_sax<nlohmann::json> {
   RequestScan(long long cap, std::size_t max_depth) : cap_(cap), max_depth_(max_depth) {}
 
   ScannedPatch top;
-  std::vector<ScannedPatch> entries;  // the "requests" array, in order
-  bool has_requests = false;
+  std::vector<ScannedPatch> entries;  // the "requests" array's objects and arrays, in order
   double deadline_ms = 0;
 
   bool null() override { return true; }
@@ -124,10 +123,7 @@ class RequestScan : public nlohmann::json_sax<nlohmann::json> {
   }
   bool start_array(std::size_t) override {
     ++depth_;
-    if (depth_ == 2 && key_[1] == "requests") {
-      in_requests_ = true;
-      has_requests = true;
-    }
+    if (depth_ == 2 && key_[1] == "requests") in_requests_ = true;
     if (depth_ == 2 && key_[1] == "sides") in_top_sides_ = true;
     if (depth_ == 3 && in_requests_) entries.emplace_back();  // an entry that is no object
     if (depth_ == 4 && in_entry_ && key_[3] == "sides") in_entry_sides_ = true;
