@@ -14,6 +14,7 @@ bash tests/web/run.sh build/bin
 bash tests/blender/run.sh build/bin
 bash tests/security/run.sh build/bin
 bash tests/load/run.sh build/bin
+bash tests/load/fair.sh build/bin
 bash tests/deploy/run.sh build/bin
 bash tests/fuzz/run.sh "${QP_FUZZ_SECONDS:-30}"
 bash tests/sanitize/run.sh tsan
