@@ -14,10 +14,12 @@ add_custom_command(
 add_library(qp_core
   src/catalogue.cpp
   src/ilp.cpp
+  src/exact_ilp.cpp
   src/select_pattern.cpp
   src/selection_cache.cpp
   src/build_topology.cpp
   src/place_vertices.cpp
+  src/untangle.cpp
   src/frontal_cholesky.cpp
   src/quadrangulate.cpp
   src/explore.cpp

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "qp/api/errors.h"
 #include "qp/api/formats.h"
@@ -67,14 +67,22 @@ Deadline effective_deadline(const RequestContext& context, const std::optional<l
   return context.deadline.earliest(Deadline(context.received + std::chrono::milliseconds(*ms)));
 }
 
+// Threads a positions solve may use: the core's default, or at most the granted cores.
+int position_threads(const RequestContext& context) {
+  const int fallback = QuadrangulateOptions{}.position_threads;
+  return context.cores == 0 ? fallback : std::min<int>(fallback, static_cast<int>(context.cores));
+}
+
 QuadrangulateOptions options_for(const ResultParams& p, const ApiConfig& config,
-                                 const Deadline& deadline) {
+                                 const Deadline& deadline, int threads) {
   QuadrangulateOptions opts;
   opts.limits = config.limits;
   opts.boundary = p.boundary;
+  opts.geometry = p.geometry;
   opts.selection_cache = config.selection_cache.get();
   opts.deadline = deadline;
   opts.prefer = p.prefer;
+  opts.position_threads = threads;
   opts.odd_fill = p.odd_fill;
   return opts;
 }
@@ -134,16 +142,19 @@ Response respond(const Quadrangulation& q, const ResultParams& p, const ojson* a
 
 // The mesh of a checked choice and its extras.
 Response respond_with_choice(const ResultParams& p, const PatternChoice& choice,
-                             const ApiConfig& config, const Deadline& deadline, Format format) {
-  auto q = realise(p.sides, choice, options_for(p, config, deadline));
+                             const ApiConfig& config, const Deadline& deadline, int threads,
+                             Format format) {
+  auto q = realise(p.sides, choice, options_for(p, config, deadline, threads));
   if (!q) return from_error(q.error());
   return respond(*q, p, nullptr, config, deadline, format);
 }
 
 // The mesh of a decomposition layout (checked by the core: fields "layout...") and its extras.
 Response respond_with_layout(const ResultParams& p, const DecompositionLayout& layout,
-                             const ApiConfig& config, const Deadline& deadline, Format format) {
-  auto q = quadrangulate(p.sides, Layout{true, {}, layout}, options_for(p, config, deadline));
+                             const ApiConfig& config, const Deadline& deadline, int threads,
+                             Format format) {
+  auto q = quadrangulate(p.sides, Layout{true, {}, layout},
+                         options_for(p, config, deadline, threads));
   if (!q) return from_error(q.error());
   return respond(*q, p, nullptr, config, deadline, format);
 }
@@ -152,20 +163,21 @@ Response respond_with_layout(const ResultParams& p, const DecompositionLayout& l
 // sides or with prefer fewest_singularities, the best-ranked layout; with prefer quality the
 // quality search; else the paper's default selection.
 Response compute_result(const ResultParams& p, const ApiConfig& config, const Deadline& deadline,
-                        Format format) {
+                        int threads, Format format) {
   if (deadline.expired()) return from_error(deadline_error("the queue"));
-  if (p.layout) return respond_with_layout(p, *p.layout, config, deadline, format);
-  if (p.pattern) return respond_with_choice(p, *p.pattern, config, deadline, format);
+  if (p.layout) return respond_with_layout(p, *p.layout, config, deadline, threads, format);
+  if (p.pattern) return respond_with_choice(p, *p.pattern, config, deadline, threads, format);
   const int n = static_cast<int>(p.sides.size());
   if (patterns_for(n).empty() || p.prefer == Prefer::kFewestSingularities) {
     auto ranked = ranked_layouts(p.sides, rank_options(p.boundary, config, deadline));
     if (!ranked) return from_error(ranked.error());
+    if (deadline.expired()) return from_error(deadline_error("the decomposition search"));
     if (ranked->empty()) {
       return from_error(
           make_error(ErrorCode::kNoPattern, "no layout found for these sides", "sides"));
     }
     const RankedLayout& best = ranked->front();
-    const auto opts = options_for(p, config, deadline);
+    const auto opts = options_for(p, config, deadline, threads);
     auto q = best.decomposition ? realise(p.sides, *best.decomposition, opts)
                                 : realise(p.sides, best.layout.pattern, opts);
     if (!q) return from_error(q.error());
@@ -173,20 +185,21 @@ Response compute_result(const ResultParams& p, const ApiConfig& config, const De
     return respond(*q, p, p.alternatives ? &list : nullptr, config, deadline, format);
   }
   if (p.prefer == Prefer::kQuality) {
-    auto chosen = quality_layout(p.sides, options_for(p, config, deadline));
+    auto chosen = quality_layout(p.sides, options_for(p, config, deadline, threads));
     if (!chosen) return from_error(chosen.error());
-    return respond_with_choice(p, *chosen, config, deadline, format);
+    return respond_with_choice(p, *chosen, config, deadline, threads, format);
   }
   auto selected = select_default(p.sides, config.limits, config.selection_cache.get());
   if (!selected) return from_error(selected.error());
-  return respond_with_choice(p, *selected, config, deadline, format);
+  return respond_with_choice(p, *selected, config, deadline, threads, format);
 }
 
 Response quadrangulate_json(const json& body, const ApiConfig& config, Format format,
                             const RequestContext& context) {
   auto p = parse_quadrangulate(body, config);
   if (!p) return from_error(p.error());
-  return compute_result(*p, config, effective_deadline(context, p->deadline_ms), format);
+  return compute_result(*p, config, effective_deadline(context, p->deadline_ms),
+                        position_threads(context), format);
 }
 
 }  // namespace
@@ -230,11 +243,11 @@ Response handle_adjust(std::string_view body, const ApiConfig& config, Format fo
   if (q.layout) {
     auto next = adjust(q.sides, *q.layout, p->variable_name, p->direction);
     if (!next) return from_error(next.error());
-    return respond_with_layout(q, *next, config, deadline, format);
+    return respond_with_layout(q, *next, config, deadline, position_threads(context), format);
   }
   auto next = adjust(q.sides, *q.pattern, p->variable, p->direction);
   if (!next) return from_error(next.error());
-  return respond_with_choice(q, *next, config, deadline, format);
+  return respond_with_choice(q, *next, config, deadline, position_threads(context), format);
 }
 
 Response handle_transfer(std::string_view body, const ApiConfig& config, Format format,
@@ -246,11 +259,11 @@ Response handle_transfer(std::string_view body, const ApiConfig& config, Format 
   if (q.layout) {
     auto next = transfer(q.sides, *q.layout, p->from_name, p->to_name);
     if (!next) return from_error(next.error());
-    return respond_with_layout(q, *next, config, deadline, format);
+    return respond_with_layout(q, *next, config, deadline, position_threads(context), format);
   }
   auto next = transfer(q.sides, *q.pattern, p->from, p->to);
   if (!next) return from_error(next.error());
-  return respond_with_choice(q, *next, config, deadline, format);
+  return respond_with_choice(q, *next, config, deadline, position_threads(context), format);
 }
 
 Response handle_batch(std::string_view body, const ApiConfig& config,
@@ -263,9 +276,10 @@ Response handle_batch(std::string_view body, const ApiConfig& config,
   const json& reqs = *p->requests;
   RequestContext entry_context = context;
   entry_context.deadline = effective_deadline(context, p->deadline_ms);
+  entry_context.cores = 1;  // each worker solves its entries on its own thread
   std::vector<std::string> parts(reqs.size());
   std::atomic<size_t> next{0};
-  auto work = [&] {
+  const std::function<void()> work = [&] {
     for (size_t i = next++; i < reqs.size(); i = next++) {
       const json& r = reqs[i];
       try {
@@ -282,12 +296,16 @@ Response handle_batch(std::string_view body, const ApiConfig& config,
       }
     }
   };
-  const unsigned threads =
-      std::max(1u, std::min<unsigned>(config.batch_threads, static_cast<unsigned>(reqs.size())));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  // This thread plus helpers from the shared pool: at most batch_threads, the granted cores
+  // and one per entry.
+  unsigned threads = std::min<unsigned>(config.batch_threads, static_cast<unsigned>(reqs.size()));
+  if (context.cores > 0) threads = std::min(threads, context.cores);
+  threads = std::max(1u, threads);
+  if (config.workers && threads > 1) {
+    config.workers->run(work, threads - 1);
+  } else {
+    work();
+  }
   // Results are already serialised; splice them instead of re-parsing.
   size_t size = 16;
   for (const auto& part : parts) size += part.size() + 1;

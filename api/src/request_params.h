@@ -35,6 +35,9 @@ struct ResultParams {
   std::optional<DecompositionLayout> layout;
   Prefer prefer = Prefer::kPaper;
   BoundarySpec boundary;
+  /// `geometry`: "smooth" (default: fold-free, equal-edge default boundary) or "laplacian"
+  /// (the paper's Eq. 1-2 positions on the regular N-gon).
+  Geometry geometry = Geometry::kSmooth;
   bool alternatives = false;
   bool controls = false;
   std::optional<long long> deadline_ms;  ///< may only shorten the server's deadline

@@ -1,7 +1,9 @@
-// Internal to qp_core: a multifrontal Cholesky factorisation for the graph Laplacians of the
-// positions stage. The unknowns are ordered by nested dissection; each node of the dissection
-// tree (a separator, or a small leaf part) is eliminated in one dense front, so the work runs
-// in Eigen's blocked dense kernels instead of one sparse column at a time.
+// Internal to qp_core: a multifrontal Cholesky factorisation of graph Laplacians (the positions
+// stage's, behind laplacian_solver.h, and the surface continuation's preconditioner). The
+// unknowns are ordered by nested dissection; each node of the dissection tree (a separator, or a
+// leaf part of at most 24 vertices) is eliminated in one dense front: fronts up to 48 rows by
+// plain loops (two columns per pass, zeros skipped), larger ones by Eigen's blocked LLT, TRSM
+// and SYRK kernels.
 #pragma once
 
 #include <cstddef>
@@ -9,13 +11,15 @@
 
 namespace qp::detail {
 
-/// A symmetric matrix given by its graph: off-diagonal entries are -1 between the neighbours
-/// adj[start[u] .. start[u+1]) of u (each neighbour once, symmetric), the diagonal is
+/// A symmetric matrix given by its graph: the off-diagonal entries couple u with the neighbours
+/// adj[start[u] .. start[u+1]) (each neighbour once, symmetric) and are -1, or weight[k] for
+/// adj[k] when `weight` is not empty (then the same value in both directions); the diagonal is
 /// diagonal[u]. The matrix must be positive definite.
 struct LaplacianGraph {
   std::vector<int> start;
   std::vector<int> adj;
   std::vector<double> diagonal;
+  std::vector<double> weight;  ///< empty (every off-diagonal -1) or parallel to adj
   int size() const { return static_cast<int>(diagonal.size()); }
 };
 

@@ -56,8 +56,9 @@ std::optional<OddFill> plan_odd_fill(const std::vector<int>& sides) {
   return plan;
 }
 
-Result<BoundarySpec> extend_boundary(const BoundarySpec& spec, const OddFill& plan) {
-  auto points = boundary_positions(plan.sides, spec);
+Result<BoundarySpec> extend_boundary(const BoundarySpec& spec, const OddFill& plan,
+                                     Geometry geometry) {
+  auto points = boundary_positions(plan.sides, spec, geometry);
   if (!points) return points.error();
   const size_t total = points->size();
   auto insert_mid = [&](std::vector<Vec3>& list) {

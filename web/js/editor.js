@@ -23,18 +23,18 @@ const THUMBNAIL_BATCH = 32;         // entries per thumbnail batch at most (also
 const SUGGESTION_CHECK_TOTAL = 400; // above this, suggestions are not computed by the server
 const HASH_MAX_SIDES = 64;          // the most sides a #sides= URL may name (the server's cap is less)
 
-// The request options the page offers, with the labels it shows. Which of them (and which
-// values) a server takes is read from its OpenAPI document, so a control the server does not
-// know is hidden instead of sending a field it would refuse.
+// The request options the page offers, with the labels it shows, and the routes that take each
+// (/v1/adjust and /v1/transfer keep the layout they are given, so they take no "prefer").
 const OPTIONS = {
   prefer: {default: 'paper', labels: {paper: 'paper', fewest_singularities: 'fewest singularities', quality: 'quality'}},
   geometry: {default: 'smooth', labels: {smooth: 'smooth', laplacian: 'Laplacian (paper)'}},
   odd: {default: 'error', labels: {error: 'refuse (error)', triangle: 'one triangle'}},
 };
-// What the page assumes when the document cannot be read: the fields of the API it was written for.
-const FALLBACK_ROUTE_FIELDS = {quadrangulate: ['prefer', 'odd'], adjust: ['odd'], transfer: ['odd']};
-const FALLBACK_VALUES = {prefer: ['paper', 'fewest_singularities', 'quality'], geometry: [], odd: ['error', 'triangle']};
-const ROUTE_SCHEMAS = {quadrangulate: 'QuadrangulateRequest', adjust: 'AdjustRequest', transfer: 'TransferRequest'};
+const ROUTE_FIELDS = {
+  quadrangulate: new Set(['prefer', 'geometry', 'odd']),
+  adjust: new Set(['geometry', 'odd']),
+  transfer: new Set(['geometry', 'odd']),
+};
 
 const $ = (id) => document.getElementById(id);
 
@@ -42,9 +42,6 @@ const state = {
   minSides: 2,
   maxSides: 16,       // the documented default of --max-sides until GET /v1/limits answers
   limits: {max_total: 2000, max_batch: 256, batch_budget: 4},
-  documentedPaths: new Set(),
-  routeFields: {},    // route -> Set of the option fields it takes
-  offered: {},        // option -> values the server takes
   options: Object.fromEntries(Object.entries(OPTIONS).map(([k, o]) => [k, o.default])),
   sides: [3, 5, 2, 4],
   layout: null,       // the current layout; null = the server's choice for the sides and options
@@ -68,9 +65,8 @@ let altController = null;
 /** The options (prefer, geometry, odd) that `route` takes, as the user chose them. */
 function optionsFor(route) {
   const out = {};
-  const fields = state.routeFields[route] || new Set();
   for (const [name, value] of Object.entries(state.options)) {
-    if (fields.has(name) && (state.offered[name] || []).includes(value)) out[name] = value;
+    if (ROUTE_FIELDS[route].has(name)) out[name] = value;
   }
   return out;
 }
@@ -586,24 +582,16 @@ function onSideCount(clamp) {
 // ---------- choices: prefer, geometry, odd ----------
 
 function renderChoices() {
-  let shown = 0;
   for (const [name, option] of Object.entries(OPTIONS)) {
     const select = $(`choice-${name}`);
-    const values = state.offered[name] || [];
-    const field = select.closest('.choice');
-    field.hidden = values.length < 2;
-    if (field.hidden) continue;
-    ++shown;
-    select.replaceChildren(...values.map((v) => {
+    select.replaceChildren(...Object.entries(option.labels).map(([value, label]) => {
       const o = document.createElement('option');
-      o.value = v;
-      o.textContent = option.labels[v] || v.replace(/_/g, ' ');
+      o.value = value;
+      o.textContent = label;
       return o;
     }));
-    if (!values.includes(state.options[name])) state.options[name] = values.includes(option.default) ? option.default : values[0];
     select.value = state.options[name];
   }
-  $('choices').hidden = shown === 0;
 }
 
 function onChoice(name) {
@@ -715,7 +703,7 @@ function writeHash() {
   const params = [`sides=${state.sides.join(',')}`];
   for (const [name, option] of Object.entries(OPTIONS)) {
     const value = state.options[name];
-    if (value !== option.default && (state.offered[name] || []).includes(value)) params.push(`${name}=${value}`);
+    if (value !== option.default) params.push(`${name}=${value}`);
   }
   const hash = `#${params.join('&')}`;
   if (location.hash !== hash) history.replaceState(null, '', hash);
@@ -723,9 +711,9 @@ function writeHash() {
 
 function readHash() {
   const params = new URLSearchParams(location.hash.replace(/^#/, ''));
-  for (const name of Object.keys(OPTIONS)) {
+  for (const [name, option] of Object.entries(OPTIONS)) {
     const value = params.get(name);
-    if (value && (state.offered[name] || []).includes(value)) state.options[name] = value;
+    if (value && Object.hasOwn(option.labels, value)) state.options[name] = value;
   }
   const raw = params.get('sides');
   if (!raw || !/^[0-9,]+$/.test(raw)) return null;
@@ -736,36 +724,10 @@ function readHash() {
 // ---------- start ----------
 
 /**
- * What this server takes, from its own OpenAPI document: the option fields of each route and
- * their values (a server without "geometry" gets no geometry control), and its paths.
- */
-async function loadCapabilities() {
-  const answer = await getJson('/openapi.json');
-  const schemas = answer.ok && answer.body.components && answer.body.components.schemas;
-  if (!schemas) {
-    state.routeFields = Object.fromEntries(Object.entries(FALLBACK_ROUTE_FIELDS).map(([r, f]) => [r, new Set(f)]));
-    state.offered = {...FALLBACK_VALUES};
-    return;
-  }
-  state.documentedPaths = new Set(Object.keys(answer.body.paths || {}));
-  for (const [route, schema] of Object.entries(ROUTE_SCHEMAS)) {
-    const properties = (schemas[schema] && schemas[schema].properties) || {};
-    state.routeFields[route] = new Set(Object.keys(OPTIONS).filter((name) => properties[name]));
-  }
-  const request = (schemas.QuadrangulateRequest && schemas.QuadrangulateRequest.properties) || {};
-  for (const name of Object.keys(OPTIONS)) {
-    const values = request[name] && Array.isArray(request[name].enum) ? request[name].enum : [];
-    state.offered[name] = values.filter((v) => typeof v === 'string');
-  }
-}
-
-/**
  * The side counts and batch limits of this server: runtime settings (--max-sides, ...), stated
- * by GET /v1/limits. Without an answer (or the route) the defaults stay; the first update
- * shows what is wrong.
+ * by GET /v1/limits. Without an answer the defaults stay; the first update shows what is wrong.
  */
 async function loadSideRange() {
-  if (!state.documentedPaths.has('/v1/limits')) return;
   const answer = await getJson('/v1/limits');
   if (!answer.ok) return;
   const body = answer.body;
@@ -783,8 +745,6 @@ function showSideRange() {
 }
 
 async function start() {
-  await loadCapabilities();
-  renderChoices();
   // The first patch is drawn while the side range is asked for; a count the server does not
   // take from the URL is answered with its unsupported_sides message.
   const ranging = loadSideRange().then(() => {

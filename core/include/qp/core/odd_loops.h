@@ -37,8 +37,10 @@ std::optional<OddFill> plan_odd_fill(const std::vector<int>& sides);
 /// `spec` (given for the asked sides) for the extended sides: every boundary position of the
 /// asked sides (points as given; corners and the default laid out as they would be) with the
 /// midpoint of the split edge inserted, as a kPoints spec; a ring gets the midpoint of the two
-/// ring points beside it. Errors: those of boundary_positions for the asked sides.
-Result<BoundarySpec> extend_boundary(const BoundarySpec& spec, const OddFill& plan);
+/// ring points beside it. `geometry` lays out the default boundary (place_vertices.h).
+/// Errors: those of boundary_positions for the asked sides.
+Result<BoundarySpec> extend_boundary(const BoundarySpec& spec, const OddFill& plan,
+                                     Geometry geometry = Geometry::kLaplacian);
 
 /// Merges the added vertex of `plan` into the neighbour along its side that leaves the better
 /// shaped faces (the start of the side on ties): the face on the merged edge becomes the one

@@ -32,10 +32,12 @@ struct QuadrangulateOptions {
   SelectionCache* selection_cache = nullptr;  ///< used by the default selection when set
   /// Threads the positions solve of a large patch may use (1: the calling thread only).
   int position_threads = 2;
+  /// How positions are computed (place_vertices.h); kLaplacian is the paper's.
+  Geometry geometry = Geometry::kSmooth;
   /// Above six sides every preference takes the best-ranked decomposition (rank.h).
   Prefer prefer = Prefer::kPaper;
   /// Work past this stops cooperatively with kDeadlineExceeded (default: never); checked by the
-  /// decomposition search and the preference searches too.
+  /// decomposition search, the preference searches and the positions optimiser too.
   Deadline deadline;
   /// An odd edge total: kOddTotal, or quads and one triangle (used by quadrangulate()).
   OddMode odd = OddMode::kError;
