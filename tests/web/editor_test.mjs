@@ -120,6 +120,227 @@ async function shot(page, name) {
   await page.screenshot({path: path.join(outDir, name), fullPage: true});
 }
 
+// Objects compared independently of key order.
+const sortedKeys = (o) => Object.fromEntries(Object.keys(o).sort().map((k) => [k, o[k]]));
+const controlValues = (controls) => sortedKeys(Object.fromEntries(Object.entries(controls.variables).map(([k, c]) => [k, c.value])));
+
+/** Waits until the variables table shows exactly `want` (name -> value). */
+async function waitForVariables(page, want) {
+  await page.waitForFunction((w) => {
+    const rows = [...document.querySelectorAll('#variables tr[data-variable]')];
+    const got = Object.fromEntries(rows.map((r) => [r.dataset.variable, Number(r.querySelector('td.value').textContent)]).sort());
+    return JSON.stringify(Object.fromEntries(Object.keys(got).sort().map((k) => [k, got[k]]))) === w &&
+        document.getElementById('status').textContent === '';
+  }, JSON.stringify(sortedKeys(want)), {timeout: WAIT_MS});
+}
+
+/** Every + / - button enabled exactly when the server's controls say the step is feasible. */
+async function checkButtons(page, controls) {
+  const states = await page.$$eval('#variables button.step', (xs) => xs.map((b) => [b.closest('tr').dataset.variable, b.dataset.action, !b.disabled]));
+  assertEqual(states.length, 2 * Object.keys(controls.variables).length, 'number of +/- buttons');
+  for (const [v, action, enabled] of states) assertEqual(enabled, controls.variables[v][action], `${action} ${v} enabled`);
+  const transfers = await page.$$eval('#transfers button.transfer', (xs) => xs.map((b) => b.textContent));
+  assertEqual(transfers, controls.transfers.map((t) => `${t.from} → ${t.to}`), 'transfer buttons');
+}
+
+/** The quality panel shows the server's numbers (data-value holds each exactly). */
+async function checkQualityPanel(page, q) {
+  const fields = {
+    'q-min': 'min_scaled_jacobian', 'q-mean': 'mean_scaled_jacobian', 'q-poor': 'poor_quads', 'q-free-poor': 'free_poor_quads',
+    'q-inverted': 'inverted_quads', 'q-nonconvex': 'forced_nonconvex_quads', 'q-straight': 'straight_corners',
+    'q-max-valence': 'max_valence', 'q-triangles': 'triangles',
+  };
+  assert(await page.locator('#quality').isVisible(), 'the quality panel is hidden');
+  for (const [id, field] of Object.entries(fields)) {
+    assertEqual(Number(await page.getAttribute(`#${id}`, 'data-value')), q[field], `shown ${field}`);
+    const text = await page.textContent(`#${id}`);
+    assert(Math.abs(Number(text) - q[field]) < 1e-3, `${field} reads ${text}, the server says ${q[field]}`);
+  }
+}
+
+/** face id -> mark kind of the drawn mesh. */
+const readMarks = (page) => page.$$eval('#mesh polygon.face[data-quality]', (xs) => Object.fromEntries(xs.map((x) => [x.dataset.face, x.dataset.quality])));
+function countKinds(marks) {
+  const kinds = {poor: 0, nonconvex: 0, inverted: 0};
+  for (const k of Object.values(marks)) kinds[k]++;
+  return kinds;
+}
+
+/** The drawn points of face `i` of `result` (y negated, as the page draws). */
+const facePoints = (result, i) => result.mesh.faces[i].map((v) => [result.mesh.vertices[v][0], -result.mesh.vertices[v][1]]);
+async function waitForFacePoints(page, i, points) {
+  await page.waitForFunction(([k, want]) => {
+    const p = document.querySelector(`#mesh polygon.face[data-face="${k}"]`);
+    if (!p || document.getElementById('status').textContent !== '') return false;
+    const got = p.getAttribute('points').split(' ').map((xy) => xy.split(',').map(Number));
+    return got.length === want.length && got.every((g, j) => Math.hypot(g[0] - want[j][0], g[1] - want[j][1]) < 1e-4);
+  }, [i, points], {timeout: WAIT_MS});
+}
+
+/** Loads the page afresh at #hash; waits for `faces` drawn faces (null: only for the load). */
+async function openHash(page, hash, faces) {
+  await page.goto('about:blank');
+  await page.goto(`${base}/#${hash}`, {waitUntil: 'load'});
+  await page.waitForSelector('#side-inputs input', {timeout: WAIT_MS});
+  if (faces !== null) await waitForFaces(page, faces);
+}
+
+/**
+ * A patch above six sides (a decomposition): the default layout, quality and controls; the
+ * alternatives with thumbnails and ranking; +/- on a sub-patch variable and a chord count;
+ * picking a decomposition alternative and a transfer on it; a corner drag; the OBJ download.
+ * Every expectation is the API's own answer to the request the page should have sent.
+ */
+async function decomposedPatchChecks(page, sides) {
+  const n = sides.length;
+  let current = null;
+  const label = `${n} sides (${sides.join(',')})`;
+
+  await check(`${label}: the default decomposition, its quality and its controls`, async () => {
+    await setSides(page, sides);
+    current = (await api('/v1/quadrangulate', {sides, controls: true})).body;
+    assert(current.mesh && current.layout && current.layout.kind === 'decomposition', `not a decomposition: ${JSON.stringify(current).slice(0, 200)}`);
+    await waitForFaces(page, current.mesh.faces.length);
+    await waitForVariables(page, controlValues(current.controls));
+    await checkButtons(page, current.controls);
+    assert((await page.textContent('#info-pattern')).startsWith('decomposition'), 'shown pattern');
+    assertEqual(await page.textContent('#info-faces'), String(current.mesh.faces.length), 'shown face count');
+    const groups = await page.$$eval('#variables tr.group th', (xs) => xs.map((x) => x.textContent));
+    assertEqual(groups.filter((g) => g.startsWith('part ')).length, current.decomposition.length, 'one group per sub-patch');
+    await checkQualityPanel(page, current.quality);
+    return `${current.decomposition.map((p) => p.pattern.key).join(' + ')}, ${current.layout.chords.length} chords, ${current.mesh.faces.length} faces`;
+  });
+  if (!current || !current.controls) return;
+
+  await check(`${label}: every alternative has a thumbnail and its ranking`, async () => {
+    const alts = (await api('/v1/alternatives', {sides})).body.alternatives;
+    await page.waitForFunction((k) => document.querySelectorAll('#alternatives .alternative').length === k, alts.length, {timeout: WAIT_MS});
+    // Each thumbnail is the alternative's own mesh: one sub-path per face.
+    await page.waitForFunction((counts) => counts.every((c, i) => {
+      const path = document.querySelector(`#alternatives .alternative[data-index="${i}"] svg.thumb path.thumb-faces`);
+      return path && (path.getAttribute('d').match(/M/g) || []).length === c;
+    }), alts.map((a) => a.faces), {timeout: WAIT_MS});
+    for (let i = 0; i < alts.length; ++i) {
+      const text = await page.textContent(`#alternatives .alternative[data-index="${i}"] .alt-ranking`);
+      const want = `max valence ${alts[i].max_valence} · ${alts[i].irregular_vertices} irregular · ${alts[i].faces} faces`;
+      assertEqual(text, want, `ranking line of alternative ${i}`);
+    }
+    const pressed = await page.$$eval('#alternatives .alternative[aria-pressed="true"]', (xs) => xs.map((x) => Number(x.dataset.index)));
+    assertEqual(pressed, [0], 'the default is the best-ranked alternative, and is marked');
+    return `${alts.length} alternatives, ${alts.filter((a) => a.layout.kind === 'decomposition').length} decompositions`;
+  });
+
+  const step = async (kind, pattern) => {
+    const entry = Object.entries(current.controls.variables).find(([name, c]) => pattern.test(name) && (c.increase || c.decrease));
+    assert(entry, `no ${kind} can move on this layout`);
+    const [name, c] = entry;
+    const direction = c.increase ? 'increase' : 'decrease';
+    const expected = (await api('/v1/adjust', {sides, layout: current.layout, variable: name, direction, controls: true})).body;
+    assert(expected.controls, `the API refused the step: ${JSON.stringify(expected)}`);
+    await page.click(`#variables tr[data-variable="${name}"] button[data-action="${direction}"]`);
+    await waitForVariables(page, controlValues(expected.controls));
+    await waitForFaces(page, expected.mesh.faces.length);
+    assert(expected.controls.variables[name].value !== c.value, `${name} did not change`);
+    await checkButtons(page, expected.controls);
+    await checkQualityPanel(page, expected.quality);
+    const from = c.value;
+    current = expected;
+    return `${name}: ${from} -> ${expected.controls.variables[name].value}`;
+  };
+  await check(`${label}: +/- on a sub-patch variable goes through /v1/adjust with the layout`, () => step('sub-patch variable', /^part\d+\./));
+  await check(`${label}: +/- on a chord count goes through /v1/adjust with the layout`, () => step('chord count', /^chord\d+$/));
+
+  await check(`${label}: picking a decomposition alternative, then a transfer on it`, async () => {
+    const alts = (await api('/v1/alternatives', {sides})).body.alternatives;
+    const pressed = await page.$$eval('#alternatives .alternative', (xs) => xs.map((x) => x.getAttribute('aria-pressed') === 'true'));
+    let index = -1, picked = null;
+    for (let i = 0; i < alts.length && index < 0; ++i) {
+      if (pressed[i] || alts[i].layout.kind !== 'decomposition') continue;
+      const r = (await api('/v1/quadrangulate', {sides, layout: alts[i].layout, controls: true})).body;
+      if (r.controls && r.controls.transfers.length) [index, picked] = [i, r];
+    }
+    assert(index >= 0, 'no decomposition alternative with a transfer: pick other sides');
+    await page.click(`#alternatives .alternative[data-index="${index}"]`);
+    await page.waitForSelector(`#alternatives .alternative[data-index="${index}"][aria-pressed="true"]`, {timeout: WAIT_MS});
+    await waitForFaces(page, picked.mesh.faces.length);
+    await waitForVariables(page, controlValues(picked.controls));
+    await checkButtons(page, picked.controls);
+    const t = picked.controls.transfers[0];
+    const expected = (await api('/v1/transfer', {sides, layout: picked.layout, from: t.from, to: t.to, controls: true})).body;
+    assert(expected.controls, `the API refused the transfer: ${JSON.stringify(expected)}`);
+    await page.click(`#transfers button.transfer >> nth=0`);
+    await waitForVariables(page, controlValues(expected.controls));
+    await waitForFaces(page, expected.mesh.faces.length);
+    await waitForFacePoints(page, 0, facePoints(expected, 0));
+    current = expected;
+    await shot(page, `1${n % 10}-${n}-sided-transfer.png`);
+    return `alternative #${index}, ${t.from} -> ${t.to}`;
+  });
+
+  await check(`${label}: dragging a corner keeps the layout and shows the server's mesh`, async () => {
+    const corner = page.locator('#mesh .corner[data-corner="1"]');
+    const box = await corner.boundingBox();
+    const svgBox = await page.locator('#mesh').boundingBox();
+    assert(box && svgBox, 'corner 1 is not visible');
+    const x = box.x + box.width / 2, y = box.y + box.height / 2;
+    // Outwards, away from the middle of the picture, so the boundary stays simple.
+    const dx = x - (svgBox.x + svgBox.width / 2), dy = y - (svgBox.y + svgBox.height / 2);
+    const d = Math.hypot(dx, dy) || 1;
+    const sent = [], thumbs = [];
+    const onRequest = (r) => {
+      const requests = r.url().endsWith('/v1/batch') ? JSON.parse(r.postData()).requests : [];
+      if (requests.length && requests[0].boundary) (requests[0].controls ? sent : thumbs).push(...requests);
+    };
+    page.on('request', onRequest);
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    await page.mouse.move(x + 25 * dx / d, y + 25 * dy / d, {steps: 5});
+    await page.mouse.up();
+    await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    assert(sent.length > 0, 'no request carried the moved corners');
+    const last = sent[sent.length - 1];
+    assertEqual(last.layout, current.layout, 'layout sent with the drag');
+    const expected = (await api('/v1/quadrangulate', {...last, controls: true})).body;
+    assert(expected.mesh, `the API refused the dragged corners: ${JSON.stringify(expected)}`);
+    assertEqual(expected.mesh.faces.length, current.mesh.faces.length, 'face count after the drag');
+    await waitForFaces(page, expected.mesh.faces.length);
+    const middle = Math.floor(expected.mesh.faces.length / 2);
+    await waitForFacePoints(page, middle, facePoints(expected, middle));
+    await checkQualityPanel(page, expected.quality);
+    const hash = await page.evaluate(() => location.hash);
+    assert(hash.includes('corners='), `the corners are not in the URL: ${hash}`);
+    // The thumbnails follow: redrawn on the dragged boundary once it is dropped.
+    await page.waitForFunction(() => !document.getElementById('alternatives').hasAttribute('aria-busy'), null, {timeout: WAIT_MS});
+    await page.waitForFunction(() => [...document.querySelectorAll('#alternatives svg.thumb')].every((t) => t.querySelector('path')), null, {timeout: WAIT_MS});
+    page.off('request', onRequest);
+    assert(thumbs.length > 0 && thumbs.every((t) => JSON.stringify(t.boundary) === JSON.stringify(last.boundary)), 'thumbnails not drawn on the dragged corners');
+    current = expected;
+    return `corner 1 -> ${last.boundary.corners[1].join(', ')}`;
+  });
+
+  await check(`${label}: the OBJ download is the server's OBJ for the shown layout and corners`, async () => {
+    let body = null;
+    const onRequest = (r) => {
+      if (r.url().includes('/v1/quadrangulate?format=obj')) body = JSON.parse(r.postData());
+    };
+    page.on('request', onRequest);
+    const [obj] = await Promise.all([page.waitForEvent('download', {timeout: WAIT_MS}), page.click('#download-obj')]);
+    page.off('request', onRequest);
+    const objPath = path.join(outDir, obj.suggestedFilename());
+    await obj.saveAs(objPath);
+    const text = readFileSync(objPath, 'utf8');
+    assert(body, 'no OBJ request seen');
+    assertEqual(body.layout, current.layout, 'layout of the download');
+    assert(body.boundary && body.boundary.corners, 'the download lost the dragged corners');
+    const r = await fetch(`${base}/v1/quadrangulate?format=obj`, {method: 'POST', headers: {'Content-Type': 'application/json'}, body: JSON.stringify(body)});
+    assertEqual(text, await r.text(), 'downloaded OBJ vs the API\'s');
+    assertEqual(text.split('\n').filter((l) => l.startsWith('f ')).length, current.mesh.faces.length, 'OBJ faces');
+    await page.click('#reset-corners');
+    await page.waitForFunction(() => !location.hash.includes('corners='), null, {timeout: WAIT_MS});
+    return `${obj.suggestedFilename()}, ${current.mesh.faces.length} faces`;
+  });
+}
+
 // ---------- the run ----------
 
 // The page's suggestion module on its own (no browser needed).
@@ -310,7 +531,8 @@ async function run() {
       // Every re-smoothing request of the drag; the last one is what the page finally shows.
       const sentBodies = [];
       const onRequest = (r) => {
-        if (r.url().endsWith('/v1/batch') && (r.postData() || '').includes('"boundary"')) sentBodies.push(JSON.parse(r.postData()).requests[0]);
+        const entry = r.url().endsWith('/v1/batch') ? JSON.parse(r.postData()).requests[0] : null;
+        if (entry && entry.boundary && entry.controls) sentBodies.push(entry);  // the edit, not a thumbnail
       };
       page.on('request', onRequest);
       await page.mouse.move(x, y);
@@ -379,6 +601,105 @@ async function run() {
       assertEqual((svgText.match(/<polygon/g) || []).length, faces, 'SVG faces');
       return `${obj.suggestedFilename()}, ${svg.suggestedFilename()}`;
     });
+
+    // ---------- decomposed patches (N > 6), quality marks, options in the URL ----------
+
+    await decomposedPatchChecks(page, [6, 2, 4, 4, 2, 6, 4, 2]);
+    await decomposedPatchChecks(page, [3, 5, 2, 4, 3, 3, 2, 4, 5, 3, 2]);
+
+    await check('a non-convex 8-sided boundary from the URL: quality as the server says, folds and poor quads marked', async () => {
+      const sides = [4, 2, 3, 1, 3, 2, 4, 1];
+      const corners = [[0, 0, 0], [3, 0, 0], [3, 1, 0], [1, 1, 0], [1, 2, 0], [3, 2, 0], [3, 3, 0], [0, 3, 0]];
+      const expected = (await api('/v1/quadrangulate', {sides, boundary: {corners}})).body;
+      await openHash(page, `sides=${sides.join(',')}&corners=${corners.map((c) => c.join(',')).join(';')}`, expected.mesh.faces.length);
+      const q = expected.quality;
+      assert(q.poor_quads > 0, `the C shape has no poor quad (${JSON.stringify(q)}): pick another boundary`);
+      await checkQualityPanel(page, q);
+      const marks = await readMarks(page);
+      assertEqual(Object.keys(marks).map(Number).sort((a, b) => a - b), q.poor_faces.slice().sort((a, b) => a - b), 'marked faces vs quality.poor_faces');
+      const kinds = countKinds(marks);
+      assertEqual(kinds.inverted, q.inverted_quads, 'faces marked as folds vs quality.inverted_quads');
+      assertEqual(kinds.nonconvex, q.forced_nonconvex_quads, 'faces marked non-convex vs quality.forced_nonconvex_quads');
+      for (const swatch of ['poor', 'inverted', 'nonconvex']) {
+        assert(await page.locator(`.legend .swatch.${swatch}`).isVisible(), `no ${swatch} entry in the legend`);
+      }
+      // The marks are told apart in the picture, not only in the DOM.
+      const fills = await page.$$eval('#mesh polygon.face[data-quality]', (xs) => [...new Set(xs.map((x) => `${x.dataset.quality}:${getComputedStyle(x).fill}`))]);
+      const byKind = Object.fromEntries(fills.map((f) => f.split(':')));
+      assert(Object.keys(byKind).length < 2 || new Set(Object.values(byKind)).size === Object.keys(byKind).length, `marks share a fill: ${fills}`);
+      await shot(page, '20-c-shape-marks.png');
+      return `${q.poor_quads} poor (${kinds.poor} poor, ${kinds.nonconvex} non-convex, ${kinds.inverted} folds), min SJ ${q.min_scaled_jacobian.toFixed(3)}`;
+    });
+
+    await check('the arrow: a non-convex quad at its reflex corner (smooth) and folds (Laplacian) are marked apart', async () => {
+      const sides = [4, 4, 4, 4, 4];
+      const corners = [[0, 0, 0], [2, 0, 0], [2, 2, 0], [1, 0.6, 0], [0, 2, 0]];
+      const smooth = (await api('/v1/quadrangulate', {sides, boundary: {corners}})).body;
+      const laplacian = (await api('/v1/quadrangulate', {sides, boundary: {corners}, geometry: 'laplacian'})).body;
+      assert(smooth.quality.forced_nonconvex_quads > 0 && laplacian.quality.inverted_quads > 0, 'the arrow no longer shows both kinds');
+      await openHash(page, `sides=${sides.join(',')}&corners=${corners.map((c) => c.join(',')).join(';')}`, smooth.mesh.faces.length);
+      await checkQualityPanel(page, smooth.quality);
+      let kinds = countKinds(await readMarks(page));
+      assertEqual(kinds.nonconvex, smooth.quality.forced_nonconvex_quads, 'non-convex marks (smooth)');
+      assertEqual(kinds.inverted, smooth.quality.inverted_quads, 'fold marks (smooth)');
+      await page.selectOption('#choice-geometry', 'laplacian');
+      await page.waitForFunction((n) => document.querySelectorAll('#mesh polygon.face[data-quality="inverted"]').length === n,
+          laplacian.quality.inverted_quads, {timeout: WAIT_MS});
+      await checkQualityPanel(page, laplacian.quality);
+      kinds = countKinds(await readMarks(page));
+      assertEqual(kinds.inverted, laplacian.quality.inverted_quads, 'fold marks (Laplacian)');
+      assert((await page.evaluate(() => location.hash)).includes('geometry=laplacian'), 'geometry not in the URL');
+      await shot(page, '21-arrow-laplacian-folds.png');
+      return `smooth: ${smooth.quality.forced_nonconvex_quads} non-convex; Laplacian: ${laplacian.quality.inverted_quads} folds`;
+    });
+
+    await check('prefer and geometry are sent, kept in the URL and survive a reload', async () => {
+      const sides = [2, 4, 10, 2, 4];
+      const paper = (await api('/v1/quadrangulate', {sides})).body;
+      const chosen = (await api('/v1/quadrangulate', {sides, prefer: 'fewest_singularities', geometry: 'laplacian'})).body;
+      const smooth = (await api('/v1/quadrangulate', {sides, prefer: 'fewest_singularities'})).body;
+      assert(paper.pattern.key !== chosen.pattern.key, `prefer changes nothing for ${sides} (${paper.pattern.key})`);
+      await openHash(page, `sides=${sides.join(',')}`, paper.mesh.faces.length);
+      assert((await page.textContent('#info-pattern')).startsWith(paper.pattern.key), 'default pattern');
+      await page.selectOption('#choice-prefer', 'fewest_singularities');
+      await page.selectOption('#choice-geometry', 'laplacian');
+      const drawnIs = async (result) => {
+        await waitForFaces(page, result.mesh.faces.length);
+        await waitForFacePoints(page, 0, facePoints(result, 0));
+      };
+      const moved = facePoints(chosen, 0).some((p, j) => Math.hypot(p[0] - facePoints(smooth, 0)[j][0], p[1] - facePoints(smooth, 0)[j][1]) > 1e-3);
+      assert(moved, 'the geometries place face 0 alike');
+      await drawnIs(chosen);
+      const hash = await page.evaluate(() => location.hash);
+      assert(hash.includes('prefer=fewest_singularities') && hash.includes('geometry=laplacian'), `hash ${hash}`);
+      await page.reload({waitUntil: 'load'});
+      await drawnIs(chosen);
+      assertEqual(await page.inputValue('#choice-prefer'), 'fewest_singularities', 'prefer after the reload');
+      assertEqual(await page.inputValue('#choice-geometry'), 'laplacian', 'geometry after the reload');
+      assert((await page.textContent('#info-pattern')).startsWith(chosen.pattern.key), 'pattern after the reload');
+      return `${hash}: ${chosen.pattern.key}, ${chosen.mesh.faces.length} faces`;
+    });
+
+    await check('an odd total with odd = triangle draws the server\'s triangle', async () => {
+      const sides = [8, 6, 4, 10, 3];
+      const expected = (await api('/v1/quadrangulate', {sides, odd: 'triangle'})).body;
+      assert(expected.triangles && expected.triangles.length === 1, `the API gave no triangle: ${JSON.stringify(expected).slice(0, 200)}`);
+      await openHash(page, `sides=${sides.join(',')}`, null);
+      await page.waitForSelector('#error:not([hidden])', {timeout: WAIT_MS});
+      assertEqual(await page.textContent('#error-code'), 'odd_total', 'error before choosing triangle');
+      await page.selectOption('#choice-odd', 'triangle');
+      await waitForFaces(page, expected.mesh.faces.length);
+      const drawn = await page.$$eval('#mesh polygon.face.triangle', (xs) => xs.map((x) => [Number(x.dataset.face), x.getAttribute('points').split(' ').length]));
+      assertEqual(drawn, expected.triangles.map((t) => [t, 3]), 'drawn triangles (face id, corners)');
+      assertEqual(await page.getAttribute('#q-triangles', 'data-value'), String(expected.quality.triangles), 'shown triangle count');
+      await checkQualityPanel(page, expected.quality);
+      assert((await page.evaluate(() => location.hash)).includes('odd=triangle'), 'odd not in the URL');
+      await shot(page, '22-odd-triangle.png');
+      return `face ${expected.triangles[0]} of ${expected.mesh.faces.length}`;
+    });
+
+    // Back to the defaults for the checks below (no options in the URL).
+    await openHash(page, 'sides=8,6,4,10,4', (await api('/v1/quadrangulate', {sides: [8, 6, 4, 10, 4]})).body.mesh.faces.length);
 
     await check('an odd total shows the server message inline with valid suggestions', async () => {
       const odd = [8, 6, 4, 10, 3];

@@ -140,8 +140,9 @@ function accept(result) {
   $('download-obj').disabled = false;
   $('download-svg').disabled = false;
   $('reset-corners').disabled = !state.corners;
+  // While a corner is dragged the thumbnails wait for the drop (they follow the corners).
   const key = alternativesKey(result);
-  if (key !== state.alternativesFor) loadAlternatives(result, key);
+  if (key !== state.alternativesFor && !state.dragging) loadAlternatives(result, key);
   markCurrentAlternative();
   writeHash();
 }
@@ -187,11 +188,14 @@ function partKeys(item) {
 
 // ---------- alternatives ----------
 
-/** The alternatives depend on the (even) sides the layouts are for and on what thumbnails show. */
+/**
+ * The alternatives depend on the (even) sides the layouts are for and on what thumbnails show:
+ * the options and the custom corners (a thumbnail is the layout on the boundary being edited).
+ */
 function alternativesKey(result) {
   const thumbOptions = optionsFor('quadrangulate');
   delete thumbOptions.prefer;  // a layout is sent with each thumbnail: prefer changes nothing
-  return canonical({sides: result.sides, layoutSides: result.extended_sides || result.sides, thumbOptions});
+  return canonical({sides: result.sides, layoutSides: result.extended_sides || result.sides, thumbOptions, corners: state.corners});
 }
 
 /** Entries per thumbnail batch for patches of `total` edges, within the server's batch limits. */
@@ -212,6 +216,7 @@ async function loadAlternatives(result, key) {
   const requestSides = result.sides.slice();
   const thumbOptions = optionsFor('quadrangulate');
   delete thumbOptions.prefer;
+  const boundary = state.corners ? {boundary: {corners: state.corners}} : {};
   const list = $('alternatives');
   list.setAttribute('aria-busy', 'true');
   const answer = await postJson('/v1/alternatives', {sides: layoutSides}, {signal});
@@ -235,7 +240,7 @@ async function loadAlternatives(result, key) {
   const size = thumbnailBatchSize(requestSides.reduce((a, b) => a + b, 0) + 1);
   for (let start = 0; start < wanted.length; start += size) {
     const chunk = wanted.slice(start, start + size);
-    const thumbs = await quadrangulateBatch(chunk.map(({alt}) => ({sides: requestSides, layout: alt.layout, ...thumbOptions})), {signal});
+    const thumbs = await quadrangulateBatch(chunk.map(({alt}) => ({sides: requestSides, layout: alt.layout, ...thumbOptions, ...boundary})), {signal});
     if (thumbs.aborted || state.alternativesFor !== key || !thumbs.ok) return;
     thumbs.entries.forEach((entry, k) => {
       const svg = items[chunk[k].i].querySelector('svg');
@@ -258,7 +263,7 @@ function alternativeItem(alt, index) {
   ranking.push(`${alt.irregular_vertices} irregular`, `${alt.faces} faces`);
   const q = alt.quality;
   const quality = q && typeof q.min_scaled_jacobian === 'number' ?
-    `min SJ ${q.min_scaled_jacobian.toFixed(2)}${q.poor_quads ? ` · ${q.poor_quads} poor` : ''}` : '';
+    `min SJ ${(Math.abs(q.min_scaled_jacobian) < 5e-3 ? 0 : q.min_scaled_jacobian).toFixed(2)}${q.poor_quads ? ` · ${q.poor_quads} poor` : ''}` : '';
   const detail = decomposed ? `${partKeys(alt).join(' + ')} · ${alt.layout.chords.length} chord${alt.layout.chords.length === 1 ? '' : 's'}` :
     Object.entries(alt.variables).map(([k, v]) => `${k}=${v}`).join(' ');
   button.setAttribute('aria-label', `rank ${index + 1}: ${title}, ${ranking.join(', ')}${quality ? `, ${quality}` : ''}`);
@@ -330,6 +335,9 @@ function renderInfo(result) {
   $('info-vertices').textContent = String(result.mesh.vertices.length);
 }
 
+/** Three decimals, without the "-0.000" of a straight corner's rounding noise. */
+const fixed3 = (v) => (Math.abs(v) < 5e-4 ? 0 : v).toFixed(3);
+
 /** The quality block: each number as the server gives it (data-value) and rounded (text). */
 function renderQuality(result) {
   const q = result.quality;
@@ -338,9 +346,10 @@ function renderQuality(result) {
   const kinds = {poor: 0, nonconvex: 0, inverted: 0};
   for (const kind of state.marks.values()) kinds[kind]++;
   const rows = [
-    ['q-min', q.min_scaled_jacobian, (v) => v.toFixed(3), q.min_scaled_jacobian < 0.2],
-    ['q-mean', q.mean_scaled_jacobian, (v) => v.toFixed(3), false],
+    ['q-min', q.min_scaled_jacobian, fixed3, q.min_scaled_jacobian < 0.2],
+    ['q-mean', q.mean_scaled_jacobian, fixed3, false],
     ['q-poor', q.poor_quads, String, q.poor_quads > 0],
+    ['q-free-poor', q.free_poor_quads, String, q.free_poor_quads > 0],
     ['q-inverted', q.inverted_quads, String, q.inverted_quads > 0],
     ['q-nonconvex', q.forced_nonconvex_quads, String, false],
     ['q-straight', q.straight_corners, String, q.straight_corners > 0],
@@ -610,10 +619,14 @@ function currentCorners() {
   return corners.map((vi) => vertices[vi].slice());
 }
 
+// Dragged corners snap to this grid: invisible on screen, and the URL that keeps them stays short.
+const CORNER_GRID = 1e-4;
+const snap = (t) => Math.round(t / CORNER_GRID) * CORNER_GRID;
+
 function moveCorner(index, world) {
   if (!state.result) return;
   const corners = currentCorners();
-  corners[index] = [world[0], world[1], corners[index][2] || 0];
+  corners[index] = [Number(snap(world[0]).toFixed(4)), Number(snap(world[1]).toFixed(4)), corners[index][2] || 0];
   state.corners = corners;
   const circle = document.querySelector(`#mesh .corner[data-corner="${index}"]`);
   if (circle) placeCorner(circle, world);
@@ -698,9 +711,13 @@ async function download(format) {
 
 // ---------- shareable state in the URL ----------
 
-/** #sides=8,6,4,10 and the choices that differ from their defaults (&prefer=quality, ...). */
+/**
+ * #sides=8,6,4,10, the custom corners (&corners=x,y,z;x,y,z;...) and the choices that differ from
+ * their defaults (&prefer=quality, ...): a reload or a shared link shows the same patch.
+ */
 function writeHash() {
   const params = [`sides=${state.sides.join(',')}`];
+  if (state.corners) params.push(`corners=${state.corners.map((c) => c.map((t) => String(t)).join(',')).join(';')}`);
   for (const [name, option] of Object.entries(OPTIONS)) {
     const value = state.options[name];
     if (value !== option.default) params.push(`${name}=${value}`);
@@ -709,6 +726,7 @@ function writeHash() {
   if (location.hash !== hash) history.replaceState(null, '', hash);
 }
 
+/** The sides of the URL (null when it names none), after its choices and corners are applied. */
 function readHash() {
   const params = new URLSearchParams(location.hash.replace(/^#/, ''));
   for (const [name, option] of Object.entries(OPTIONS)) {
@@ -718,7 +736,13 @@ function readHash() {
   const raw = params.get('sides');
   if (!raw || !/^[0-9,]+$/.test(raw)) return null;
   const sides = raw.split(',').filter(Boolean).map(Number);
-  return sides.length >= 2 && sides.length <= HASH_MAX_SIDES ? sides : null;
+  if (sides.length < 2 || sides.length > HASH_MAX_SIDES) return null;
+  // Corners only with as many points as sides, each two or three finite numbers.
+  const corners = (params.get('corners') || '').split(';').filter(Boolean).map((c) => c.split(',').map(Number));
+  if (corners.length === sides.length && corners.every((c) => (c.length === 2 || c.length === 3) && c.every(Number.isFinite))) {
+    state.corners = corners.map((c) => [c[0], c[1], c[2] || 0]);
+  }
+  return sides;
 }
 
 // ---------- start ----------
