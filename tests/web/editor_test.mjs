@@ -177,6 +177,28 @@ async function waitForFacePoints(page, i, points) {
   }, [i, points], {timeout: WAIT_MS});
 }
 
+/** Runs `action` and returns the bodies of the requests to `route` the page sent meanwhile. */
+async function bodiesSent(page, route, action) {
+  const bodies = [];
+  const onRequest = (r) => {
+    if (new URL(r.url()).pathname === route) bodies.push(JSON.parse(r.postData()));
+  };
+  page.on('request', onRequest);
+  try {
+    await action();
+  } finally {
+    page.off('request', onRequest);
+  }
+  return bodies;
+}
+
+/** The page asks for exactly `layout` (the result's own), never by the result's pattern echo. */
+function assertSentLayout(bodies, layout, what) {
+  assertEqual(bodies.length, 1, `${what} requests`);
+  assertEqual(bodies[0].layout, layout, `layout sent by ${what}`);
+  assert(!('pattern' in bodies[0]), `${what} sent a pattern`);
+}
+
 /** Loads the page afresh at #hash; waits for `faces` drawn faces (null: only for the load). */
 async function openHash(page, hash, faces) {
   await page.goto('about:blank');
@@ -237,9 +259,12 @@ async function decomposedPatchChecks(page, sides) {
     const direction = c.increase ? 'increase' : 'decrease';
     const expected = (await api('/v1/adjust', {sides, layout: current.layout, variable: name, direction, controls: true})).body;
     assert(expected.controls, `the API refused the step: ${JSON.stringify(expected)}`);
-    await page.click(`#variables tr[data-variable="${name}"] button[data-action="${direction}"]`);
-    await waitForVariables(page, controlValues(expected.controls));
-    await waitForFaces(page, expected.mesh.faces.length);
+    const bodies = await bodiesSent(page, '/v1/adjust', async () => {
+      await page.click(`#variables tr[data-variable="${name}"] button[data-action="${direction}"]`);
+      await waitForVariables(page, controlValues(expected.controls));
+      await waitForFaces(page, expected.mesh.faces.length);
+    });
+    assertSentLayout(bodies, current.layout, '+/-');
     assert(expected.controls.variables[name].value !== c.value, `${name} did not change`);
     await checkButtons(page, expected.controls);
     await checkQualityPanel(page, expected.quality);
@@ -260,17 +285,23 @@ async function decomposedPatchChecks(page, sides) {
       if (r.controls && r.controls.transfers.length) [index, picked] = [i, r];
     }
     assert(index >= 0, 'no decomposition alternative with a transfer: pick other sides');
-    await page.click(`#alternatives .alternative[data-index="${index}"]`);
-    await page.waitForSelector(`#alternatives .alternative[data-index="${index}"][aria-pressed="true"]`, {timeout: WAIT_MS});
-    await waitForFaces(page, picked.mesh.faces.length);
+    const picks = await bodiesSent(page, '/v1/batch', async () => {
+      await page.click(`#alternatives .alternative[data-index="${index}"]`);
+      await page.waitForSelector(`#alternatives .alternative[data-index="${index}"][aria-pressed="true"]`, {timeout: WAIT_MS});
+      await waitForFaces(page, picked.mesh.faces.length);
+    });
+    assertSentLayout(picks.map((b) => b.requests[0]).filter((r) => r.controls), alts[index].layout, 'the pick');
     await waitForVariables(page, controlValues(picked.controls));
     await checkButtons(page, picked.controls);
     const t = picked.controls.transfers[0];
     const expected = (await api('/v1/transfer', {sides, layout: picked.layout, from: t.from, to: t.to, controls: true})).body;
     assert(expected.controls, `the API refused the transfer: ${JSON.stringify(expected)}`);
-    await page.click(`#transfers button.transfer >> nth=0`);
-    await waitForVariables(page, controlValues(expected.controls));
-    await waitForFaces(page, expected.mesh.faces.length);
+    const bodies = await bodiesSent(page, '/v1/transfer', async () => {
+      await page.click(`#transfers button.transfer >> nth=0`);
+      await waitForVariables(page, controlValues(expected.controls));
+      await waitForFaces(page, expected.mesh.faces.length);
+    });
+    assertSentLayout(bodies, picked.layout, 'the transfer');
     await waitForFacePoints(page, 0, facePoints(expected, 0));
     current = expected;
     await shot(page, `1${n % 10}-${n}-sided-transfer.png`);
