@@ -88,11 +88,12 @@ QuadrangulateOptions options_for(const ResultParams& p, const ApiConfig& config,
 }
 
 RankOptions rank_options(const BoundarySpec& boundary, const ApiConfig& config,
-                         const Deadline& deadline) {
+                         const Deadline& deadline, Geometry geometry = Geometry::kSmooth) {
   RankOptions ro;
   ro.limits = config.limits;
   ro.boundary = boundary;
   ro.deadline = deadline;
+  ro.geometry = geometry;
   return ro;
 }
 
@@ -106,8 +107,9 @@ ojson alternatives_json(int num_sides, const std::vector<RankedLayout>& ranked) 
 }
 
 Result<ojson> alternatives_list(const std::vector<int>& sides, const BoundarySpec& boundary,
-                                const ApiConfig& config, const Deadline& deadline) {
-  auto ranked = ranked_layouts(sides, rank_options(boundary, config, deadline));
+                                const ApiConfig& config, const Deadline& deadline,
+                                Geometry geometry = Geometry::kSmooth) {
+  auto ranked = ranked_layouts(sides, rank_options(boundary, config, deadline, geometry));
   if (!ranked) return ranked.error();
   if (deadline.expired()) return deadline_error("the alternatives list");
   return alternatives_json(static_cast<int>(sides.size()), *ranked);
@@ -124,7 +126,7 @@ Response respond(const Quadrangulation& q, const ResultParams& p, const ojson* a
     if (alternatives) {
       extra["alternatives"] = *alternatives;
     } else {
-      auto list = alternatives_list(p.sides, p.boundary, config, deadline);
+      auto list = alternatives_list(p.sides, p.boundary, config, deadline, p.geometry);
       if (!list) return from_error(list.error());
       extra["alternatives"] = std::move(*list);
     }
@@ -153,8 +155,8 @@ Response respond_with_choice(const ResultParams& p, const PatternChoice& choice,
 Response respond_with_layout(const ResultParams& p, const DecompositionLayout& layout,
                              const ApiConfig& config, const Deadline& deadline, int threads,
                              Format format) {
-  auto q = quadrangulate(p.sides, Layout{true, {}, layout},
-                         options_for(p, config, deadline, threads));
+  auto q =
+      quadrangulate(p.sides, Layout{true, {}, layout}, options_for(p, config, deadline, threads));
   if (!q) return from_error(q.error());
   return respond(*q, p, nullptr, config, deadline, format);
 }
@@ -169,7 +171,7 @@ Response compute_result(const ResultParams& p, const ApiConfig& config, const De
   if (p.pattern) return respond_with_choice(p, *p.pattern, config, deadline, threads, format);
   const int n = static_cast<int>(p.sides.size());
   if (patterns_for(n).empty() || p.prefer == Prefer::kFewestSingularities) {
-    auto ranked = ranked_layouts(p.sides, rank_options(p.boundary, config, deadline));
+    auto ranked = ranked_layouts(p.sides, rank_options(p.boundary, config, deadline, p.geometry));
     if (!ranked) return from_error(ranked.error());
     if (deadline.expired()) return from_error(deadline_error("the decomposition search"));
     if (ranked->empty()) {

@@ -154,11 +154,10 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       "a boundary vertex {boundary: p} (p-th from corner 0, CCW), or vertex `at` (1..edges-1, "
       "from its from end) of another chord {chord, at, side}, this chord lying left or right of "
       "it");
-  const ojson part_choice =
-      object({{"id", {{"type", "integer"}, {"minimum", 0}}},
-              {"permutation", {{"type", "integer"}, {"minimum", 0}}},
-              {"variables", variables}},
-             {"id", "permutation", "variables"});
+  const ojson part_choice = object({{"id", {{"type", "integer"}, {"minimum", 0}}},
+                                    {"permutation", {{"type", "integer"}, {"minimum", 0}}},
+                                    {"variables", variables}},
+                                   {"id", "permutation", "variables"});
   ojson chords = array_of(object({{"from", schema_ref("ChordEnd")},
                                   {"to", schema_ref("ChordEnd")},
                                   {"edges", {{"type", "integer"}, {"minimum", 1}}}},
@@ -177,17 +176,17 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       "parts are the faces of the chord arrangement in canonical order (README, Layouts)");
 
   // Requests.
-  s["PatternChoice"] = object(
-      {{"id", {{"type", "integer"}, {"minimum", 0}, {"nullable", true}}},
-       {"key", kString},
-       {"permutation", {{"type", "integer"}, {"minimum", 0}, {"nullable", true}}},
-       {"variables", variables},
-       {"irregular_vertices", kInteger},
-       {"layout", schema_ref("Layout")}},
-      {"id", "permutation", "variables"},
-      "a catalogue pattern, its permutation (0..2N-1) and every variable (the pattern of a "
-      "result can be sent back as it is; a decomposed result's pattern, id and permutation "
-      "null, rebuilds its decomposition from its layout)");
+  s["PatternChoice"] =
+      object({{"id", {{"type", "integer"}, {"minimum", 0}, {"nullable", true}}},
+              {"key", kString},
+              {"permutation", {{"type", "integer"}, {"minimum", 0}, {"nullable", true}}},
+              {"variables", variables},
+              {"irregular_vertices", kInteger},
+              {"layout", schema_ref("Layout")}},
+             {"id", "permutation", "variables"},
+             "a catalogue pattern, its permutation (0..2N-1) and every variable (the pattern of a "
+             "result can be sent back as it is; a decomposed result's pattern, id and permutation "
+             "null, rebuilds its decomposition from its layout)");
   // Exactly one of corners or points, and ring optionally.
   ojson boundary = object(
       {{"corners", array_of(point)}, {"points", array_of(point)}, {"ring", array_of(point)}}, {},

@@ -16,17 +16,19 @@
 namespace qp {
 namespace {
 
-// Positions and quality of a topology on the requested boundary (nullopt when the boundary
-// does not fit the sides).
+// Positions (of the ranking's geometry) and quality of a topology on the requested boundary
+// (nullopt when the boundary does not fit the sides or the deadline passed).
 std::optional<QualityReport> measure(const std::vector<int>& sides, const Topology& t,
-                                     const BoundarySpec& spec, int threads) {
-  auto boundary = boundary_positions(sides, spec);
+                                     const RankOptions& options) {
+  auto boundary = boundary_positions(sides, options.boundary, options.geometry);
   if (!boundary) return std::nullopt;
-  QuadMesh mesh;
-  mesh.vertices = place_vertices(t, *boundary, threads);
-  mesh.faces = t.faces;
-  mesh.corners = t.corners;
-  mesh.sides = t.sides;
+  PositionOptions po;
+  po.geometry = options.geometry;
+  po.threads = options.position_threads;
+  po.deadline = options.deadline;
+  auto pos = place_vertices(t, *boundary, po);
+  if (!pos) return std::nullopt;
+  QuadMesh mesh{std::move(*pos), t.faces, t.corners, t.sides};
   return measure_quality(mesh);
 }
 
@@ -151,6 +153,7 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
   const bool above = patterns_for(n).empty();
   dopts.measured = above ? options.measured : 0;
   dopts.position_threads = options.position_threads;
+  dopts.geometry = options.geometry;
   dopts.deadline = options.deadline;
   if (!patterns_for(n).empty()) {
     auto alts = list_alternatives(sides, options.limits);
@@ -191,8 +194,8 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
   auto by_rank = [](const RankedLayout& a, const RankedLayout& b) {
     return rank_before(a.rank, b.rank);
   };
+  if (above) return out;  // in ranked_decompositions' order (fold-free first where it matters)
   std::stable_sort(out.begin(), out.end(), by_rank);
-  if (above) return out;
   long long budget = 60000;  // quads: positions of large patches cost time (as decompose.cpp)
   for (size_t k = 0; k < out.size() && static_cast<int>(k) < options.measured; ++k) {
     if (!same_valences(out[k].rank, out[0].rank)) break;
@@ -201,13 +204,13 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
     if (budget < 0) break;
     std::optional<QualityReport> q;
     if (out[k].decomposition) {
-      q = measure(sides, out[k].decomposition->topology, options.boundary,
-                  options.position_threads);
+      q = measure(sides, out[k].decomposition->topology, options);
     } else {
       const auto& c = out[k].layout.pattern;
       q = measure(sides, build_topology(*find_pattern(n, c.id), c.variables, c.permutation),
-                  options.boundary, options.position_threads);
+                  options);
     }
+    if (options.deadline.expired()) return deadline_error("ranking the alternatives");
     if (!q) break;
     out[k].quality = q;
     out[k].rank.min_scaled_jacobian = q->min_scaled_jacobian;
@@ -277,6 +280,7 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides,
     }
   }
   struct Scored {
+    int folded;  // inverted quads on this boundary
     int straight;
     long long quality;  // min scaled Jacobian * 1e6
     int id, permutation, index;
@@ -285,23 +289,28 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides,
   int best_index = -1;
   // Positions on the requested boundary; on the default one when that does not fit these sides
   // (an odd loop's extended sides).
-  auto boundary = boundary_positions(sides, options.boundary);
-  if (!boundary) boundary = boundary_positions(sides, BoundarySpec{});
+  auto boundary = boundary_positions(sides, options.boundary, options.geometry);
+  if (!boundary) boundary = boundary_positions(sides, BoundarySpec{}, options.geometry);
   if (!boundary) return boundary.error();
+  PositionOptions po;
+  po.geometry = options.geometry;
+  po.threads = options.position_threads;
+  po.deadline = options.deadline;
   for (size_t k = 0; k < candidates.size(); ++k) {
     if (options.deadline.expired()) return deadline_error("the quality search");
     const auto& c = candidates[k];
     const Topology t = build_topology(*find_pattern(n, c.id), c.variables, c.permutation);
-    QuadMesh mesh;
-    mesh.vertices = place_vertices(t, *boundary, options.position_threads);
-    mesh.faces = t.faces;
-    mesh.corners = t.corners;
-    mesh.sides = t.sides;
-    const QualityReport q = measure_quality(mesh);
-    Scored s{straight_corners(t) > 0 ? 1 : 0, std::llround(q.min_scaled_jacobian * 1e6), c.id,
-             c.permutation, static_cast<int>(k)};
+    auto pos = place_vertices(t, *boundary, po);
+    if (!pos) return pos.error();
+    const QualityReport q = measure_quality(QuadMesh{std::move(*pos), t.faces, t.corners, t.sides});
+    Scored s{q.inverted_quads > 0 ? 1 : 0,
+             straight_corners(t) > 0 ? 1 : 0,
+             std::llround(q.min_scaled_jacobian * 1e6),
+             c.id,
+             c.permutation,
+             static_cast<int>(k)};
     auto key = [](const Scored& x) {
-      return std::make_tuple(x.straight, -x.quality, x.id, x.permutation, x.index);
+      return std::make_tuple(x.folded, x.straight, -x.quality, x.id, x.permutation, x.index);
     };
     if (!best || key(s) < key(*best)) {
       best = s;
@@ -332,6 +341,7 @@ Result<Layout> preferred_layout(const std::vector<int>& sides,
   ro.boundary = options.boundary;
   ro.deadline = options.deadline;
   ro.position_threads = 1;
+  ro.geometry = options.geometry;
   auto ranked = ranked_layouts(sides, ro);
   if (!ranked) return ranked.error();
   if (ranked->empty()) {

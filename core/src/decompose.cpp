@@ -576,6 +576,22 @@ std::vector<Decomposition> chain_candidates(const std::vector<int>& sides, int c
 
 // Positions placed to break ties cost time on large patches: at most this many quads in all.
 constexpr long long kMeasuredQuads = 60000;
+// When the best layout folds on the requested boundary, at most this many more are measured
+// for one that does not.
+constexpr size_t kFoldFreeTries = 24;
+
+// The quality of topology `t` with positions on `boundary` (as the result would have them).
+Result<QualityReport> measure_on(const Topology& t, const std::vector<Vec3>& boundary,
+                                 const DecomposeOptions& options) {
+  PositionOptions po;
+  po.geometry = options.geometry;
+  po.threads = options.position_threads;
+  po.deadline = options.deadline;
+  auto pos = place_vertices(t, boundary, po);
+  if (!pos) return pos.error();
+  QuadMesh mesh{std::move(*pos), t.faces, t.corners, t.sides};
+  return measure_quality(mesh);
+}
 
 bool index_optimal(const RankKey& k, int n) {
   return n >= 5 && k.max_valence <= 5 && k.irregular == n - 4 && k.valence_excess == n - 4;
@@ -647,7 +663,7 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
   // Quality breaks ties among the few best (positions cost time): the first found of those
   // tied with the best, since the search found them in the order of its geometric score.
   if (!out.empty() && options.measured > 0) {
-    auto boundary = boundary_positions(sides, options.boundary);
+    auto boundary = boundary_positions(sides, options.boundary, options.geometry);
     if (boundary) {
       std::vector<size_t> tied;
       for (size_t k = 0; k < out.size() && same_valences(out[k].rank, out[0].rank); ++k) {
@@ -661,17 +677,35 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
         if (options.deadline.expired()) return deadline_error("decomposition search");
         budget -= static_cast<long long>(out[k].decomposition.topology.faces.size());
         if (budget < 0) break;  // large patches: the fixed order decides
-        QuadMesh mesh;
-        const auto& t = out[k].decomposition.topology;
-        mesh.vertices = place_vertices(t, *boundary, options.position_threads);
-        mesh.faces = t.faces;
-        mesh.corners = t.corners;
-        mesh.sides = t.sides;
-        out[k].quality = measure_quality(mesh);
-        out[k].rank.min_scaled_jacobian = out[k].quality->min_scaled_jacobian;
-        out[k].rank.mean_scaled_jacobian = out[k].quality->mean_scaled_jacobian;
+        auto q = measure_on(out[k].decomposition.topology, *boundary, options);
+        if (!q) return q.error();
+        out[k].quality = *q;
+        out[k].rank.min_scaled_jacobian = q->min_scaled_jacobian;
+        out[k].rank.mean_scaled_jacobian = q->mean_scaled_jacobian;
       }
       std::stable_sort(out.begin(), out.end(), by_rank);
+      // No fold where a layout avoids it: when the best folds on this boundary (a chord that
+      // crosses a notch of a non-convex boundary), the first layout down the ranking whose
+      // positions do not fold goes first; the others keep their order.
+      if (out[0].quality && out[0].quality->inverted_quads > 0) {
+        for (size_t k = 1; k < out.size() && k <= kFoldFreeTries; ++k) {
+          budget -= static_cast<long long>(out[k].decomposition.topology.faces.size());
+          if (budget < 0) break;
+          if (options.deadline.expired()) return deadline_error("decomposition search");
+          if (!out[k].quality) {
+            auto q = measure_on(out[k].decomposition.topology, *boundary, options);
+            if (!q) return q.error();
+            out[k].quality = *q;
+            out[k].rank.min_scaled_jacobian = q->min_scaled_jacobian;
+            out[k].rank.mean_scaled_jacobian = q->mean_scaled_jacobian;
+          }
+          if (out[k].quality->inverted_quads == 0) {
+            std::rotate(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(k),
+                        out.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+            break;
+          }
+        }
+      }
     }
   }
   return out;

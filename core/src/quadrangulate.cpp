@@ -164,6 +164,7 @@ Result<Quadrangulation> quadrangulate(const std::vector<int>& asked,
     DecomposeOptions dopts;
     dopts.boundary = opts.boundary;
     dopts.deadline = opts.deadline;
+    dopts.geometry = opts.geometry;
     if (opts.odd_fill || !opts.boundary.ring.empty()) dopts.boundary = BoundarySpec{};
     auto ranked = ranked_decompositions(sides, opts.limits, dopts);
     if (!ranked) return ranked.error();

@@ -87,8 +87,16 @@ std::vector<qp::Vec3> boundary_loop(const qp::QuadMesh& m) {
   return out;
 }
 
+// Above six sides the decomposition of bcda3d7's search (DecomposeOptions::legacy), so that the
+// fingerprints below test the positions and not the layout the ranking picks today.
+qp::Decomposition legacy_decomposition(const std::vector<int>& sides) {
+  qp::DecomposeOptions o;
+  o.legacy = true;
+  return qp::decomposition_candidates(sides, o).front();
+}
+
 qp::Topology topology_of(const std::vector<int>& sides) {
-  if (sides.size() > 6) return qp::decompose(sides)->topology;
+  if (sides.size() > 6) return legacy_decomposition(sides).topology;
   auto c = qp::select_default(sides);
   return qp::build_topology(*qp::find_pattern(static_cast<int>(sides.size()), c->id), c->variables,
                             c->permutation);
@@ -125,7 +133,11 @@ TEST(LaplacianGeometry, is_the_paper_bit_for_bit) {
       s.boundary.kind = qp::BoundarySpec::Kind::kCorners;
       s.boundary.points = c.corners;
     }
-    auto q = fill(s, Geometry::kLaplacian);
+    qp::QuadrangulateOptions opts;
+    opts.geometry = Geometry::kLaplacian;
+    opts.boundary = s.boundary;
+    auto q = c.sides.size() > 6 ? qp::realise(c.sides, legacy_decomposition(c.sides), opts)
+                                : qp::quadrangulate(c.sides, opts);
     ASSERT_TRUE(q.ok());
     EXPECT_EQ(fingerprint(q->mesh.vertices), c.fnv) << ::testing::PrintToString(c.sides);
     // The same through the positions stage's own entry points.
@@ -370,14 +382,22 @@ TEST(SmoothPositions, issue_shapes_are_fold_free_where_the_topology_admits_it) {
     EXPECT_EQ(q->quality->inverted_quads, 0) << shapes[i].name;
     EXPECT_GT(fill(shapes[i], Geometry::kLaplacian)->quality->inverted_quads, 0);
   }
-  // The C: its default decomposition joins two boundary vertices across the notch, so no
+  // The C: its best-ranked decomposition joins two boundary vertices across the notch, so no
   // positions can be fold-free with that topology; another candidate decomposition admits it,
-  // and the default positions then find a fold-free fill.
+  // the default positions find a fold-free fill there, and the ranking puts that one first on
+  // this boundary (the paper's positions of the same layout fold).
   const Shape& c = shapes[2];
+  auto b = qp::boundary_positions(c.sides, c.boundary, Geometry::kSmooth);
+  qp::DecomposeOptions by_valences;  // no positions measured: the valence ranking alone
+  by_valences.boundary = c.boundary;
+  by_valences.measured = 0;
+  auto ranked = qp::ranked_decompositions(c.sides, {}, by_valences);
+  ASSERT_TRUE(ranked.ok());
+  EXPECT_TRUE(qp::testing::chord_leaves_polygon(ranked->front().decomposition.topology, *b));
   auto q = fill(c, Geometry::kSmooth);
   ASSERT_TRUE(q.ok());
-  auto b = qp::boundary_positions(c.sides, c.boundary, Geometry::kSmooth);
-  EXPECT_TRUE(qp::testing::chord_leaves_polygon(qp::decompose(c.sides)->topology, *b));
+  EXPECT_EQ(q->quality->inverted_quads, 0);
+  EXPECT_GT(q->quality->max_valence, 0);
   bool some_fold_free = false;
   for (const auto& d : qp::decomposition_candidates(c.sides)) {
     if (qp::testing::chord_leaves_polygon(d.topology, *b)) continue;
@@ -392,7 +412,9 @@ TEST(SmoothPositions, issue_shapes_are_fold_free_where_the_topology_admits_it) {
 TEST(SmoothPositions, hand_made_non_convex_shapes_are_fold_free) {
   Tally t;
   for (const auto& s : qp::testing::more_nonconvex_shapes()) expect_fold_free(s, t);
-  EXPECT_EQ(t.impossible, 1);  // the comb: a chord across a tooth
+  // None impossible: the comb's best-ranked decomposition has a chord across a tooth, and the
+  // ranking then puts first the next one whose positions do not fold.
+  EXPECT_EQ(t.impossible, 0);
   EXPECT_GT(t.laplacian_inverted, 0);
 }
 

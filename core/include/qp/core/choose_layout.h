@@ -33,6 +33,7 @@ struct RankOptions {
   BoundarySpec boundary;  ///< where positions go when quality breaks a tie
   int measured = 5;       ///< positions placed for at most this many entries tied with the best
   int position_threads = 1;
+  Geometry geometry = Geometry::kSmooth;  ///< the positions measured layouts are ranked by
   Deadline deadline;
 };
 
@@ -54,8 +55,9 @@ Result<Layout> preferred_layout(const std::vector<int>& sides, const Quadrangula
 /// vertices (every pattern and permutation with that count; variable values from its recipe,
 /// and from integer programs over the equations alone that keep every singular vertex, or at
 /// least every valence-3 one, off the boundary, with the recipe's objective as tie-break), the
-/// ones without straight corners when any exist, then the largest minimum scaled Jacobian of
-/// the positions on `options.boundary`, then pattern id, permutation and search order.
+/// ones whose positions (options.geometry, on `options.boundary`) do not fold when any exist,
+/// then those without straight corners, then the largest minimum scaled Jacobian of those
+/// positions, then pattern id, permutation and search order.
 /// Errors: those of validate_sides and boundary_positions; kDeadlineExceeded.
 Result<PatternChoice> quality_layout(const std::vector<int>& sides,
                                      const QuadrangulateOptions& options);

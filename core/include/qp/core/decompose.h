@@ -34,6 +34,8 @@ struct DecomposeOptions {
   BoundarySpec boundary;  ///< where positions go when quality breaks a tie
   int measured = 5;       ///< positions placed for at most this many layouts tied with the best
   int position_threads = 1;
+  /// The positions the measured layouts are ranked by (those the result will have).
+  Geometry geometry = Geometry::kSmooth;
   /// The previous search only, in its own order (irregular count, faces, evenness of quad
   /// areas): the default before the chord search existed, kept for comparison benchmarks.
   bool legacy = false;
