@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -19,6 +20,7 @@
 #include "qp/core/build_topology.h"
 #include "qp/core/catalogue.h"
 #include "qp/core/explore.h"
+#include "qp/core/ilp.h"
 #include "qp/core/place_vertices.h"
 #include "qp/core/quadrangulate.h"
 #include "qp/core/select_pattern.h"
@@ -216,6 +218,10 @@ void register_all(const std::string& set, const std::vector<Sides>& inputs) {
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
+  // QP_ILP=exact: the exact solver first (IlpMethod::kExact); default GLPK for every program.
+  if (const char* m = std::getenv("QP_ILP"); m && std::string(m) == "exact") {
+    qp::set_ilp_method(qp::IlpMethod::kExact);
+  }
   const auto sets = read_inputs(QP_BENCH_INPUTS);
   for (const auto& [name, inputs] : sets) {
     if (name == "specific") {

@@ -1,15 +1,19 @@
-// The ILP layer. A program is first given to the exact solver of exact_ilp.h: when it proves
-// the optimum unique (or the program infeasible) that is the answer, the one GLPK would
-// return too, since an optimal solver has no other choice. Ties, and whatever it cannot
-// prove, go to GLPK's glp_intopt (presolver on, terminal output off) exactly as before; the
-// GLPK problem object of each program structure (matrix, relations, objective) is built
-// once per thread and only its bounds are rewritten per query, so the data GLPK reads is
-// the same as a freshly built problem's and so is the answer.
+// The ILP layer. The GLPK problem object of each program structure (matrix, relations,
+// objective) is built once per thread and only its bounds are rewritten per query. By default
+// (IlpMethod::kGlpk) GLPK's simplex then runs from the basis the structure's last query ended
+// at: an optimal vertex that is an integer point, with every nonbasic reduced cost nonzero
+// (so no other optimum exists), is the answer, and an infeasible relaxation proves the
+// program infeasible. With IlpMethod::kExact the exact solver of exact_ilp.h is asked first
+// instead: when it proves the optimum unique (or the program infeasible) that is the answer.
+// Ties, and whatever neither can prove, go to GLPK's glp_intopt (presolver on, terminal
+// output off) exactly as before on the same data as a freshly built problem's, so the answer
+// is the same.
 #include "qp/core/ilp.h"
 
 #include <glpk.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -59,6 +63,8 @@ GlpkThreadState& glpk_state() {
   thread_local GlpkThreadState state;
   return state;
 }
+
+std::atomic<IlpMethod> g_method{IlpMethod::kGlpk};
 
 // Structure of a program for GLPK: sizes, sense, objective (bit patterns) and every row's
 // relation and coefficients. Right-hand sides and bounds are not part of it.
@@ -147,17 +153,13 @@ bool has_empty_box(const IntegerProgram& ip) {
   return false;
 }
 
-// The LP optimum of the problem's current objective, rounded, when it is an integer point
+// The LP solution glp_simplex left in `p`, rounded, when it is optimal and an integer point
 // that satisfies every constraint exactly; then it is also an integer optimum (the LP
 // optimum bounds the integer one). nullopt: LP infeasible (so is the integer program) is
 // reported through `lp_infeasible`; otherwise the LP said nothing conclusive.
-std::optional<std::vector<long long>> integral_lp_optimum(glp_prob* p, const IntegerProgram& ip,
-                                                          bool& lp_infeasible) {
+std::optional<std::vector<long long>> integral_lp_point(glp_prob* p, const IntegerProgram& ip,
+                                                        bool& lp_infeasible) {
   lp_infeasible = false;
-  glp_smcp parm;
-  glp_init_smcp(&parm);
-  parm.msg_lev = GLP_MSG_OFF;
-  if (glp_simplex(p, &parm) != 0) return std::nullopt;
   const int status = glp_get_status(p);
   if (status == GLP_NOFEAS) {
     lp_infeasible = true;
@@ -200,11 +202,10 @@ std::optional<std::vector<long long>> run_intopt(glp_prob* p, const IntegerProgr
   return x;
 }
 
-// GLPK on the thread's problem of ip's structure (built on first use, least recently used
-// one replaced when the thread holds kMaxProblems).
-std::optional<std::vector<long long>> solve_with_glpk(const IntegerProgram& ip) {
+// The thread's problem of ip's structure holding ip's values (built on first use, least
+// recently used one replaced when the thread holds kMaxProblems).
+glp_prob* cached_problem(const IntegerProgram& ip) {
   GlpkThreadState& st = glpk_state();
-  ++st.counters.glpk;
   glpk_key(ip, st.key);
   CachedProblem* hit = nullptr;
   for (auto& cp : st.problems) {
@@ -225,7 +226,67 @@ std::optional<std::vector<long long>> solve_with_glpk(const IntegerProgram& ip) 
     hit->problem = build_problem(ip);
   }
   hit->last_use = ++st.clock;
-  return run_intopt(hit->problem.get(), ip);
+  return hit->problem.get();
+}
+
+// glp_intopt on the thread's problem of ip's structure.
+std::optional<std::vector<long long>> solve_with_glpk(const IntegerProgram& ip) {
+  ++glpk_state().counters.glpk;
+  return run_intopt(cached_problem(ip), ip);
+}
+
+// True when no other point has the objective value of the current optimal basis: every
+// nonbasic column and inequality row that could leave its bound has a nonzero reduced cost.
+bool optimum_is_unique(glp_prob* p, const IntegerProgram& ip) {
+  constexpr double kZero = 1e-9;  // the programs' reduced costs are small rationals
+  for (int j = 1; j <= ip.num_vars; ++j) {
+    const int stat = glp_get_col_stat(p, j);
+    if (stat == GLP_BS || stat == GLP_NS) continue;
+    if (std::abs(glp_get_col_dual(p, j)) <= kZero) return false;
+  }
+  const int rows = static_cast<int>(ip.rows.size());
+  for (int i = 1; i <= rows; ++i) {
+    const int stat = glp_get_row_stat(p, i);
+    if (stat == GLP_BS || stat == GLP_NS) continue;
+    if (std::abs(glp_get_row_dual(p, i)) <= kZero) return false;
+  }
+  return true;
+}
+
+// GLPK for the program: its simplex from the structure's last basis, then glp_intopt unless
+// the relaxation settles it (infeasible, or an integer optimum, unique when `need_unique`).
+// `infeasible` is set when the answer is "no integer point".
+std::optional<std::vector<long long>> solve_with_glpk_simplex(const IntegerProgram& ip,
+                                                              bool need_unique) {
+  GlpkThreadState& st = glpk_state();
+  glp_prob* p = cached_problem(ip);
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  parm.meth = GLP_DUALP;
+  int rc = glp_simplex(p, &parm);
+  if (rc == GLP_EBADB || rc == GLP_ESING || rc == GLP_ECOND) {
+    glp_adv_basis(p, 0);
+    rc = glp_simplex(p, &parm);
+  }
+  if (rc == 0) {
+    const int status = glp_get_status(p);
+    if (status == GLP_NOFEAS) {
+      ++st.counters.simplex;
+      return std::nullopt;
+    }
+    if (status == GLP_OPT) {
+      bool lp_infeasible = false;
+      auto x = integral_lp_point(p, ip, lp_infeasible);
+      if (x && (!need_unique || optimum_is_unique(p, ip))) {
+        ++st.counters.simplex;
+        return x;
+      }
+    }
+  }
+  ++st.counters.glpk;
+  glp_set_it_cnt(p, 0);
+  return run_intopt(p, ip);
 }
 
 }  // namespace
@@ -239,9 +300,14 @@ IntegerProgram IntegerProgram::with_vars(int n) {
   return ip;
 }
 
+void set_ilp_method(IlpMethod method) { g_method.store(method, std::memory_order_relaxed); }
+
+IlpMethod ilp_method() { return g_method.load(std::memory_order_relaxed); }
+
 std::optional<std::vector<long long>> solve_integer_program(const IntegerProgram& ip) {
   GlpkThreadState& st = glpk_state();
   if (has_empty_box(ip)) return std::nullopt;
+  if (ilp_method() == IlpMethod::kGlpk) return solve_with_glpk_simplex(ip, /*need_unique=*/true);
   std::vector<long long> x;
   switch (detail::exact_solve(ip, /*need_unique=*/true, x)) {
     case detail::ExactStatus::kUnique:
@@ -280,7 +346,7 @@ std::optional<std::vector<long long>> solve_integer_program_within(const Integer
     sp.meth = GLP_DUALP;
     glp_simplex(p, &sp);
     bool lp_infeasible = false;
-    if (auto x = integral_lp_optimum(p, ip, lp_infeasible)) return x;
+    if (auto x = integral_lp_point(p, ip, lp_infeasible)) return x;
     if (lp_infeasible) return std::nullopt;
   }
   glp_iocp parm;
@@ -311,8 +377,15 @@ std::optional<std::pair<long long, long long>> integer_range(const IntegerProgra
   std::fill(unit.objective.begin(), unit.objective.end(), 0.0);
   unit.objective[var] = 1.0;
   long long ends[2] = {0, 0};
+  const bool glpk_only = ilp_method() == IlpMethod::kGlpk;
   for (int side = 0; side < 2; ++side) {
     unit.maximize = side == 1;
+    if (glpk_only) {
+      auto v = solve_with_glpk_simplex(unit, /*need_unique=*/false);
+      if (!v) return std::nullopt;
+      ends[side] = (*v)[var];
+      continue;
+    }
     std::vector<long long> x;
     const auto status = detail::exact_solve(unit, /*need_unique=*/false, x);
     if (status == detail::ExactStatus::kInfeasible) {

@@ -151,6 +151,14 @@ const Setting kSettings[] = {
        }
        return e;
      }},
+    {"--ilp", "QP_ILP",
+     "integer programs: glpk (default: GLPK answers every one) or exact (an exact solver "
+     "first, GLPK for ties; the same answers, a faster selection)",
+     [](ServerConfig& c, const std::string& v) -> std::string {
+       if (v != "glpk" && v != "exact") return "ilp must be glpk or exact, got '" + v + "'";
+       c.ilp_exact = v == "exact";
+       return {};
+     }},
     {"--batch-threads", "QP_BATCH_THREADS",
      "most threads computing one batch: its own and helpers from one pool of batch-threads - 1 "
      "shared by all batches (default 2)",

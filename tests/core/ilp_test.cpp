@@ -1,9 +1,9 @@
-// The ILP layer answers exactly as glp_intopt on a freshly built problem: the exact
-// certificates (unique optimum, infeasibility, range ends) and the reused GLPK problems
-// change nothing. Checked on the recipe programs of every pattern over random inputs larger
-// than the golden boxes, on random programs (signs, relations, bounds and sizes the recipes
-// never use, the same structures asked again and again with new right-hand sides), and
-// from many threads at once.
+// The ILP layer answers exactly as glp_intopt on a freshly built problem, with either method:
+// GLPK's warm-started simplex (unique integer optimum, infeasible relaxation, range ends), the
+// exact certificates of IlpMethod::kExact and the reused GLPK problems change nothing. Checked on
+// the recipe programs of every pattern over random inputs larger than the golden boxes, on random
+// programs (signs, relations, bounds and sizes the recipes never use, the same structures asked
+// again and again with new right-hand sides), and from many threads at once.
 #include "qp/core/ilp.h"
 
 #include <gtest/gtest.h>
@@ -18,6 +18,18 @@
 namespace {
 
 using Program = qp::IntegerProgram;
+
+// Every equality test runs with both methods; the process default (kGlpk) is restored after.
+class IlpMethods : public ::testing::TestWithParam<qp::IlpMethod> {
+ protected:
+  void SetUp() override { qp::set_ilp_method(GetParam()); }
+  void TearDown() override { qp::set_ilp_method(qp::IlpMethod::kGlpk); }
+  bool exact() const { return GetParam() == qp::IlpMethod::kExact; }
+};
+
+std::string method_name(const ::testing::TestParamInfo<qp::IlpMethod>& info) {
+  return info.param == qp::IlpMethod::kGlpk ? "glpk" : "exact";
+}
 using Rel = qp::LinearConstraint::Relation;
 
 Program equalities(const qp::Pattern& p, const std::vector<int>& permuted) {
@@ -74,7 +86,7 @@ void check_recipe(const qp::Pattern& p, const std::vector<int>& permuted, const 
   expect_same(base, what + " equalities");
 }
 
-TEST(Ilp, recipe_programs_equal_fresh_glpk_on_random_inputs) {
+TEST_P(IlpMethods, recipe_programs_equal_fresh_glpk_on_random_inputs) {
   const auto before = qp::ilp_counters();
   std::mt19937 rng(14);
   for (int n = 2; n <= 6; ++n) {
@@ -93,7 +105,8 @@ TEST(Ilp, recipe_programs_equal_fresh_glpk_on_random_inputs) {
   }
   const auto after = qp::ilp_counters();
   std::cout << after.exact - before.exact << " answers by certificates, "
-            << after.glpk - before.glpk << " by GLPK\n";
+            << after.simplex - before.simplex << " by GLPK's simplex, " << after.glpk - before.glpk
+            << " by glp_intopt\n";
 }
 
 // A random program with small coefficients of both signs, all three relations and mixed
@@ -147,7 +160,7 @@ void randomise_values(Program& ip, std::mt19937& rng) {
   }
 }
 
-TEST(Ilp, random_programs_equal_fresh_glpk) {
+TEST_P(IlpMethods, random_programs_equal_fresh_glpk) {
   std::mt19937 rng(2024);
   const auto before = qp::ilp_counters();
   long long solved = 0;
@@ -180,11 +193,18 @@ TEST(Ilp, random_programs_equal_fresh_glpk) {
   EXPECT_EQ(solved, 120 * 20);
   const auto after = qp::ilp_counters();
   std::cout << after.exact - before.exact << " answers by certificates, "
-            << after.glpk - before.glpk << " by GLPK\n";
-  EXPECT_GT(after.exact - before.exact, 2 * (after.glpk - before.glpk));
+            << after.simplex - before.simplex << " by GLPK's simplex, " << after.glpk - before.glpk
+            << " by glp_intopt\n";
+  // Most programs are settled before branch and bound: by certificates, or by GLPK's simplex.
+  const long long settled = exact() ? after.exact - before.exact : after.simplex - before.simplex;
+  const long long intopt = after.glpk - before.glpk;
+  // (these programs' relaxations often have fractional vertices; the recipes' rarely do)
+  EXPECT_GT(exact() ? settled : 2 * settled, 2 * intopt);
+  if (!exact()) EXPECT_EQ(after.exact, before.exact);
 }
 
-TEST(Ilp, most_default_selections_need_no_glpk) {
+TEST(Ilp, most_default_selections_need_no_glpk_with_the_exact_method) {
+  qp::set_ilp_method(qp::IlpMethod::kExact);
   const auto before = qp::ilp_counters();
   std::mt19937 rng(3);
   for (int k = 0; k < 400; ++k) {
@@ -202,9 +222,31 @@ TEST(Ilp, most_default_selections_need_no_glpk) {
   // Ties (several optimal parameter vectors) still go to GLPK; they are a small minority.
   EXPECT_GT(exact, 8 * glpk);
   EXPECT_GT(glpk, 0);
+  qp::set_ilp_method(qp::IlpMethod::kGlpk);
 }
 
-TEST(Ilp, threads_get_the_sequential_answers) {
+TEST(Ilp, every_default_selection_program_goes_to_glpk_by_default) {
+  ASSERT_EQ(qp::ilp_method(), qp::IlpMethod::kGlpk);
+  const auto before = qp::ilp_counters();
+  std::mt19937 rng(3);
+  for (int k = 0; k < 400; ++k) {
+    std::uniform_int_distribution<int> n_dist(3, 6), side(1, 12);
+    std::vector<int> l(n_dist(rng));
+    int total = 0;
+    for (int& x : l) total += (x = side(rng));
+    if (total % 2 == 0) {
+      ASSERT_TRUE(qp::select_default(l).ok());
+    }
+  }
+  const auto after = qp::ilp_counters();
+  const long long simplex = after.simplex - before.simplex, intopt = after.glpk - before.glpk;
+  std::cout << simplex << " programs settled by GLPK's simplex, " << intopt << " by glp_intopt\n";
+  EXPECT_EQ(after.exact, before.exact);
+  EXPECT_GT(simplex, 2 * intopt);  // a warm simplex settles most; ties go to glp_intopt
+  EXPECT_GT(intopt, 0);
+}
+
+TEST_P(IlpMethods, threads_get_the_sequential_answers) {
   std::mt19937 rng(99);
   std::vector<Program> programs;
   for (int k = 0; k < 60; ++k) {
@@ -231,5 +273,9 @@ TEST(Ilp, threads_get_the_sequential_answers) {
   for (auto& th : pool) th.join();
   for (int t = 0; t < threads; ++t) EXPECT_EQ(mismatches[t], 0) << "thread " << t;
 }
+
+INSTANTIATE_TEST_SUITE_P(Both, IlpMethods,
+                         ::testing::Values(qp::IlpMethod::kGlpk, qp::IlpMethod::kExact),
+                         method_name);
 
 }  // namespace

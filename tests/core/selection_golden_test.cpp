@@ -10,9 +10,22 @@
 #include <sstream>
 #include <string>
 
+#include "qp/core/ilp.h"
+
 namespace {
 
-TEST(SelectionGolden, answers_equal_the_recorded_ones) {
+// Both ILP methods (qp/core/ilp.h) give the recorded answers.
+void expect_golden_answers();
+
+TEST(SelectionGolden, answers_equal_the_recorded_ones) { expect_golden_answers(); }
+
+TEST(SelectionGolden, answers_equal_the_recorded_ones_with_the_exact_method) {
+  qp::set_ilp_method(qp::IlpMethod::kExact);
+  expect_golden_answers();
+  qp::set_ilp_method(qp::IlpMethod::kGlpk);
+}
+
+void expect_golden_answers() {
   std::ifstream in(QP_SELECTION_GOLDEN);
   ASSERT_TRUE(in) << "cannot open " << QP_SELECTION_GOLDEN;
   std::map<std::string, std::pair<long long, std::string>> expected;

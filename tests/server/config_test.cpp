@@ -98,6 +98,7 @@ TEST(ServerConfig, help_lists_every_flag) {
                            "--batch-threads",
                            "--batch-budget",
                            "--cache-size",
+                           "--ilp",
                            "--keep-alive-timeout",
                            "--keep-alive-max",
                            "PORT",
@@ -158,6 +159,22 @@ TEST(ServerConfig, batch_threads_size_one_shared_pool) {
   // Copies of the config (one per route) share the pool.
   qp::api::ApiConfig copy = four.config.api;
   EXPECT_EQ(copy.workers.get(), four.config.api.workers.get());
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ServerConfig, ilp_chooses_glpk_or_the_exact_solver_first) {
+  EXPECT_FALSE(parse_config({}, env({})).config.ilp_exact);
+  auto exact = parse_config({"--ilp", "exact"}, env({}));
+  ASSERT_TRUE(exact.error.empty()) << exact.error;
+  EXPECT_TRUE(exact.config.ilp_exact);
+  auto from_env = parse_config({}, env({{"QP_ILP", "exact"}}));
+  ASSERT_TRUE(from_env.error.empty()) << from_env.error;
+  EXPECT_TRUE(from_env.config.ilp_exact);
+  EXPECT_FALSE(parse_config({"--ilp", "glpk"}, env({{"QP_ILP", "exact"}})).config.ilp_exact);
+  EXPECT_NE(parse_config({"--ilp", "cplex"}, env({})).error.find("ilp"), std::string::npos);
 }
 
 }  // namespace
