@@ -638,13 +638,27 @@ async function run() {
     await decomposedPatchChecks(page, [6, 2, 4, 4, 2, 6, 4, 2]);
     await decomposedPatchChecks(page, [3, 5, 2, 4, 3, 3, 2, 4, 5, 3, 2]);
 
-    await check('a non-convex 8-sided boundary from the URL: quality as the server says, folds and poor quads marked', async () => {
+    await check('a non-convex 8-sided boundary from the URL: alternatives ranked on it, quality and fold marks as the server says', async () => {
       const sides = [4, 2, 3, 1, 3, 2, 4, 1];
       const corners = [[0, 0, 0], [3, 0, 0], [3, 1, 0], [1, 1, 0], [1, 2, 0], [3, 2, 0], [3, 3, 0], [0, 3, 0]];
-      const expected = (await api('/v1/quadrangulate', {sides, boundary: {corners}})).body;
-      await openHash(page, `sides=${sides.join(',')}&corners=${corners.map((c) => c.join(',')).join(';')}`, expected.mesh.faces.length);
-      const q = expected.quality;
-      assert(q.poor_quads > 0, `the C shape has no poor quad (${JSON.stringify(q)}): pick another boundary`);
+      const smooth = (await api('/v1/quadrangulate', {sides, boundary: {corners}, alternatives: true})).body;
+      const plain = (await api('/v1/alternatives', {sides})).body.alternatives;
+      const ranking = (alts) => alts.map((a) => `max valence ${a.max_valence} · ${a.irregular_vertices} irregular · ${a.faces} faces`);
+      assert(JSON.stringify(ranking(smooth.alternatives)) !== JSON.stringify(ranking(plain)), 'the C ranks as the default boundary: pick another');
+      await openHash(page, `sides=${sides.join(',')}&corners=${corners.map((c) => c.join(',')).join(';')}`, smooth.mesh.faces.length);
+      await checkQualityPanel(page, smooth.quality);
+      await page.waitForFunction((want) => JSON.stringify([...document.querySelectorAll('#alternatives .alt-ranking')].map((x) => x.textContent)) === want,
+          JSON.stringify(ranking(smooth.alternatives)), {timeout: WAIT_MS});
+      const pressed = await page.$$eval('#alternatives .alternative[aria-pressed="true"]', (xs) => xs.map((x) => Number(x.dataset.index)));
+      assertEqual(pressed, [0], 'the shown layout is the first of the list ranked on this boundary');
+      // The paper's positions fold here: folds, non-convex and other poor quads marked apart.
+      // (A geometry change keeps the layout shown.)
+      const laplacian = (await api('/v1/quadrangulate', {sides, boundary: {corners}, geometry: 'laplacian', layout: smooth.layout})).body;
+      const q = laplacian.quality;
+      assert(q.inverted_quads > 0, `the C does not fold with the Laplacian (${JSON.stringify(q)}): pick another boundary`);
+      await page.selectOption('#choice-geometry', 'laplacian');
+      await page.waitForFunction((k) => document.querySelectorAll('#mesh polygon.face[data-quality="inverted"]').length === k, q.inverted_quads, {timeout: WAIT_MS});
+      await waitForFacePoints(page, 0, facePoints(laplacian, 0));
       await checkQualityPanel(page, q);
       const marks = await readMarks(page);
       assertEqual(Object.keys(marks).map(Number).sort((a, b) => a - b), q.poor_faces.slice().sort((a, b) => a - b), 'marked faces vs quality.poor_faces');
@@ -657,16 +671,17 @@ async function run() {
       // The marks are told apart in the picture, not only in the DOM.
       const fills = await page.$$eval('#mesh polygon.face[data-quality]', (xs) => [...new Set(xs.map((x) => `${x.dataset.quality}:${getComputedStyle(x).fill}`))]);
       const byKind = Object.fromEntries(fills.map((f) => f.split(':')));
-      assert(Object.keys(byKind).length < 2 || new Set(Object.values(byKind)).size === Object.keys(byKind).length, `marks share a fill: ${fills}`);
-      await shot(page, '20-c-shape-marks.png');
-      return `${q.poor_quads} poor (${kinds.poor} poor, ${kinds.nonconvex} non-convex, ${kinds.inverted} folds), min SJ ${q.min_scaled_jacobian.toFixed(3)}`;
+      assert(new Set(Object.values(byKind)).size === Object.keys(byKind).length, `marks share a fill: ${fills}`);
+      await shot(page, '20-c-shape-laplacian-marks.png');
+      return `smooth: min SJ ${smooth.quality.min_scaled_jacobian.toFixed(3)}, ${smooth.quality.inverted_quads} folds; ` +
+        `Laplacian: ${q.poor_quads} poor (${kinds.poor} poor, ${kinds.nonconvex} non-convex, ${kinds.inverted} folds)`;
     });
 
     await check('the arrow: a non-convex quad at its reflex corner (smooth) and folds (Laplacian) are marked apart', async () => {
       const sides = [4, 4, 4, 4, 4];
       const corners = [[0, 0, 0], [2, 0, 0], [2, 2, 0], [1, 0.6, 0], [0, 2, 0]];
       const smooth = (await api('/v1/quadrangulate', {sides, boundary: {corners}})).body;
-      const laplacian = (await api('/v1/quadrangulate', {sides, boundary: {corners}, geometry: 'laplacian'})).body;
+      const laplacian = (await api('/v1/quadrangulate', {sides, boundary: {corners}, geometry: 'laplacian', layout: smooth.layout})).body;
       assert(smooth.quality.forced_nonconvex_quads > 0 && laplacian.quality.inverted_quads > 0, 'the arrow no longer shows both kinds');
       await openHash(page, `sides=${sides.join(',')}&corners=${corners.map((c) => c.join(',')).join(';')}`, smooth.mesh.faces.length);
       await checkQualityPanel(page, smooth.quality);

@@ -1,9 +1,9 @@
 // The quadpatch editor: side inputs -> server -> SVG mesh, quality, alternatives, variable and
 // singularity controls, corner dragging and downloads. It talks only to the public API:
-//   GET  /openapi.json       which request options this server takes (prefer, geometry, odd)
-//   GET  /v1/limits          the side range and the batch limits (when the server has the route)
+//   GET  /v1/limits          the side range and the batch limits
 //   POST /v1/batch           the edited patch (with "controls"), thumbnails, suggestion checks
-//   POST /v1/alternatives    every feasible layout for the sides, best first
+//   POST /v1/quadrangulate   with "alternatives": every feasible layout, best first as the
+//                            server ranks them on the boundary being edited
 //   POST /v1/adjust          + / - on a variable (also sub-patch variables and chord counts)
 //   POST /v1/transfer        move a singularity between variables
 //   POST /v1/quadrangulate?format=obj|svg   downloads
@@ -210,16 +210,17 @@ async function loadAlternatives(result, key) {
   altController = new AbortController();
   const signal = altController.signal;
   state.alternativesFor = key;
-  // With "odd": "triangle" the layouts are those of the extended (even) sides; they are sent
-  // back with the entered sides and the odd option, as every other request is.
-  const layoutSides = result.extended_sides || result.sides;
+  // With "odd": "triangle" the layouts are those of the extended (even) sides; they are asked
+  // for and sent back with the entered sides and the odd option, as every other request is.
   const requestSides = result.sides.slice();
   const thumbOptions = optionsFor('quadrangulate');
   delete thumbOptions.prefer;
   const boundary = state.corners ? {boundary: {corners: state.corners}} : {};
   const list = $('alternatives');
   list.setAttribute('aria-busy', 'true');
-  const answer = await postJson('/v1/alternatives', {sides: layoutSides}, {signal});
+  // Asked with the boundary and options being edited: the server ranks the layouts by the
+  // positions they get there (a layout that folds on this boundary goes down the list).
+  const answer = await postJson('/v1/quadrangulate', {sides: requestSides, ...thumbOptions, ...boundary, alternatives: true}, {signal});
   if (answer.aborted || state.alternativesFor !== key) return;
   list.removeAttribute('aria-busy');
   if (!answer.ok) {
