@@ -35,6 +35,7 @@
 #include "qp/core/catalogue.h"
 #include "qp/core/decompose.h"
 #include "qp/core/place_vertices.h"
+#include "qp/core/quadrangulate.h"
 #include "qp/core/quality.h"
 #include "qp/core/select_pattern.h"
 
@@ -62,17 +63,17 @@ std::string label(const std::vector<int>& s) {
   return out;
 }
 
-bool topology_for(const std::vector<int>& sides, qp::Topology& out) {
-  if (qp::patterns_for(static_cast<int>(sides.size())).empty()) {
-    auto d = qp::decompose(sides);
-    if (!d) return false;
-    out = d->topology;
-    return true;
-  }
-  auto c = qp::select_default(sides);
-  if (!c) return false;
-  const qp::Pattern* p = qp::find_pattern(static_cast<int>(sides.size()), c->id);
-  out = qp::build_topology(*p, c->variables, c->permutation);
+// The layout the service answers with for this shape by default (quadrangulate with the
+// shape's boundary: the paper's selection, the ranked decomposition above six sides, and a
+// fold-free layout instead where that one folds on the boundary); both modes place positions
+// on it.
+bool topology_for(const Shape& shape, qp::Topology& out) {
+  qp::QuadrangulateOptions opts;
+  opts.boundary = shape.boundary;
+  auto q = qp::quadrangulate(shape.sides, opts);
+  if (!q) return false;
+  out = qp::Topology{static_cast<int>(q->mesh.vertices.size()), q->mesh.faces, q->mesh.corners,
+                     q->mesh.sides, q->singularities};
   return true;
 }
 
@@ -309,7 +310,7 @@ int main(int argc, char** argv) {
     std::vector<Case> cases;
     for (auto& s : shapes) {
       Case c{s, {}};
-      if (!topology_for(s.sides, c.topology)) {
+      if (!topology_for(s, c.topology)) {
         std::cerr << "no topology for " << label(s.sides) << "\n";
         return 1;
       }

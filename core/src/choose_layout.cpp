@@ -16,6 +16,10 @@
 namespace qp {
 namespace {
 
+// When the best layout folds on the requested boundary, at most this many more are measured
+// for one that does not (as decompose.cpp).
+constexpr size_t kFoldFreeTries = 24;
+
 // Positions (of the ranking's geometry) and quality of a topology on the requested boundary
 // (nullopt when the boundary does not fit the sides or the deadline passed).
 std::optional<QualityReport> measure(const std::vector<int>& sides, const Topology& t,
@@ -197,11 +201,10 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
   if (above) return out;  // in ranked_decompositions' order (fold-free first where it matters)
   std::stable_sort(out.begin(), out.end(), by_rank);
   long long budget = 60000;  // quads: positions of large patches cost time (as decompose.cpp)
-  for (size_t k = 0; k < out.size() && static_cast<int>(k) < options.measured; ++k) {
-    if (!same_valences(out[k].rank, out[0].rank)) break;
-    if (options.deadline.expired()) return deadline_error("ranking the alternatives");
+  // Places positions for entry k (if the budget allows); false when it cannot be measured.
+  auto measure_entry = [&](size_t k) {
     budget -= out[k].face_count;
-    if (budget < 0) break;
+    if (budget < 0) return false;
     std::optional<QualityReport> q;
     if (out[k].decomposition) {
       q = measure(sides, out[k].decomposition->topology, options);
@@ -210,13 +213,33 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
       q = measure(sides, build_topology(*find_pattern(n, c.id), c.variables, c.permutation),
                   options);
     }
-    if (options.deadline.expired()) return deadline_error("ranking the alternatives");
-    if (!q) break;
+    if (!q) return false;
     out[k].quality = q;
     out[k].rank.min_scaled_jacobian = q->min_scaled_jacobian;
     out[k].rank.mean_scaled_jacobian = q->mean_scaled_jacobian;
+    return true;
+  };
+  for (size_t k = 0; k < out.size() && static_cast<int>(k) < options.measured; ++k) {
+    if (!same_valences(out[k].rank, out[0].rank)) break;
+    if (options.deadline.expired()) return deadline_error("ranking the alternatives");
+    const bool measured = measure_entry(k);
+    if (options.deadline.expired()) return deadline_error("ranking the alternatives");
+    if (!measured) break;
   }
   std::stable_sort(out.begin(), out.end(), by_rank);
+  // As ranked_decompositions: when the best folds on this boundary, the first entry down the
+  // list whose positions do not fold goes first.
+  if (!out.empty() && out[0].quality && out[0].quality->inverted_quads > 0) {
+    for (size_t k = 1; k < out.size() && k <= kFoldFreeTries; ++k) {
+      if (!out[k].quality && !measure_entry(k)) break;
+      if (options.deadline.expired()) return deadline_error("ranking the alternatives");
+      if (out[k].quality->inverted_quads == 0) {
+        std::rotate(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(k),
+                    out.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+        break;
+      }
+    }
+  }
   return out;
 }
 

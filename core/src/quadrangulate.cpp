@@ -176,7 +176,29 @@ Result<Quadrangulation> quadrangulate(const std::vector<int>& asked,
   if (opts.prefer == Prefer::kPaper) {
     auto choice = select_default(sides, opts.limits, opts.selection_cache);
     if (!choice) return choice.error();
-    return realise(sides, *choice, opts);
+    auto q = realise(sides, *choice, opts);
+    // The paper's layout can fold on a non-convex boundary whatever the positions do (an edge
+    // of the layout across a notch); with the default geometry the ranking's first fold-free
+    // layout is taken then. geometry laplacian keeps the paper's answer as it is.
+    if (!q || !q->quality || q->quality->inverted_quads == 0 ||
+        opts.geometry != Geometry::kSmooth || opts.boundary.kind == BoundarySpec::Kind::kDefault ||
+        !opts.boundary.ring.empty() || opts.odd_fill) {
+      return q;
+    }
+    RankOptions ro;
+    ro.limits = opts.limits;
+    ro.boundary = opts.boundary;
+    ro.geometry = opts.geometry;
+    ro.deadline = opts.deadline;
+    auto ranked = ranked_layouts(sides, ro);
+    if (!ranked) return ranked.error();
+    if (ranked->empty() || !ranked->front().quality ||
+        ranked->front().quality->inverted_quads > 0) {
+      return q;
+    }
+    const RankedLayout& best = ranked->front();
+    return best.decomposition ? realise(sides, *best.decomposition, opts)
+                              : realise(sides, best.layout.pattern, opts);
   }
   auto layout = preferred_layout(sides, opts);
   if (!layout) return layout.error();

@@ -591,3 +591,59 @@ TEST(SmoothPositions, keep_the_boundary_and_flat_or_constant_heights_exactly) {
 }
 
 }  // namespace
+
+namespace {
+
+// The star-shaped polygons of the quality benchmark's non-convex set (same seed and order).
+std::vector<Shape> benchmark_stars() {
+  std::vector<Shape> out;
+  std::mt19937 rng(1101);
+  for (int i = 0; i < 120; ++i) {
+    const int n = qp::testing::uniform_int(rng, 3, 6);
+    auto c = qp::testing::random_star_polygon(rng, n);
+    out.push_back(qp::testing::corners_shape("star " + std::to_string(i),
+                                             qp::testing::random_counts(rng, n, 12), c));
+  }
+  return out;
+}
+
+TEST(SmoothPositions, a_paper_layout_that_folds_on_the_boundary_gives_way_to_a_fold_free_one) {
+  int replaced = 0;
+  for (const auto& s : benchmark_stars()) {
+    auto smooth = fill(s, Geometry::kSmooth);
+    ASSERT_TRUE(smooth.ok()) << s.name;
+    // What the paper's selection gives, with the default positions on it.
+    auto choice = qp::select_default(s.sides);
+    ASSERT_TRUE(choice.ok());
+    qp::QuadrangulateOptions opts;
+    opts.boundary = s.boundary;
+    auto paper_layout = qp::realise(s.sides, *choice, opts);
+    ASSERT_TRUE(paper_layout.ok());
+    if (paper_layout->quality->inverted_quads == 0) {
+      // No fold: the paper's layout is kept.
+      EXPECT_EQ(smooth->mesh.faces, paper_layout->mesh.faces) << s.name;
+      continue;
+    }
+    const qp::Topology topo{static_cast<int>(smooth->mesh.vertices.size()),
+                            smooth->mesh.faces,
+                            smooth->mesh.corners,
+                            smooth->mesh.sides,
+                            {}};
+    if (smooth->quality->inverted_quads == 0) {
+      ++replaced;
+      EXPECT_NE(smooth->mesh.faces, paper_layout->mesh.faces) << s.name;
+    } else {
+      // Kept only when no layout the ranking offers could be filled without a fold.
+      EXPECT_TRUE(
+          qp::testing::no_fold_free_fill(topo, boundary_loop(smooth->mesh), *smooth->quality))
+          << s.name;
+    }
+    // geometry laplacian is the paper's answer as it is: its layout, folds and all.
+    auto paper = fill(s, Geometry::kLaplacian);
+    ASSERT_TRUE(paper.ok());
+    EXPECT_EQ(paper->mesh.faces, paper_layout->mesh.faces) << s.name;
+  }
+  EXPECT_GE(replaced, 3);  // stars 15, 24 and 36 at least
+}
+
+}  // namespace
