@@ -96,7 +96,6 @@ async function api(route, body) {
   const r = await fetch(`${base}${route}`, {method: 'POST', headers: {'Content-Type': 'application/json'}, body: JSON.stringify(body)});
   return {status: r.status, body: await r.json()};
 }
-const choiceOf = (p) => ({id: p.id, permutation: p.permutation, variables: p.variables});
 
 // ---------- page helpers ----------
 
@@ -108,7 +107,7 @@ async function waitForFaces(page, n) {
 }
 
 async function readVariables(page) {
-  return page.$$eval('#variables tr', (rows) => Object.fromEntries(rows.map((r) => [r.dataset.variable, Number(r.querySelector('td.value').textContent)])));
+  return page.$$eval('#variables tr[data-variable]', (rows) => Object.fromEntries(rows.map((r) => [r.dataset.variable, Number(r.querySelector('td.value').textContent)])));
 }
 
 async function setSides(page, sides) {
@@ -119,6 +118,258 @@ async function setSides(page, sides) {
 
 async function shot(page, name) {
   await page.screenshot({path: path.join(outDir, name), fullPage: true});
+}
+
+// Objects compared independently of key order.
+const sortedKeys = (o) => Object.fromEntries(Object.keys(o).sort().map((k) => [k, o[k]]));
+const controlValues = (controls) => sortedKeys(Object.fromEntries(Object.entries(controls.variables).map(([k, c]) => [k, c.value])));
+
+/** Waits until the variables table shows exactly `want` (name -> value). */
+async function waitForVariables(page, want) {
+  await page.waitForFunction((w) => {
+    const rows = [...document.querySelectorAll('#variables tr[data-variable]')];
+    const got = Object.fromEntries(rows.map((r) => [r.dataset.variable, Number(r.querySelector('td.value').textContent)]).sort());
+    return JSON.stringify(Object.fromEntries(Object.keys(got).sort().map((k) => [k, got[k]]))) === w &&
+        document.getElementById('status').textContent === '';
+  }, JSON.stringify(sortedKeys(want)), {timeout: WAIT_MS});
+}
+
+/** Every + / - button enabled exactly when the server's controls say the step is feasible. */
+async function checkButtons(page, controls) {
+  const states = await page.$$eval('#variables button.step', (xs) => xs.map((b) => [b.closest('tr').dataset.variable, b.dataset.action, !b.disabled]));
+  assertEqual(states.length, 2 * Object.keys(controls.variables).length, 'number of +/- buttons');
+  for (const [v, action, enabled] of states) assertEqual(enabled, controls.variables[v][action], `${action} ${v} enabled`);
+  const transfers = await page.$$eval('#transfers button.transfer', (xs) => xs.map((b) => b.textContent));
+  assertEqual(transfers, controls.transfers.map((t) => `${t.from} → ${t.to}`), 'transfer buttons');
+}
+
+/** The quality panel shows the server's numbers (data-value holds each exactly). */
+async function checkQualityPanel(page, q) {
+  const fields = {
+    'q-min': 'min_scaled_jacobian', 'q-mean': 'mean_scaled_jacobian', 'q-poor': 'poor_quads', 'q-free-poor': 'free_poor_quads',
+    'q-inverted': 'inverted_quads', 'q-nonconvex': 'forced_nonconvex_quads', 'q-straight': 'straight_corners',
+    'q-max-valence': 'max_valence', 'q-triangles': 'triangles',
+  };
+  assert(await page.locator('#quality').isVisible(), 'the quality panel is hidden');
+  for (const [id, field] of Object.entries(fields)) {
+    assertEqual(Number(await page.getAttribute(`#${id}`, 'data-value')), q[field], `shown ${field}`);
+    const text = await page.textContent(`#${id}`);
+    assert(Math.abs(Number(text) - q[field]) < 1e-3, `${field} reads ${text}, the server says ${q[field]}`);
+  }
+}
+
+/** face id -> mark kind of the drawn mesh. */
+const readMarks = (page) => page.$$eval('#mesh polygon.face[data-quality]', (xs) => Object.fromEntries(xs.map((x) => [x.dataset.face, x.dataset.quality])));
+function countKinds(marks) {
+  const kinds = {poor: 0, nonconvex: 0, inverted: 0};
+  for (const k of Object.values(marks)) kinds[k]++;
+  return kinds;
+}
+
+/** The drawn points of face `i` of `result` (y negated, as the page draws). */
+const facePoints = (result, i) => result.mesh.faces[i].map((v) => [result.mesh.vertices[v][0], -result.mesh.vertices[v][1]]);
+async function waitForFacePoints(page, i, points) {
+  await page.waitForFunction(([k, want]) => {
+    const p = document.querySelector(`#mesh polygon.face[data-face="${k}"]`);
+    if (!p || document.getElementById('status').textContent !== '') return false;
+    const got = p.getAttribute('points').split(' ').map((xy) => xy.split(',').map(Number));
+    return got.length === want.length && got.every((g, j) => Math.hypot(g[0] - want[j][0], g[1] - want[j][1]) < 1e-4);
+  }, [i, points], {timeout: WAIT_MS});
+}
+
+/** Runs `action` and returns the bodies of the requests to `route` the page sent meanwhile. */
+async function bodiesSent(page, route, action) {
+  const bodies = [];
+  const onRequest = (r) => {
+    if (new URL(r.url()).pathname === route) bodies.push(JSON.parse(r.postData()));
+  };
+  page.on('request', onRequest);
+  try {
+    await action();
+  } finally {
+    page.off('request', onRequest);
+  }
+  return bodies;
+}
+
+/** The page asks for exactly `layout` (the result's own), never by the result's pattern echo. */
+function assertSentLayout(bodies, layout, what) {
+  assertEqual(bodies.length, 1, `${what} requests`);
+  assertEqual(bodies[0].layout, layout, `layout sent by ${what}`);
+  assert(!('pattern' in bodies[0]), `${what} sent a pattern`);
+}
+
+/** Loads the page afresh at #hash; waits for `faces` drawn faces (null: only for the load). */
+async function openHash(page, hash, faces) {
+  await page.goto('about:blank');
+  await page.goto(`${base}/#${hash}`, {waitUntil: 'load'});
+  await page.waitForSelector('#side-inputs input', {timeout: WAIT_MS});
+  if (faces !== null) await waitForFaces(page, faces);
+}
+
+/**
+ * A patch above six sides (a decomposition): the default layout, quality and controls; the
+ * alternatives with thumbnails and ranking; +/- on a sub-patch variable and a chord count;
+ * picking a decomposition alternative and a transfer on it; a corner drag; the OBJ download.
+ * Every expectation is the API's own answer to the request the page should have sent.
+ */
+async function decomposedPatchChecks(page, sides) {
+  const n = sides.length;
+  let current = null;
+  const label = `${n} sides (${sides.join(',')})`;
+
+  await check(`${label}: the default decomposition, its quality and its controls`, async () => {
+    await setSides(page, sides);
+    current = (await api('/v1/quadrangulate', {sides, controls: true})).body;
+    assert(current.mesh && current.layout && current.layout.kind === 'decomposition', `not a decomposition: ${JSON.stringify(current).slice(0, 200)}`);
+    await waitForFaces(page, current.mesh.faces.length);
+    await waitForVariables(page, controlValues(current.controls));
+    await checkButtons(page, current.controls);
+    assert((await page.textContent('#info-pattern')).startsWith('decomposition'), 'shown pattern');
+    assertEqual(await page.textContent('#info-faces'), String(current.mesh.faces.length), 'shown face count');
+    const groups = await page.$$eval('#variables tr.group th', (xs) => xs.map((x) => x.textContent));
+    assertEqual(groups.filter((g) => g.startsWith('part ')).length, current.decomposition.length, 'one group per sub-patch');
+    await checkQualityPanel(page, current.quality);
+    return `${current.decomposition.map((p) => p.pattern.key).join(' + ')}, ${current.layout.chords.length} chords, ${current.mesh.faces.length} faces`;
+  });
+  if (!current || !current.controls) return;
+
+  await check(`${label}: every alternative has a thumbnail and its ranking`, async () => {
+    const alts = (await api('/v1/alternatives', {sides})).body.alternatives;
+    await page.waitForFunction((k) => document.querySelectorAll('#alternatives .alternative').length === k, alts.length, {timeout: WAIT_MS});
+    // Each thumbnail is the alternative's own mesh: one sub-path per face.
+    await page.waitForFunction((counts) => counts.every((c, i) => {
+      const path = document.querySelector(`#alternatives .alternative[data-index="${i}"] svg.thumb path.thumb-faces`);
+      return path && (path.getAttribute('d').match(/M/g) || []).length === c;
+    }), alts.map((a) => a.faces), {timeout: WAIT_MS});
+    for (let i = 0; i < alts.length; ++i) {
+      const text = await page.textContent(`#alternatives .alternative[data-index="${i}"] .alt-ranking`);
+      const want = `max valence ${alts[i].max_valence} · ${alts[i].irregular_vertices} irregular · ${alts[i].faces} faces`;
+      assertEqual(text, want, `ranking line of alternative ${i}`);
+    }
+    const pressed = await page.$$eval('#alternatives .alternative[aria-pressed="true"]', (xs) => xs.map((x) => Number(x.dataset.index)));
+    assertEqual(pressed, [0], 'the default is the best-ranked alternative, and is marked');
+    return `${alts.length} alternatives, ${alts.filter((a) => a.layout.kind === 'decomposition').length} decompositions`;
+  });
+
+  const step = async (kind, pattern) => {
+    const entry = Object.entries(current.controls.variables).find(([name, c]) => pattern.test(name) && (c.increase || c.decrease));
+    assert(entry, `no ${kind} can move on this layout`);
+    const [name, c] = entry;
+    const direction = c.increase ? 'increase' : 'decrease';
+    const expected = (await api('/v1/adjust', {sides, layout: current.layout, variable: name, direction, controls: true})).body;
+    assert(expected.controls, `the API refused the step: ${JSON.stringify(expected)}`);
+    const bodies = await bodiesSent(page, '/v1/adjust', async () => {
+      await page.click(`#variables tr[data-variable="${name}"] button[data-action="${direction}"]`);
+      await waitForVariables(page, controlValues(expected.controls));
+      await waitForFaces(page, expected.mesh.faces.length);
+    });
+    assertSentLayout(bodies, current.layout, '+/-');
+    assert(expected.controls.variables[name].value !== c.value, `${name} did not change`);
+    await checkButtons(page, expected.controls);
+    await checkQualityPanel(page, expected.quality);
+    const from = c.value;
+    current = expected;
+    return `${name}: ${from} -> ${expected.controls.variables[name].value}`;
+  };
+  await check(`${label}: +/- on a sub-patch variable goes through /v1/adjust with the layout`, () => step('sub-patch variable', /^part\d+\./));
+  await check(`${label}: +/- on a chord count goes through /v1/adjust with the layout`, () => step('chord count', /^chord\d+$/));
+
+  await check(`${label}: picking a decomposition alternative, then a transfer on it`, async () => {
+    const alts = (await api('/v1/alternatives', {sides})).body.alternatives;
+    const pressed = await page.$$eval('#alternatives .alternative', (xs) => xs.map((x) => x.getAttribute('aria-pressed') === 'true'));
+    let index = -1, picked = null;
+    for (let i = 0; i < alts.length && index < 0; ++i) {
+      if (pressed[i] || alts[i].layout.kind !== 'decomposition') continue;
+      const r = (await api('/v1/quadrangulate', {sides, layout: alts[i].layout, controls: true})).body;
+      if (r.controls && r.controls.transfers.length) [index, picked] = [i, r];
+    }
+    assert(index >= 0, 'no decomposition alternative with a transfer: pick other sides');
+    const picks = await bodiesSent(page, '/v1/batch', async () => {
+      await page.click(`#alternatives .alternative[data-index="${index}"]`);
+      await page.waitForSelector(`#alternatives .alternative[data-index="${index}"][aria-pressed="true"]`, {timeout: WAIT_MS});
+      await waitForFaces(page, picked.mesh.faces.length);
+    });
+    assertSentLayout(picks.map((b) => b.requests[0]).filter((r) => r.controls), alts[index].layout, 'the pick');
+    await waitForVariables(page, controlValues(picked.controls));
+    await checkButtons(page, picked.controls);
+    const t = picked.controls.transfers[0];
+    const expected = (await api('/v1/transfer', {sides, layout: picked.layout, from: t.from, to: t.to, controls: true})).body;
+    assert(expected.controls, `the API refused the transfer: ${JSON.stringify(expected)}`);
+    const bodies = await bodiesSent(page, '/v1/transfer', async () => {
+      await page.click(`#transfers button.transfer >> nth=0`);
+      await waitForVariables(page, controlValues(expected.controls));
+      await waitForFaces(page, expected.mesh.faces.length);
+    });
+    assertSentLayout(bodies, picked.layout, 'the transfer');
+    await waitForFacePoints(page, 0, facePoints(expected, 0));
+    current = expected;
+    await shot(page, `1${n % 10}-${n}-sided-transfer.png`);
+    return `alternative #${index}, ${t.from} -> ${t.to}`;
+  });
+
+  await check(`${label}: dragging a corner keeps the layout and shows the server's mesh`, async () => {
+    const corner = page.locator('#mesh .corner[data-corner="1"]');
+    const box = await corner.boundingBox();
+    const svgBox = await page.locator('#mesh').boundingBox();
+    assert(box && svgBox, 'corner 1 is not visible');
+    const x = box.x + box.width / 2, y = box.y + box.height / 2;
+    // Outwards, away from the middle of the picture, so the boundary stays simple.
+    const dx = x - (svgBox.x + svgBox.width / 2), dy = y - (svgBox.y + svgBox.height / 2);
+    const d = Math.hypot(dx, dy) || 1;
+    const sent = [], thumbs = [];
+    const onRequest = (r) => {
+      const requests = r.url().endsWith('/v1/batch') ? JSON.parse(r.postData()).requests : [];
+      if (requests.length && requests[0].boundary) (requests[0].controls ? sent : thumbs).push(...requests);
+    };
+    page.on('request', onRequest);
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    await page.mouse.move(x + 25 * dx / d, y + 25 * dy / d, {steps: 5});
+    await page.mouse.up();
+    await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    assert(sent.length > 0, 'no request carried the moved corners');
+    const last = sent[sent.length - 1];
+    assertEqual(last.layout, current.layout, 'layout sent with the drag');
+    const expected = (await api('/v1/quadrangulate', {...last, controls: true})).body;
+    assert(expected.mesh, `the API refused the dragged corners: ${JSON.stringify(expected)}`);
+    assertEqual(expected.mesh.faces.length, current.mesh.faces.length, 'face count after the drag');
+    await waitForFaces(page, expected.mesh.faces.length);
+    const middle = Math.floor(expected.mesh.faces.length / 2);
+    await waitForFacePoints(page, middle, facePoints(expected, middle));
+    await checkQualityPanel(page, expected.quality);
+    const hash = await page.evaluate(() => location.hash);
+    assert(hash.includes('corners='), `the corners are not in the URL: ${hash}`);
+    // The thumbnails follow: redrawn on the dragged boundary once it is dropped.
+    await page.waitForFunction(() => !document.getElementById('alternatives').hasAttribute('aria-busy'), null, {timeout: WAIT_MS});
+    await page.waitForFunction(() => [...document.querySelectorAll('#alternatives svg.thumb')].every((t) => t.querySelector('path')), null, {timeout: WAIT_MS});
+    page.off('request', onRequest);
+    assert(thumbs.length > 0 && thumbs.every((t) => JSON.stringify(t.boundary) === JSON.stringify(last.boundary)), 'thumbnails not drawn on the dragged corners');
+    current = expected;
+    return `corner 1 -> ${last.boundary.corners[1].join(', ')}`;
+  });
+
+  await check(`${label}: the OBJ download is the server's OBJ for the shown layout and corners`, async () => {
+    let body = null;
+    const onRequest = (r) => {
+      if (r.url().includes('/v1/quadrangulate?format=obj')) body = JSON.parse(r.postData());
+    };
+    page.on('request', onRequest);
+    const [obj] = await Promise.all([page.waitForEvent('download', {timeout: WAIT_MS}), page.click('#download-obj')]);
+    page.off('request', onRequest);
+    const objPath = path.join(outDir, obj.suggestedFilename());
+    await obj.saveAs(objPath);
+    const text = readFileSync(objPath, 'utf8');
+    assert(body, 'no OBJ request seen');
+    assertEqual(body.layout, current.layout, 'layout of the download');
+    assert(body.boundary && body.boundary.corners, 'the download lost the dragged corners');
+    const r = await fetch(`${base}/v1/quadrangulate?format=obj`, {method: 'POST', headers: {'Content-Type': 'application/json'}, body: JSON.stringify(body)});
+    assertEqual(text, await r.text(), 'downloaded OBJ vs the API\'s');
+    assertEqual(text.split('\n').filter((l) => l.startsWith('f ')).length, current.mesh.faces.length, 'OBJ faces');
+    await page.click('#reset-corners');
+    await page.waitForFunction(() => !location.hash.includes('corners='), null, {timeout: WAIT_MS});
+    return `${obj.suggestedFilename()}, ${current.mesh.faces.length} faces`;
+  });
 }
 
 // ---------- the run ----------
@@ -200,7 +451,7 @@ async function run() {
     });
 
     await check('the side-count range is the one the server accepts', async () => {
-      await page.waitForSelector('#side-count[data-probed]', {state: 'attached', timeout: WAIT_MS});
+      await page.waitForSelector('#side-count[data-range]', {state: 'attached', timeout: WAIT_MS});
       const max = Number(await page.getAttribute('#side-count', 'max'));
       const min = Number(await page.getAttribute('#side-count', 'min'));
       assertEqual(min, 2, 'min sides');
@@ -248,7 +499,7 @@ async function run() {
       const alt = alts[index];
       await page.click(`#alternatives .alternative[data-index="${index}"]`);
       await page.waitForSelector(`#alternatives .alternative[data-index="${index}"][aria-pressed="true"]`, {timeout: WAIT_MS});
-      const expected = (await api('/v1/quadrangulate', {sides, pattern: choiceOf(alt)})).body;
+      const expected = (await api('/v1/quadrangulate', {sides, layout: alt.layout})).body;
       await waitForFaces(page, expected.mesh.faces.length);
       assertEqual(alt.faces, expected.mesh.faces.length, 'alternative face count vs its mesh');
       assertEqual(await readVariables(page), alt.variables, 'shown variables');
@@ -263,7 +514,7 @@ async function run() {
       assert(buttons.length > 0, 'no enabled + button');
       const name = await buttons[0].evaluate((b) => b.closest('tr').dataset.variable);
       const before = await readVariables(page);
-      const expected = (await api('/v1/adjust', {sides, pattern: choiceOf(current.pattern), variable: name, direction: 'increase'})).body;
+      const expected = (await api('/v1/adjust', {sides, layout: current.layout, variable: name, direction: 'increase'})).body;
       assert(expected.pattern, `the API refused the adjustment: ${JSON.stringify(expected)}`);
       await buttons[0].click();
       await page.waitForFunction((want) => {
@@ -274,7 +525,7 @@ async function run() {
       await waitForFaces(page, expected.mesh.faces.length);
       assert(JSON.stringify(before) !== JSON.stringify(expected.pattern.variables), 'the variables did not change');
       // Controls follow the server: every disabled button is one the server says is infeasible.
-      const controls = (await api('/v1/quadrangulate', {sides, pattern: choiceOf(expected.pattern), controls: true})).body.controls;
+      const controls = (await api('/v1/quadrangulate', {sides, layout: expected.layout, controls: true})).body.controls;
       const states = await page.$$eval('#variables button', (xs) => xs.map((b) => [b.closest('tr').dataset.variable, b.dataset.action, !b.disabled]));
       for (const [v, action, enabled] of states) assertEqual(enabled, controls.variables[v][action], `${action} ${v} enabled`);
       current = expected;
@@ -285,12 +536,12 @@ async function run() {
     await check('a transfer button moves singularities through /v1/transfer', async () => {
       const buttons = await page.$$('#transfers button.transfer');
       if (!buttons.length) {
-        const controls = (await api('/v1/quadrangulate', {sides, pattern: choiceOf(current.pattern), controls: true})).body.controls;
+        const controls = (await api('/v1/quadrangulate', {sides, layout: current.layout, controls: true})).body.controls;
         assertEqual(controls.transfers.length, 0, 'transfers the API offers but the page does not');
         return 'this layout has no transfers (the API agrees)';
       }
       const [from, to] = (await buttons[0].textContent()).split(' → ');
-      const expected = (await api('/v1/transfer', {sides, pattern: choiceOf(current.pattern), from, to})).body;
+      const expected = (await api('/v1/transfer', {sides, layout: current.layout, from, to})).body;
       assert(expected.pattern, `the API refused the transfer: ${JSON.stringify(expected)}`);
       await buttons[0].click();
       await page.waitForFunction((want) => {
@@ -311,7 +562,8 @@ async function run() {
       // Every re-smoothing request of the drag; the last one is what the page finally shows.
       const sentBodies = [];
       const onRequest = (r) => {
-        if (r.url().endsWith('/v1/batch') && (r.postData() || '').includes('"boundary"')) sentBodies.push(JSON.parse(r.postData()).requests[0]);
+        const entry = r.url().endsWith('/v1/batch') ? JSON.parse(r.postData()).requests[0] : null;
+        if (entry && entry.boundary && entry.controls) sentBodies.push(entry);  // the edit, not a thumbnail
       };
       page.on('request', onRequest);
       await page.mouse.move(x, y);
@@ -327,11 +579,13 @@ async function run() {
       assert(Math.hypot(after[0] - before[0], after[1] - before[1]) > 1e-3, `corner 0 did not move (${before} -> ${after})`);
       assertEqual(await faceCount(page), faces, 'face count after the drag');
       // The redrawn mesh is the server's answer for the sent corners.
-      const expected = (await api('/v1/quadrangulate', {sides: sent.sides, pattern: sent.pattern, boundary: sent.boundary})).body;
+      assert(sent.layout, 'the drag did not send the layout');
+      const expected = (await api('/v1/quadrangulate', {...sent, controls: false})).body;
       const c0 = expected.mesh.vertices[expected.mesh.corners[0]];
       assert(Math.abs(c0[0] - after[0]) < 1e-3 && Math.abs(-c0[1] - after[1]) < 1e-3, `drawn corner ${after} vs API ${c0}`);
-      const interior = await page.$$eval('#mesh polygon.face', (xs) => xs[Math.floor(xs.length / 2)].getAttribute('points'));
-      const f = expected.mesh.faces[Math.floor(expected.mesh.faces.length / 2)];
+      const middle = Math.floor(expected.mesh.faces.length / 2);
+      const interior = await page.getAttribute(`#mesh polygon.face[data-face="${middle}"]`, 'points');
+      const f = expected.mesh.faces[middle];
       const v = expected.mesh.vertices[f[0]];
       const drawn = interior.split(' ')[0].split(',').map(Number);
       assert(Math.abs(drawn[0] - v[0]) < 1e-3 && Math.abs(drawn[1] + v[1]) < 1e-3, 'an interior face is not where the API puts it');
@@ -378,6 +632,120 @@ async function run() {
       assertEqual((svgText.match(/<polygon/g) || []).length, faces, 'SVG faces');
       return `${obj.suggestedFilename()}, ${svg.suggestedFilename()}`;
     });
+
+    // ---------- decomposed patches (N > 6), quality marks, options in the URL ----------
+
+    await decomposedPatchChecks(page, [6, 2, 4, 4, 2, 6, 4, 2]);
+    await decomposedPatchChecks(page, [3, 5, 2, 4, 3, 3, 2, 4, 5, 3, 2]);
+
+    await check('a non-convex 8-sided boundary from the URL: alternatives ranked on it, quality and fold marks as the server says', async () => {
+      const sides = [4, 2, 3, 1, 3, 2, 4, 1];
+      const corners = [[0, 0, 0], [3, 0, 0], [3, 1, 0], [1, 1, 0], [1, 2, 0], [3, 2, 0], [3, 3, 0], [0, 3, 0]];
+      const smooth = (await api('/v1/quadrangulate', {sides, boundary: {corners}, alternatives: true})).body;
+      const plain = (await api('/v1/alternatives', {sides})).body.alternatives;
+      const ranking = (alts) => alts.map((a) => `max valence ${a.max_valence} · ${a.irregular_vertices} irregular · ${a.faces} faces`);
+      assert(JSON.stringify(ranking(smooth.alternatives)) !== JSON.stringify(ranking(plain)), 'the C ranks as the default boundary: pick another');
+      await openHash(page, `sides=${sides.join(',')}&corners=${corners.map((c) => c.join(',')).join(';')}`, smooth.mesh.faces.length);
+      await checkQualityPanel(page, smooth.quality);
+      await page.waitForFunction((want) => JSON.stringify([...document.querySelectorAll('#alternatives .alt-ranking')].map((x) => x.textContent)) === want,
+          JSON.stringify(ranking(smooth.alternatives)), {timeout: WAIT_MS});
+      const pressed = await page.$$eval('#alternatives .alternative[aria-pressed="true"]', (xs) => xs.map((x) => Number(x.dataset.index)));
+      assertEqual(pressed, [0], 'the shown layout is the first of the list ranked on this boundary');
+      // The paper's positions fold here: folds, non-convex and other poor quads marked apart.
+      // (A geometry change keeps the layout shown.)
+      const laplacian = (await api('/v1/quadrangulate', {sides, boundary: {corners}, geometry: 'laplacian', layout: smooth.layout})).body;
+      const q = laplacian.quality;
+      assert(q.inverted_quads > 0, `the C does not fold with the Laplacian (${JSON.stringify(q)}): pick another boundary`);
+      await page.selectOption('#choice-geometry', 'laplacian');
+      await page.waitForFunction((k) => document.querySelectorAll('#mesh polygon.face[data-quality="inverted"]').length === k, q.inverted_quads, {timeout: WAIT_MS});
+      await waitForFacePoints(page, 0, facePoints(laplacian, 0));
+      await checkQualityPanel(page, q);
+      const marks = await readMarks(page);
+      assertEqual(Object.keys(marks).map(Number).sort((a, b) => a - b), q.poor_faces.slice().sort((a, b) => a - b), 'marked faces vs quality.poor_faces');
+      const kinds = countKinds(marks);
+      assertEqual(kinds.inverted, q.inverted_quads, 'faces marked as folds vs quality.inverted_quads');
+      assertEqual(kinds.nonconvex, q.forced_nonconvex_quads, 'faces marked non-convex vs quality.forced_nonconvex_quads');
+      for (const swatch of ['poor', 'inverted', 'nonconvex']) {
+        assert(await page.locator(`.legend .swatch.${swatch}`).isVisible(), `no ${swatch} entry in the legend`);
+      }
+      // The marks are told apart in the picture, not only in the DOM.
+      const fills = await page.$$eval('#mesh polygon.face[data-quality]', (xs) => [...new Set(xs.map((x) => `${x.dataset.quality}:${getComputedStyle(x).fill}`))]);
+      const byKind = Object.fromEntries(fills.map((f) => f.split(':')));
+      assert(new Set(Object.values(byKind)).size === Object.keys(byKind).length, `marks share a fill: ${fills}`);
+      await shot(page, '20-c-shape-laplacian-marks.png');
+      return `smooth: min SJ ${smooth.quality.min_scaled_jacobian.toFixed(3)}, ${smooth.quality.inverted_quads} folds; ` +
+        `Laplacian: ${q.poor_quads} poor (${kinds.poor} poor, ${kinds.nonconvex} non-convex, ${kinds.inverted} folds)`;
+    });
+
+    await check('the arrow: a non-convex quad at its reflex corner (smooth) and folds (Laplacian) are marked apart', async () => {
+      const sides = [4, 4, 4, 4, 4];
+      const corners = [[0, 0, 0], [2, 0, 0], [2, 2, 0], [1, 0.6, 0], [0, 2, 0]];
+      const smooth = (await api('/v1/quadrangulate', {sides, boundary: {corners}})).body;
+      const laplacian = (await api('/v1/quadrangulate', {sides, boundary: {corners}, geometry: 'laplacian', layout: smooth.layout})).body;
+      assert(smooth.quality.forced_nonconvex_quads > 0 && laplacian.quality.inverted_quads > 0, 'the arrow no longer shows both kinds');
+      await openHash(page, `sides=${sides.join(',')}&corners=${corners.map((c) => c.join(',')).join(';')}`, smooth.mesh.faces.length);
+      await checkQualityPanel(page, smooth.quality);
+      let kinds = countKinds(await readMarks(page));
+      assertEqual(kinds.nonconvex, smooth.quality.forced_nonconvex_quads, 'non-convex marks (smooth)');
+      assertEqual(kinds.inverted, smooth.quality.inverted_quads, 'fold marks (smooth)');
+      await page.selectOption('#choice-geometry', 'laplacian');
+      await page.waitForFunction((n) => document.querySelectorAll('#mesh polygon.face[data-quality="inverted"]').length === n,
+          laplacian.quality.inverted_quads, {timeout: WAIT_MS});
+      await checkQualityPanel(page, laplacian.quality);
+      kinds = countKinds(await readMarks(page));
+      assertEqual(kinds.inverted, laplacian.quality.inverted_quads, 'fold marks (Laplacian)');
+      assert((await page.evaluate(() => location.hash)).includes('geometry=laplacian'), 'geometry not in the URL');
+      await shot(page, '21-arrow-laplacian-folds.png');
+      return `smooth: ${smooth.quality.forced_nonconvex_quads} non-convex; Laplacian: ${laplacian.quality.inverted_quads} folds`;
+    });
+
+    await check('prefer and geometry are sent, kept in the URL and survive a reload', async () => {
+      const sides = [2, 4, 10, 2, 4];
+      const paper = (await api('/v1/quadrangulate', {sides})).body;
+      const chosen = (await api('/v1/quadrangulate', {sides, prefer: 'fewest_singularities', geometry: 'laplacian'})).body;
+      const smooth = (await api('/v1/quadrangulate', {sides, prefer: 'fewest_singularities'})).body;
+      assert(paper.pattern.key !== chosen.pattern.key, `prefer changes nothing for ${sides} (${paper.pattern.key})`);
+      await openHash(page, `sides=${sides.join(',')}`, paper.mesh.faces.length);
+      assert((await page.textContent('#info-pattern')).startsWith(paper.pattern.key), 'default pattern');
+      await page.selectOption('#choice-prefer', 'fewest_singularities');
+      await page.selectOption('#choice-geometry', 'laplacian');
+      const drawnIs = async (result) => {
+        await waitForFaces(page, result.mesh.faces.length);
+        await waitForFacePoints(page, 0, facePoints(result, 0));
+      };
+      const moved = facePoints(chosen, 0).some((p, j) => Math.hypot(p[0] - facePoints(smooth, 0)[j][0], p[1] - facePoints(smooth, 0)[j][1]) > 1e-3);
+      assert(moved, 'the geometries place face 0 alike');
+      await drawnIs(chosen);
+      const hash = await page.evaluate(() => location.hash);
+      assert(hash.includes('prefer=fewest_singularities') && hash.includes('geometry=laplacian'), `hash ${hash}`);
+      await page.reload({waitUntil: 'load'});
+      await drawnIs(chosen);
+      assertEqual(await page.inputValue('#choice-prefer'), 'fewest_singularities', 'prefer after the reload');
+      assertEqual(await page.inputValue('#choice-geometry'), 'laplacian', 'geometry after the reload');
+      assert((await page.textContent('#info-pattern')).startsWith(chosen.pattern.key), 'pattern after the reload');
+      return `${hash}: ${chosen.pattern.key}, ${chosen.mesh.faces.length} faces`;
+    });
+
+    await check('an odd total with odd = triangle draws the server\'s triangle', async () => {
+      const sides = [8, 6, 4, 10, 3];
+      const expected = (await api('/v1/quadrangulate', {sides, odd: 'triangle'})).body;
+      assert(expected.triangles && expected.triangles.length === 1, `the API gave no triangle: ${JSON.stringify(expected).slice(0, 200)}`);
+      await openHash(page, `sides=${sides.join(',')}`, null);
+      await page.waitForSelector('#error:not([hidden])', {timeout: WAIT_MS});
+      assertEqual(await page.textContent('#error-code'), 'odd_total', 'error before choosing triangle');
+      await page.selectOption('#choice-odd', 'triangle');
+      await waitForFaces(page, expected.mesh.faces.length);
+      const drawn = await page.$$eval('#mesh polygon.face.triangle', (xs) => xs.map((x) => [Number(x.dataset.face), x.getAttribute('points').split(' ').length]));
+      assertEqual(drawn, expected.triangles.map((t) => [t, 3]), 'drawn triangles (face id, corners)');
+      assertEqual(await page.getAttribute('#q-triangles', 'data-value'), String(expected.quality.triangles), 'shown triangle count');
+      await checkQualityPanel(page, expected.quality);
+      assert((await page.evaluate(() => location.hash)).includes('odd=triangle'), 'odd not in the URL');
+      await shot(page, '22-odd-triangle.png');
+      return `face ${expected.triangles[0]} of ${expected.mesh.faces.length}`;
+    });
+
+    // Back to the defaults for the checks below (no options in the URL).
+    await openHash(page, 'sides=8,6,4,10,4', (await api('/v1/quadrangulate', {sides: [8, 6, 4, 10, 4]})).body.mesh.faces.length);
 
     await check('an odd total shows the server message inline with valid suggestions', async () => {
       const odd = [8, 6, 4, 10, 3];
