@@ -178,7 +178,9 @@ nlohmann::ordered_json quality_json(const QualityReport& r) {
           {"straight_corners", r.straight_corners},
           {"max_valence", r.max_valence},
           {"triangles", r.triangles},
-          {"poor_faces", r.poor_faces}};
+          {"poor_faces", r.poor_faces},
+          {"inverted_faces", r.inverted_faces},
+          {"forced_nonconvex_faces", r.forced_nonconvex_faces}};
 }
 
 namespace {
@@ -282,9 +284,9 @@ std::string result_json_text(const Quadrangulation& q, const nlohmann::ordered_j
     out += dump(quality_json(*q.quality));
   }
   if (extra_fields) {
-    static const char* const kOwn[] = {"sides",     "pattern",        "decomposition", "chords",
-                                       "layout",    "mesh",           "singularities",
-                                       "triangles", "extended_sides", "quality"};
+    static const char* const kOwn[] = {"sides",          "pattern", "decomposition", "chords",
+                                       "layout",         "mesh",    "singularities", "triangles",
+                                       "extended_sides", "quality"};
     for (const auto& item : extra_fields->items()) {
       if (std::find(std::begin(kOwn), std::end(kOwn), item.key()) != std::end(kOwn)) {
         // Replacing one of our own fields: fall back to the tree (never done by the handlers).

@@ -302,6 +302,10 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
   mean_sj["description"] = "mean over the quads of their quality";
   ojson poor_faces = array_of(kInteger);
   poor_faces["description"] = "face ids of the poor quads, ascending";
+  ojson inverted_faces = array_of(kInteger);
+  inverted_faces["description"] = "face ids of the inverted quads (folds), ascending";
+  ojson forced_faces = array_of(kInteger);
+  forced_faces["description"] = "face ids of the forced non-convex quads, ascending";
   s["Quality"] = object(
       {{"min_scaled_jacobian", min_sj},
        {"mean_scaled_jacobian", mean_sj},
@@ -325,10 +329,12 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
          {"description",
           "largest vertex valence, paper convention (+1 on a side, +2 at a corner)"}}},
        {"triangles", count("triangles (the one of an odd fill; not measured)")},
-       {"poor_faces", poor_faces}},
+       {"poor_faces", poor_faces},
+       {"inverted_faces", inverted_faces},
+       {"forced_nonconvex_faces", forced_faces}},
       {"min_scaled_jacobian", "mean_scaled_jacobian", "poor_quads", "free_poor_quads",
        "inverted_quads", "forced_nonconvex_quads", "straight_corners", "max_valence", "triangles",
-       "poor_faces"},
+       "poor_faces", "inverted_faces", "forced_nonconvex_faces"},
       "how good the positions are (present whenever positions are placed). A quad corner's "
       "scaled Jacobian is sin of its angle, signed: cross(e1, e2) . n / (|e1| |e2|), e1 and e2 "
       "the two edges leaving it, n the quad's own unit Newell normal oriented with the patch; a "

@@ -188,6 +188,7 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
       r.layout.decomposed = true;
       r.layout.decomposition = d.decomposition.layout;
       r.rank = d.rank;
+      r.quality = d.quality;
       r.face_count = static_cast<int>(d.decomposition.topology.faces.size());
       r.vertex_count = d.decomposition.topology.num_vertices;
       r.plain = d.decomposition.plain;

@@ -144,6 +144,7 @@ QualityReport measure_quality(const QuadMesh& mesh) {
       r.inverted_faces.push_back(f);
     } else if (forced_negative) {
       ++r.forced_nonconvex_quads;
+      r.forced_nonconvex_faces.push_back(f);
     }
     if (quality < kPoorQuality) {
       ++r.poor_quads;

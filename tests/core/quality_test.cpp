@@ -58,7 +58,9 @@ TEST(Quality, a_dart_at_a_reflex_patch_corner_is_forced_not_folded) {
   const auto r = qp::measure_quality(one_quad({{0, 0, 0}, {2, -1, 0}, {1, 0, 0}, {2, 1, 0}},
                                               {0, 1, 2, 3}, {{0, 1}, {1, 2}, {2, 3}, {3, 0}}));
   EXPECT_EQ(r.inverted_quads, 0);
+  EXPECT_TRUE(r.inverted_faces.empty());
   EXPECT_EQ(r.forced_nonconvex_quads, 1);
+  EXPECT_EQ(r.forced_nonconvex_faces, std::vector<int>{0});
   EXPECT_EQ(r.poor_quads, 1);
   EXPECT_LT(r.min_scaled_jacobian, 0);
 }

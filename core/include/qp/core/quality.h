@@ -39,8 +39,9 @@ struct QualityReport {
   int max_valence = 4;  ///< paper valence (interior = edges, +1 side, +2 corner)
   /// Triangles (an odd-loop fill has one); they take no part in the scaled Jacobians.
   int triangles = 0;
-  std::vector<int> poor_faces;      ///< face ids of the poor quads, ascending
-  std::vector<int> inverted_faces;  ///< face ids of the folds, ascending
+  std::vector<int> poor_faces;              ///< face ids of the poor quads, ascending
+  std::vector<int> inverted_faces;          ///< face ids of the folds, ascending
+  std::vector<int> forced_nonconvex_faces;  ///< face ids of the forced non-convex quads
 };
 
 /// Per-quad quality (smallest corner scaled Jacobian), oriented by `normal` (the patch
