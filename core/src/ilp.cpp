@@ -1,13 +1,11 @@
-// The ILP layer. The GLPK problem object of each program structure (matrix, relations,
-// objective) is built once per thread and only its bounds are rewritten per query. By default
-// (IlpMethod::kGlpk) GLPK's simplex then runs from the basis the structure's last query ended
-// at: an optimal vertex that is an integer point, with every nonbasic reduced cost nonzero
-// (so no other optimum exists), is the answer, and an infeasible relaxation proves the
-// program infeasible. With IlpMethod::kExact the exact solver of exact_ilp.h is asked first
-// instead: when it proves the optimum unique (or the program infeasible) that is the answer.
-// Ties, and whatever neither can prove, go to GLPK's glp_intopt (presolver on, terminal
-// output off) exactly as before on the same data as a freshly built problem's, so the answer
-// is the same.
+// The ILP layer. By default (IlpMethod::kGlpk) every program goes to GLPK's glp_intopt
+// (presolver on, terminal output off) on a problem built for it. With IlpMethod::kExact the
+// exact solver of exact_ilp.h is asked first: when it proves the optimum unique (or the
+// program infeasible) that is the answer, the one GLPK would return too, since an optimal
+// solver has no other choice; ties, and whatever it cannot prove, go to glp_intopt on the
+// thread's problem object of that program structure (matrix, relations, objective built once
+// per thread, only the bounds rewritten per query: the same data as a fresh problem's, so the
+// same answer).
 #include "qp/core/ilp.h"
 
 #include <glpk.h>
@@ -235,58 +233,13 @@ std::optional<std::vector<long long>> solve_with_glpk(const IntegerProgram& ip) 
   return run_intopt(cached_problem(ip), ip);
 }
 
-// True when no other point has the objective value of the current optimal basis: every
-// nonbasic column and inequality row that could leave its bound has a nonzero reduced cost.
-bool optimum_is_unique(glp_prob* p, const IntegerProgram& ip) {
-  constexpr double kZero = 1e-9;  // the programs' reduced costs are small rationals
-  for (int j = 1; j <= ip.num_vars; ++j) {
-    const int stat = glp_get_col_stat(p, j);
-    if (stat == GLP_BS || stat == GLP_NS) continue;
-    if (std::abs(glp_get_col_dual(p, j)) <= kZero) return false;
-  }
-  const int rows = static_cast<int>(ip.rows.size());
-  for (int i = 1; i <= rows; ++i) {
-    const int stat = glp_get_row_stat(p, i);
-    if (stat == GLP_BS || stat == GLP_NS) continue;
-    if (std::abs(glp_get_row_dual(p, i)) <= kZero) return false;
-  }
-  return true;
-}
-
-// GLPK for the program: its simplex from the structure's last basis, then glp_intopt unless
-// the relaxation settles it (infeasible, or an integer optimum, unique when `need_unique`).
-// `infeasible` is set when the answer is "no integer point".
-std::optional<std::vector<long long>> solve_with_glpk_simplex(const IntegerProgram& ip,
-                                                              bool need_unique) {
-  GlpkThreadState& st = glpk_state();
-  glp_prob* p = cached_problem(ip);
-  glp_smcp parm;
-  glp_init_smcp(&parm);
-  parm.msg_lev = GLP_MSG_OFF;
-  parm.meth = GLP_DUALP;
-  int rc = glp_simplex(p, &parm);
-  if (rc == GLP_EBADB || rc == GLP_ESING || rc == GLP_ECOND) {
-    glp_adv_basis(p, 0);
-    rc = glp_simplex(p, &parm);
-  }
-  if (rc == 0) {
-    const int status = glp_get_status(p);
-    if (status == GLP_NOFEAS) {
-      ++st.counters.simplex;
-      return std::nullopt;
-    }
-    if (status == GLP_OPT) {
-      bool lp_infeasible = false;
-      auto x = integral_lp_point(p, ip, lp_infeasible);
-      if (x && (!need_unique || optimum_is_unique(p, ip))) {
-        ++st.counters.simplex;
-        return x;
-      }
-    }
-  }
-  ++st.counters.glpk;
-  glp_set_it_cnt(p, 0);
-  return run_intopt(p, ip);
+// glp_intopt on a problem built for this query alone: what the selection always did before
+// IlpMethod existed, and (measured) the fastest way to have GLPK answer these small programs:
+// a reused problem object, warm-started or not, costs GLPK more per call than a fresh one.
+std::optional<std::vector<long long>> solve_with_fresh_glpk(const IntegerProgram& ip) {
+  ++glpk_state().counters.glpk;
+  Problem lp = build_problem(ip);
+  return run_intopt(lp.get(), ip);
 }
 
 }  // namespace
@@ -307,7 +260,7 @@ IlpMethod ilp_method() { return g_method.load(std::memory_order_relaxed); }
 std::optional<std::vector<long long>> solve_integer_program(const IntegerProgram& ip) {
   GlpkThreadState& st = glpk_state();
   if (has_empty_box(ip)) return std::nullopt;
-  if (ilp_method() == IlpMethod::kGlpk) return solve_with_glpk_simplex(ip, /*need_unique=*/true);
+  if (ilp_method() == IlpMethod::kGlpk) return solve_with_fresh_glpk(ip);
   std::vector<long long> x;
   switch (detail::exact_solve(ip, /*need_unique=*/true, x)) {
     case detail::ExactStatus::kUnique:
@@ -377,15 +330,36 @@ std::optional<std::pair<long long, long long>> integer_range(const IntegerProgra
   std::fill(unit.objective.begin(), unit.objective.end(), 0.0);
   unit.objective[var] = 1.0;
   long long ends[2] = {0, 0};
-  const bool glpk_only = ilp_method() == IlpMethod::kGlpk;
-  for (int side = 0; side < 2; ++side) {
-    unit.maximize = side == 1;
-    if (glpk_only) {
-      auto v = solve_with_glpk_simplex(unit, /*need_unique=*/false);
+  if (ilp_method() == IlpMethod::kGlpk) {
+    // One problem for both ends: GLPK's LP relaxation decides an end when its optimal vertex
+    // is an integer point (or it is infeasible), glp_intopt otherwise.
+    Problem lp = build_problem(unit);
+    for (int side = 0; side < 2; ++side) {
+      unit.maximize = side == 1;
+      glp_set_obj_dir(lp.get(), unit.maximize ? GLP_MAX : GLP_MIN);
+      glp_smcp parm;
+      glp_init_smcp(&parm);
+      parm.msg_lev = GLP_MSG_OFF;
+      bool lp_infeasible = false;
+      if (glp_simplex(lp.get(), &parm) == 0) {
+        if (auto x = integral_lp_point(lp.get(), unit, lp_infeasible)) {
+          ++st.counters.glpk;
+          ends[side] = (*x)[var];
+          continue;
+        }
+      }
+      if (lp_infeasible) {
+        ++st.counters.glpk;
+        return std::nullopt;
+      }
+      auto v = solve_with_fresh_glpk(unit);
       if (!v) return std::nullopt;
       ends[side] = (*v)[var];
-      continue;
     }
+    return std::make_pair(ends[0], ends[1]);
+  }
+  for (int side = 0; side < 2; ++side) {
+    unit.maximize = side == 1;
     std::vector<long long> x;
     const auto status = detail::exact_solve(unit, /*need_unique=*/false, x);
     if (status == detail::ExactStatus::kInfeasible) {

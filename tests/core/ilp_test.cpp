@@ -1,6 +1,6 @@
 // The ILP layer answers exactly as glp_intopt on a freshly built problem, with either method:
-// GLPK's warm-started simplex (unique integer optimum, infeasible relaxation, range ends), the
-// exact certificates of IlpMethod::kExact and the reused GLPK problems change nothing. Checked on
+// the exact certificates of IlpMethod::kExact (unique optimum, infeasibility, range ends) and
+// its reused GLPK problems change nothing. Checked on
 // the recipe programs of every pattern over random inputs larger than the golden boxes, on random
 // programs (signs, relations, bounds and sizes the recipes never use, the same structures asked
 // again and again with new right-hand sides), and from many threads at once.
@@ -105,8 +105,7 @@ TEST_P(IlpMethods, recipe_programs_equal_fresh_glpk_on_random_inputs) {
   }
   const auto after = qp::ilp_counters();
   std::cout << after.exact - before.exact << " answers by certificates, "
-            << after.simplex - before.simplex << " by GLPK's simplex, " << after.glpk - before.glpk
-            << " by glp_intopt\n";
+            << after.glpk - before.glpk << " by glp_intopt\n";
 }
 
 // A random program with small coefficients of both signs, all three relations and mixed
@@ -193,14 +192,14 @@ TEST_P(IlpMethods, random_programs_equal_fresh_glpk) {
   EXPECT_EQ(solved, 120 * 20);
   const auto after = qp::ilp_counters();
   std::cout << after.exact - before.exact << " answers by certificates, "
-            << after.simplex - before.simplex << " by GLPK's simplex, " << after.glpk - before.glpk
-            << " by glp_intopt\n";
-  // Most programs are settled before branch and bound: by certificates, or by GLPK's simplex.
-  const long long settled = exact() ? after.exact - before.exact : after.simplex - before.simplex;
-  const long long intopt = after.glpk - before.glpk;
-  // (these programs' relaxations often have fractional vertices; the recipes' rarely do)
-  EXPECT_GT(exact() ? settled : 2 * settled, 2 * intopt);
-  if (!exact()) EXPECT_EQ(after.exact, before.exact);
+            << after.glpk - before.glpk << " by glp_intopt\n";
+  if (exact()) {
+    // Most programs are settled by certificates.
+    EXPECT_GT(after.exact - before.exact, 2 * (after.glpk - before.glpk));
+  } else {
+    EXPECT_EQ(after.exact, before.exact);
+    EXPECT_GE(after.glpk - before.glpk, 120 * 20);  // each solve and range end by glp_intopt
+  }
 }
 
 TEST(Ilp, most_default_selections_need_no_glpk_with_the_exact_method) {
@@ -229,6 +228,7 @@ TEST(Ilp, every_default_selection_program_goes_to_glpk_by_default) {
   ASSERT_EQ(qp::ilp_method(), qp::IlpMethod::kGlpk);
   const auto before = qp::ilp_counters();
   std::mt19937 rng(3);
+  int selections = 0;
   for (int k = 0; k < 400; ++k) {
     std::uniform_int_distribution<int> n_dist(3, 6), side(1, 12);
     std::vector<int> l(n_dist(rng));
@@ -236,14 +236,12 @@ TEST(Ilp, every_default_selection_program_goes_to_glpk_by_default) {
     for (int& x : l) total += (x = side(rng));
     if (total % 2 == 0) {
       ASSERT_TRUE(qp::select_default(l).ok());
+      ++selections;
     }
   }
   const auto after = qp::ilp_counters();
-  const long long simplex = after.simplex - before.simplex, intopt = after.glpk - before.glpk;
-  std::cout << simplex << " programs settled by GLPK's simplex, " << intopt << " by glp_intopt\n";
   EXPECT_EQ(after.exact, before.exact);
-  EXPECT_GT(simplex, 2 * intopt);  // a warm simplex settles most; ties go to glp_intopt
-  EXPECT_GT(intopt, 0);
+  EXPECT_GE(after.glpk - before.glpk, selections);  // at least one program each, all GLPK's
 }
 
 TEST_P(IlpMethods, threads_get_the_sequential_answers) {

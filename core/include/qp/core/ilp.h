@@ -1,10 +1,10 @@
 #pragma once
 // Small integer linear programs, solved with GLPK. This is the only seam to GLPK: no other
-// file includes glpk.h. By default GLPK answers every program (IlpMethod::kGlpk), on a
-// problem object built once per thread and program structure, warm-started from the basis of
-// its last query; IlpMethod::kExact first tries an exact solver of our own, which answers
-// without GLPK where a certificate proves the optimum unique (or the program infeasible): the
-// answer GLPK gives, since an optimal solver has no other choice (core/src/exact_ilp.h).
+// file includes glpk.h. By default GLPK answers every program (IlpMethod::kGlpk, glp_intopt on
+// a freshly built problem); IlpMethod::kExact first tries an exact solver of our own, which
+// answers without GLPK where a certificate proves the optimum unique (or the program
+// infeasible): the answer GLPK gives, since an optimal solver has no other choice
+// (core/src/exact_ilp.h).
 
 #include <optional>
 #include <utility>
@@ -31,20 +31,18 @@ struct IntegerProgram {
 
 /// How solve_integer_program and integer_range answer (process-wide; set it at start-up).
 enum class IlpMethod {
-  /// GLPK for every program: its simplex from the structure's last basis; an LP optimum that
-  /// is an integer point and provably unique (every nonbasic reduced cost nonzero) is the
-  /// answer, anything else goes to glp_intopt (presolver on) as on a fresh problem.
+  /// GLPK's glp_intopt (presolver on) for every program, on a problem built for it.
   kGlpk,
-  /// The exact solver first (exact_ilp.h), GLPK's glp_intopt where it cannot prove the optimum
-  /// unique. Same answers; about 5x fewer instructions for the selection (bench/README.md).
+  /// The exact solver first (exact_ilp.h), glp_intopt where it cannot prove the optimum
+  /// unique. The same answers; about 10x faster selection (bench/README.md).
   kExact,
 };
 void set_ilp_method(IlpMethod method);
 IlpMethod ilp_method();
 
 /// Solves the program. Returns the optimal integer vector, or nullopt when infeasible: the
-/// unique optimum when one is proven (by GLPK's simplex or, with IlpMethod::kExact, by an exact
-/// certificate), else GLPK's glp_intopt (presolver on) on the same data, so the answer is
+/// answer of GLPK's glp_intopt (presolver on), or with IlpMethod::kExact the unique optimum when
+/// an exact certificate proves it unique, else glp_intopt on the same data, so the answer is
 /// always what glp_intopt returns. GLPK prints nothing. Throws std::runtime_error for a solver
 /// failure other than infeasibility (a bug: our programs are small and bounded). Thread-safe.
 std::optional<std::vector<long long>> solve_integer_program(const IntegerProgram& ip);
@@ -70,18 +68,16 @@ std::optional<std::vector<long long>> solve_integer_program_within(const Integer
 
 /// The smallest and largest value of variable `var` over the integer points of the program
 /// (its objective is ignored), or nullopt when there are none. Values, not solution vectors,
-/// so they are the same whichever exact method finds them: each end comes from GLPK's simplex
-/// when its optimum is an integer point, from the exact solver with IlpMethod::kExact, else
-/// from glp_intopt.
+/// so they are the same whichever exact method finds them: each end comes from glp_intopt, or
+/// with IlpMethod::kExact from the exact solver where it can tell.
 /// \pre the feasible set is bounded in `var`.
 std::optional<std::pair<long long, long long>> integer_range(const IntegerProgram& ip, int var);
 
 /// How the calling thread's programs have been answered (for tests and benchmarks): by an
-/// exact certificate, by GLPK's simplex alone, or by glp_intopt. integer_range counts each end.
+/// exact certificate, or by glp_intopt. integer_range counts each end.
 struct IlpCounters {
   long long exact = 0;
-  long long glpk = 0;     ///< glp_intopt
-  long long simplex = 0;  ///< GLPK's simplex proved the answer
+  long long glpk = 0;  ///< glp_intopt
 };
 IlpCounters ilp_counters();
 
