@@ -10,7 +10,8 @@
 // N 3..6 and counts 1..12, 40 random-walk polygons with N 7..10), 3d (every nonconvex shape lifted
 // by a bump and a random rotation, saddles, loops on a sphere, a strip wrapped round a cylinder).
 // A mode is a geometry ("smooth" or "laplacian"), optionally with how the layout is chosen
-// ("smooth/paper"; only the paper's choice exists so far: Mode and topology_for take a prefer).
+// (the request's prefer: "smooth/quality", "smooth/fewest_singularities"; default paper). The
+// layout is the one the service answers with for that shape and prefer.
 // Per set and mode: the share of inputs with a poor quad (corner scaled Jacobian < 0.2) that a
 // straight corner or another boundary-set corner does not explain (free_poor_quads > 0), with
 // a straight corner, inverted quads (and inputs with one), forced non-convex quads, min and
@@ -43,9 +44,8 @@ namespace {
 
 using qp::testing::Shape;
 
-// A column of the table: a geometry and how the layout is chosen. Only the paper's choice
-// (the default selection, or the best decomposition above six sides) exists so far; a prefer
-// mode adds a value here and a case in topology_for.
+// A column of the table: a geometry and how the layout is chosen (the request's `prefer`:
+// paper, fewest_singularities or quality).
 struct Mode {
   std::string name;
   qp::Geometry geometry;
@@ -54,8 +54,14 @@ struct Mode {
 
 struct Case {
   Shape shape;
-  qp::Topology topology;
+  std::map<std::string, qp::Topology> topology;  // per prefer
 };
+
+qp::Prefer prefer_of(const std::string& name) {
+  if (name == "fewest_singularities") return qp::Prefer::kFewestSingularities;
+  if (name == "quality") return qp::Prefer::kQuality;
+  return qp::Prefer::kPaper;
+}
 
 std::string label(const std::vector<int>& s) {
   std::string out;
@@ -67,9 +73,10 @@ std::string label(const std::vector<int>& s) {
 // shape's boundary: the paper's selection, the ranked decomposition above six sides, and a
 // fold-free layout instead where that one folds on the boundary); both modes place positions
 // on it.
-bool topology_for(const Shape& shape, qp::Topology& out) {
+bool topology_for(const Shape& shape, const std::string& prefer, qp::Topology& out) {
   qp::QuadrangulateOptions opts;
   opts.boundary = shape.boundary;
+  opts.prefer = prefer_of(prefer);
   auto q = qp::quadrangulate(shape.sides, opts);
   if (!q) return false;
   out = qp::Topology{static_cast<int>(q->mesh.vertices.size()), q->mesh.faces, q->mesh.corners,
@@ -270,9 +277,11 @@ int main(int argc, char** argv) {
     const auto slash = m.find('/');
     const std::string geometry = m.substr(0, slash);
     const std::string prefer = slash == std::string::npos ? "paper" : m.substr(slash + 1);
-    if ((geometry != "smooth" && geometry != "laplacian") || prefer != "paper") {
+    if ((geometry != "smooth" && geometry != "laplacian") ||
+        (prefer != "paper" && prefer != "fewest_singularities" && prefer != "quality")) {
       std::cerr << "unknown mode " << m
-                << " (geometry smooth or laplacian; prefer: only paper so far)\n";
+                << " (geometry smooth or laplacian; prefer paper, fewest_singularities or "
+                   "quality)\n";
       return 2;
     }
     modes.push_back(
@@ -310,9 +319,12 @@ int main(int argc, char** argv) {
     std::vector<Case> cases;
     for (auto& s : shapes) {
       Case c{s, {}};
-      if (!topology_for(s, c.topology)) {
-        std::cerr << "no topology for " << label(s.sides) << "\n";
-        return 1;
+      for (const auto& mode : modes) {
+        if (c.topology.count(mode.prefer)) continue;
+        if (!topology_for(s, mode.prefer, c.topology[mode.prefer])) {
+          std::cerr << "no topology for " << label(s.sides) << "\n";
+          return 1;
+        }
       }
       cases.push_back(std::move(c));
     }
@@ -320,22 +332,23 @@ int main(int argc, char** argv) {
       Row row;
       for (const auto& c : cases) {
         if (!only.empty() && c.shape.name != only) continue;
+        const qp::Topology& topology = c.topology.at(mode.prefer);
         const auto t0 = std::chrono::steady_clock::now();
         auto boundary = qp::boundary_positions(c.shape.sides, c.shape.boundary, mode.geometry);
         qp::PositionOptions po;  // as quadrangulate() sets them
         po.geometry = mode.geometry;
         po.convex_boundary = c.shape.boundary.kind == qp::BoundarySpec::Kind::kDefault;
-        auto pos = qp::place_vertices(c.topology, *boundary, po);
+        auto pos = qp::place_vertices(topology, *boundary, po);
         const auto t1 = std::chrono::steady_clock::now();
         row.micros.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-        qp::QuadMesh mesh{*pos, c.topology.faces, c.topology.corners, c.topology.sides};
+        qp::QuadMesh mesh{*pos, topology.faces, topology.corners, topology.sides};
         const auto r = qp::measure_quality(mesh);
         ++row.inputs;
         row.with_free_poor += r.free_poor_quads > 0;
         row.with_straight += r.straight_corners > 0;
         row.with_inverted += r.inverted_quads > 0;
         // Inputs no positions can fill without a fold (boundary_shapes.h's certificate).
-        if (r.inverted_quads > 0 && qp::testing::no_fold_free_fill(c.topology, *boundary, r))
+        if (r.inverted_quads > 0 && qp::testing::no_fold_free_fill(topology, *boundary, r))
           ++row.impossible;
         row.inverted += r.inverted_quads;
         row.forced += r.forced_nonconvex_quads;
@@ -343,7 +356,7 @@ int main(int argc, char** argv) {
         row.mean_sj_sum += r.mean_scaled_jacobian;
         const std::string name = c.shape.name + " [" + label(c.shape.sides) + "]";
         if (list && (r.inverted_quads > 0 || r.free_poor_quads > 0)) {
-          const bool no_fold_free = qp::testing::no_fold_free_fill(c.topology, *boundary, r);
+          const bool no_fold_free = qp::testing::no_fold_free_fill(topology, *boundary, r);
           std::fprintf(stderr, "%s %s: %s inverted %d free poor %d min %.3f%s\n", set.c_str(),
                        mode.name.c_str(), name.c_str(), r.inverted_quads, r.free_poor_quads,
                        r.min_scaled_jacobian, no_fold_free ? " (no fold-free fill exists)" : "");
