@@ -137,24 +137,7 @@ std::vector<Shape> nonconvex_set() {
   std::vector<Shape> out = qp::testing::issue_shapes();
   for (auto& s : qp::testing::more_nonconvex_shapes()) out.push_back(s);
   std::mt19937 rng(1101);
-  for (int i = 0; i < 120; ++i) {
-    const int n = qp::testing::uniform_int(rng, 3, 6);
-    auto c = qp::testing::random_star_polygon(rng, n);
-    out.push_back(qp::testing::corners_shape("star " + std::to_string(i),
-                                             qp::testing::random_counts(rng, n, 12), c));
-  }
-  for (int i = 0; i < 120; ++i) {
-    const int n = qp::testing::uniform_int(rng, 3, 6);
-    auto c = qp::testing::random_walk_polygon(rng, n);
-    out.push_back(qp::testing::corners_shape("walk " + std::to_string(i),
-                                             qp::testing::random_counts(rng, n, 12), c));
-  }
-  for (int i = 0; i < 40; ++i) {
-    const int n = qp::testing::uniform_int(rng, 7, 10);
-    auto c = qp::testing::random_walk_polygon(rng, n);
-    out.push_back(qp::testing::corners_shape("walk7+ " + std::to_string(i),
-                                             qp::testing::random_counts(rng, n, 8), c));
-  }
+  for (auto& s : qp::testing::random_simple_shapes(rng, 120, 120, 40)) out.push_back(s);
   return out;
 }
 

@@ -9,16 +9,15 @@
 #include <string>
 
 #include "frontal_cholesky.h"
+#include "vec3_ops.h"
 
 namespace qp {
 namespace {
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+using vec3::cross;
+using vec3::dot;
+using vec3::norm;
+using vec3::sub;
 
 bool normalise(Vec3& v) {
   const double l = norm(v);

@@ -424,25 +424,7 @@ TEST(SmoothPositions, hand_made_non_convex_shapes_are_fold_free) {
 // quads than the Laplacian.
 TEST(SmoothPositions, random_simple_polygons_are_fold_free_in_2d_and_3d) {
   std::mt19937 rng(2011);
-  std::vector<Shape> shapes;
-  for (int i = 0; i < 100; ++i) {
-    const int n = qp::testing::uniform_int(rng, 3, 6);
-    auto c = qp::testing::random_star_polygon(rng, n);
-    shapes.push_back(qp::testing::corners_shape("star " + std::to_string(i),
-                                                qp::testing::random_counts(rng, n, 12), c));
-  }
-  for (int i = 0; i < 100; ++i) {
-    const int n = qp::testing::uniform_int(rng, 3, 6);
-    auto c = qp::testing::random_walk_polygon(rng, n);
-    shapes.push_back(qp::testing::corners_shape("walk " + std::to_string(i),
-                                                qp::testing::random_counts(rng, n, 12), c));
-  }
-  for (int i = 0; i < 25; ++i) {
-    const int n = qp::testing::uniform_int(rng, 7, 10);
-    auto c = qp::testing::random_walk_polygon(rng, n);
-    shapes.push_back(qp::testing::corners_shape("walk7+ " + std::to_string(i),
-                                                qp::testing::random_counts(rng, n, 8), c));
-  }
+  const std::vector<Shape> shapes = qp::testing::random_simple_shapes(rng, 100, 100, 25);
   Tally flat, lifted;
   for (const auto& s : shapes) {
     expect_fold_free(s, flat);
@@ -594,17 +576,10 @@ TEST(SmoothPositions, keep_the_boundary_and_flat_or_constant_heights_exactly) {
 
 namespace {
 
-// The star-shaped polygons of the quality benchmark's non-convex set (same seed and order).
+// The star-shaped polygons of the quality benchmark's non-convex set (same seed, drawn first).
 std::vector<Shape> benchmark_stars() {
-  std::vector<Shape> out;
   std::mt19937 rng(1101);
-  for (int i = 0; i < 120; ++i) {
-    const int n = qp::testing::uniform_int(rng, 3, 6);
-    auto c = qp::testing::random_star_polygon(rng, n);
-    out.push_back(qp::testing::corners_shape("star " + std::to_string(i),
-                                             qp::testing::random_counts(rng, n, 12), c));
-  }
-  return out;
+  return qp::testing::random_simple_shapes(rng, 120, 0, 0);
 }
 
 TEST(SmoothPositions, a_paper_layout_that_folds_on_the_boundary_gives_way_to_a_fold_free_one) {

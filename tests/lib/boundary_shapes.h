@@ -183,6 +183,31 @@ inline std::vector<int> random_counts(std::mt19937& rng, int n, int max_side) {
   }
 }
 
+/// Random simple polygons drawn from `rng`: `stars` star-shaped and `walks` random-walk ones
+/// with N = 3..6 and counts 1..12, then `big_walks` random walks with N = 7..10 and counts
+/// 1..8 (decompositions); named "star i", "walk i", "walk7+ i".
+inline std::vector<Shape> random_simple_shapes(std::mt19937& rng, int stars, int walks,
+                                               int big_walks) {
+  std::vector<Shape> out;
+  auto add = [&](const std::string& name, int i, int n, std::vector<Vec3> corners, int max) {
+    out.push_back(corners_shape(name + " " + std::to_string(i), random_counts(rng, n, max),
+                                std::move(corners)));
+  };
+  for (int i = 0; i < stars; ++i) {
+    const int n = uniform_int(rng, 3, 6);
+    add("star", i, n, random_star_polygon(rng, n), 12);
+  }
+  for (int i = 0; i < walks; ++i) {
+    const int n = uniform_int(rng, 3, 6);
+    add("walk", i, n, random_walk_polygon(rng, n), 12);
+  }
+  for (int i = 0; i < big_walks; ++i) {
+    const int n = uniform_int(rng, 7, 10);
+    add("walk7+", i, n, random_walk_polygon(rng, n), 8);
+  }
+  return out;
+}
+
 // ---- 3D --------------------------------------------------------------------------------------
 
 /// Every boundary point of a corners shape with straight sides (as the core would place them).
