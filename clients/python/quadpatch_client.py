@@ -59,6 +59,18 @@ def default_url():
     return os.environ.get("QUADPATCH_URL") or DEFAULT_URL
 
 
+def _add_choice(body, pattern, boundary, alternatives, controls):
+    """The fields adjust and transfer share, each only when given."""
+    if pattern is not None:
+        body["pattern"] = pattern
+    if boundary is not None:
+        body["boundary"] = boundary
+    if alternatives:
+        body["alternatives"] = True
+    if controls:
+        body["controls"] = True
+
+
 class QuadpatchError(Exception):
     """A failed call: the server's typed error, or a transport failure.
 
@@ -216,14 +228,7 @@ class Client:
         """POST /v1/adjust: one step of ``variable`` (``"increase"`` or ``"decrease"``).
         ``pattern`` None leaves it out (for servers that take ``layout=`` instead)."""
         body = {"sides": list(sides), "variable": variable, "direction": direction, **fields}
-        if pattern is not None:
-            body["pattern"] = pattern
-        if boundary is not None:
-            body["boundary"] = boundary
-        if alternatives:
-            body["alternatives"] = True
-        if controls:
-            body["controls"] = True
+        _add_choice(body, pattern, boundary, alternatives, controls)
         return self._result("/v1/adjust", body, format)
 
     def transfer(self, sides, pattern, source, target, boundary=None, alternatives=False,
@@ -231,14 +236,7 @@ class Client:
         """POST /v1/transfer: moves one unit from variable ``source`` to ``target``
         (``pattern`` None: left out, as in :meth:`adjust`)."""
         body = {"sides": list(sides), "from": source, "to": target, **fields}
-        if pattern is not None:
-            body["pattern"] = pattern
-        if boundary is not None:
-            body["boundary"] = boundary
-        if alternatives:
-            body["alternatives"] = True
-        if controls:
-            body["controls"] = True
+        _add_choice(body, pattern, boundary, alternatives, controls)
         return self._result("/v1/transfer", body, format)
 
     def batch(self, requests):

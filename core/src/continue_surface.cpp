@@ -26,19 +26,7 @@ bool normalise(Vec3& v) {
   return true;
 }
 
-// Newell's vector of a closed polygon given by `at(i)`, i < count.
-template <class At>
-Vec3 newell(At at, int count) {
-  Vec3 n{0, 0, 0};
-  for (int i = 0; i < count; ++i) {
-    const Vec3& a = at(i);
-    const Vec3& b = at((i + 1) % count);
-    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-  }
-  return n;
-}
+using vec3::newell;
 
 struct Planar {
   double x = 0, y = 0;

@@ -15,19 +15,7 @@ using vec3::dot;
 using vec3::norm;
 using vec3::sub;
 
-// Newell's vector of a closed polygon: twice its area times its unit normal.
-template <class Points>
-Vec3 newell(const Points& p, int count) {
-  Vec3 n{0, 0, 0};
-  for (int i = 0; i < count; ++i) {
-    const Vec3& a = p(i);
-    const Vec3& b = p((i + 1) % count);
-    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-  }
-  return n;
-}
+using vec3::newell;
 
 Vec3 unit_or(const Vec3& v, const Vec3& fallback) {
   const double l = norm(v);
