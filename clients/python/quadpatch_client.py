@@ -60,7 +60,7 @@ def default_url():
 
 
 def _add_choice(body, pattern, boundary, alternatives, controls):
-    """The fields adjust and transfer share, each only when given."""
+    """The fields the result routes share, each only when given."""
     if pattern is not None:
         body["pattern"] = pattern
     if boundary is not None:
@@ -209,14 +209,7 @@ class Client:
         "obj" or "svg" (text). Other keyword arguments are sent as request fields.
         """
         body = {"sides": list(sides), **fields}
-        if pattern is not None:
-            body["pattern"] = pattern
-        if boundary is not None:
-            body["boundary"] = boundary
-        if alternatives:
-            body["alternatives"] = True
-        if controls:
-            body["controls"] = True
+        _add_choice(body, pattern, boundary, alternatives, controls)
         return self._result("/v1/quadrangulate", body, format)
 
     def alternatives(self, sides, **fields):

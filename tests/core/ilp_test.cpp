@@ -202,9 +202,9 @@ TEST_P(IlpMethods, random_programs_equal_fresh_glpk) {
   }
 }
 
-TEST(Ilp, most_default_selections_need_no_glpk_with_the_exact_method) {
-  qp::set_ilp_method(qp::IlpMethod::kExact);
-  const auto before = qp::ilp_counters();
+// The default selection of 400 random inputs (N 3..6, sides 1..12; the even totals among them);
+// `count` is how many were selected.
+void random_default_selections(int& count) {
   std::mt19937 rng(3);
   for (int k = 0; k < 400; ++k) {
     std::uniform_int_distribution<int> n_dist(3, 6), side(1, 12);
@@ -213,8 +213,16 @@ TEST(Ilp, most_default_selections_need_no_glpk_with_the_exact_method) {
     for (int& x : l) total += (x = side(rng));
     if (total % 2 == 0) {
       ASSERT_TRUE(qp::select_default(l).ok());
+      ++count;
     }
   }
+}
+
+TEST(Ilp, most_default_selections_need_no_glpk_with_the_exact_method) {
+  qp::set_ilp_method(qp::IlpMethod::kExact);
+  const auto before = qp::ilp_counters();
+  int selections = 0;
+  ASSERT_NO_FATAL_FAILURE(random_default_selections(selections));
   const auto after = qp::ilp_counters();
   const long long exact = after.exact - before.exact, glpk = after.glpk - before.glpk;
   std::cout << exact << " programs answered by certificates, " << glpk << " by GLPK\n";
@@ -227,18 +235,8 @@ TEST(Ilp, most_default_selections_need_no_glpk_with_the_exact_method) {
 TEST(Ilp, every_default_selection_program_goes_to_glpk_by_default) {
   ASSERT_EQ(qp::ilp_method(), qp::IlpMethod::kGlpk);
   const auto before = qp::ilp_counters();
-  std::mt19937 rng(3);
   int selections = 0;
-  for (int k = 0; k < 400; ++k) {
-    std::uniform_int_distribution<int> n_dist(3, 6), side(1, 12);
-    std::vector<int> l(n_dist(rng));
-    int total = 0;
-    for (int& x : l) total += (x = side(rng));
-    if (total % 2 == 0) {
-      ASSERT_TRUE(qp::select_default(l).ok());
-      ++selections;
-    }
-  }
+  ASSERT_NO_FATAL_FAILURE(random_default_selections(selections));
   const auto after = qp::ilp_counters();
   EXPECT_EQ(after.exact, before.exact);
   EXPECT_GE(after.glpk - before.glpk, selections);  // at least one program each, all GLPK's
