@@ -7,6 +7,7 @@
 #include <set>
 #include <tuple>
 
+#include "layout_measure.h"
 #include "qp/core/build_topology.h"
 #include "qp/core/catalogue.h"
 #include "qp/core/explore.h"
@@ -15,26 +16,6 @@
 
 namespace qp {
 namespace {
-
-// When the best layout folds on the requested boundary, at most this many more are measured
-// for one that does not (as decompose.cpp).
-constexpr size_t kFoldFreeTries = 24;
-
-// Positions (of the ranking's geometry) and quality of a topology on the requested boundary
-// (nullopt when the boundary does not fit the sides or the deadline passed).
-std::optional<QualityReport> measure(const std::vector<int>& sides, const Topology& t,
-                                     const RankOptions& options) {
-  auto boundary = boundary_positions(sides, options.boundary, options.geometry);
-  if (!boundary) return std::nullopt;
-  PositionOptions po;
-  po.geometry = options.geometry;
-  po.threads = options.position_threads;
-  po.deadline = options.deadline;
-  auto pos = place_vertices(t, *boundary, po);
-  if (!pos) return std::nullopt;
-  QuadMesh mesh{std::move(*pos), t.faces, t.corners, t.sides};
-  return measure_quality(mesh);
-}
 
 struct BaseSingularity {
   int valence = 0;
@@ -145,6 +126,16 @@ RankKey pattern_rank_key(int num_sides, const PatternChoice& choice) {
   return k;
 }
 
+RankOptions rank_options(const QuadrangulateOptions& options) {
+  RankOptions ro;
+  ro.limits = options.limits;
+  ro.boundary = options.boundary;
+  ro.geometry = options.geometry;
+  ro.deadline = options.deadline;
+  ro.position_threads = 1;
+  return ro;
+}
+
 Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
                                                  const RankOptions& options) {
   if (auto err = validate_sides(sides, options.limits)) return *err;
@@ -202,20 +193,22 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
   if (above) return out;  // in ranked_decompositions' order (fold-free first where it matters)
   std::stable_sort(out.begin(), out.end(), by_rank);
   long long budget = 60000;  // quads: positions of large patches cost time (as decompose.cpp)
+  // Positions on the requested boundary; none are measured when it does not fit the sides.
+  const auto boundary = boundary_positions(sides, options.boundary, options.geometry);
   // Places positions for entry k (if the budget allows); false when it cannot be measured.
   auto measure_entry = [&](size_t k) {
     budget -= out[k].face_count;
-    if (budget < 0) return false;
-    std::optional<QualityReport> q;
-    if (out[k].decomposition) {
-      q = measure(sides, out[k].decomposition->topology, options);
-    } else {
-      const auto& c = out[k].layout.pattern;
-      q = measure(sides, build_topology(*find_pattern(n, c.id), c.variables, c.permutation),
-                  options);
-    }
+    if (!boundary || budget < 0) return false;
+    Topology built;
+    const auto& c = out[k].layout.pattern;
+    const Topology& topology =
+        out[k].decomposition
+            ? out[k].decomposition->topology
+            : (built = build_topology(*find_pattern(n, c.id), c.variables, c.permutation));
+    auto q = measure_layout(topology, *boundary, options.geometry, options.position_threads,
+                            options.deadline);
     if (!q) return false;
-    out[k].quality = q;
+    out[k].quality = *q;
     out[k].rank.min_scaled_jacobian = q->min_scaled_jacobian;
     out[k].rank.mean_scaled_jacobian = q->mean_scaled_jacobian;
     return true;
@@ -228,19 +221,8 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
     if (!measured) break;
   }
   std::stable_sort(out.begin(), out.end(), by_rank);
-  // As ranked_decompositions: when the best folds on this boundary, the first entry down the
-  // list whose positions do not fold goes first.
-  if (!out.empty() && out[0].quality && out[0].quality->inverted_quads > 0) {
-    for (size_t k = 1; k < out.size() && k <= kFoldFreeTries; ++k) {
-      if (!out[k].quality && !measure_entry(k)) break;
-      if (options.deadline.expired()) return deadline_error("ranking the alternatives");
-      if (out[k].quality->inverted_quads == 0) {
-        std::rotate(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(k),
-                    out.begin() + static_cast<std::ptrdiff_t>(k) + 1);
-        break;
-      }
-    }
-  }
+  move_first_fold_free_to_front(out, measure_entry);
+  if (options.deadline.expired()) return deadline_error("ranking the alternatives");
   return out;
 }
 
@@ -316,20 +298,16 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides,
   auto boundary = boundary_positions(sides, options.boundary, options.geometry);
   if (!boundary) boundary = boundary_positions(sides, BoundarySpec{}, options.geometry);
   if (!boundary) return boundary.error();
-  PositionOptions po;
-  po.geometry = options.geometry;
-  po.threads = options.position_threads;
-  po.deadline = options.deadline;
   for (size_t k = 0; k < candidates.size(); ++k) {
     if (options.deadline.expired()) return deadline_error("the quality search");
     const auto& c = candidates[k];
     const Topology t = build_topology(*find_pattern(n, c.id), c.variables, c.permutation);
-    auto pos = place_vertices(t, *boundary, po);
-    if (!pos) return pos.error();
-    const QualityReport q = measure_quality(QuadMesh{std::move(*pos), t.faces, t.corners, t.sides});
-    Scored s{q.inverted_quads > 0 ? 1 : 0,
+    auto q =
+        measure_layout(t, *boundary, options.geometry, options.position_threads, options.deadline);
+    if (!q) return q.error();
+    Scored s{q->inverted_quads > 0 ? 1 : 0,
              straight_corners(t) > 0 ? 1 : 0,
-             std::llround(q.min_scaled_jacobian * 1e6),
+             std::llround(q->min_scaled_jacobian * 1e6),
              c.id,
              c.permutation,
              static_cast<int>(k)};
@@ -360,13 +338,7 @@ Result<Layout> preferred_layout(const std::vector<int>& sides,
     layout.pattern = *c;
     return layout;
   }
-  RankOptions ro;
-  ro.limits = options.limits;
-  ro.boundary = options.boundary;
-  ro.deadline = options.deadline;
-  ro.position_threads = 1;
-  ro.geometry = options.geometry;
-  auto ranked = ranked_layouts(sides, ro);
+  auto ranked = ranked_layouts(sides, rank_options(options));
   if (!ranked) return ranked.error();
   if (ranked->empty()) {
     return make_error(ErrorCode::kNoPattern, "no layout found for these sides", "sides");

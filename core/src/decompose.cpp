@@ -23,6 +23,7 @@
 
 #include "chord_search.h"
 #include "distinct_meshes.h"
+#include "layout_measure.h"
 #include "qp/core/build_topology.h"
 #include "qp/core/catalogue.h"
 #include "qp/core/explore.h"
@@ -576,22 +577,6 @@ std::vector<Decomposition> chain_candidates(const std::vector<int>& sides, int c
 
 // Positions placed to break ties cost time on large patches: at most this many quads in all.
 constexpr long long kMeasuredQuads = 60000;
-// When the best layout folds on the requested boundary, at most this many more are measured
-// for one that does not.
-constexpr size_t kFoldFreeTries = 24;
-
-// The quality of topology `t` with positions on `boundary` (as the result would have them).
-Result<QualityReport> measure_on(const Topology& t, const std::vector<Vec3>& boundary,
-                                 const DecomposeOptions& options) {
-  PositionOptions po;
-  po.geometry = options.geometry;
-  po.threads = options.position_threads;
-  po.deadline = options.deadline;
-  auto pos = place_vertices(t, boundary, po);
-  if (!pos) return pos.error();
-  QuadMesh mesh{std::move(*pos), t.faces, t.corners, t.sides};
-  return measure_quality(mesh);
-}
 
 bool index_optimal(const RankKey& k, int n) {
   return n >= 5 && k.max_valence <= 5 && k.irregular == n - 4 && k.valence_excess == n - 4;
@@ -673,39 +658,33 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
                        [&](size_t a, size_t b) { return out[a].rank.order1 < out[b].rank.order1; });
       if (tied.size() > static_cast<size_t>(options.measured)) tied.resize(options.measured);
       long long budget = kMeasuredQuads;
-      for (size_t k : tied) {
-        if (options.deadline.expired()) return deadline_error("decomposition search");
+      std::optional<Error> failed;
+      // Measures entry k while the budget lasts (large patches: the fixed order decides).
+      auto measure = [&](size_t k) {
+        if (options.deadline.expired()) {
+          failed = deadline_error("decomposition search");
+          return false;
+        }
         budget -= static_cast<long long>(out[k].decomposition.topology.faces.size());
-        if (budget < 0) break;  // large patches: the fixed order decides
-        auto q = measure_on(out[k].decomposition.topology, *boundary, options);
-        if (!q) return q.error();
+        if (budget < 0) return false;
+        auto q = measure_layout(out[k].decomposition.topology, *boundary, options.geometry,
+                                options.position_threads, options.deadline);
+        if (!q) {
+          failed = q.error();
+          return false;
+        }
         out[k].quality = *q;
         out[k].rank.min_scaled_jacobian = q->min_scaled_jacobian;
         out[k].rank.mean_scaled_jacobian = q->mean_scaled_jacobian;
+        return true;
+      };
+      for (size_t k : tied) {
+        if (!measure(k)) break;
       }
+      if (failed) return *failed;
       std::stable_sort(out.begin(), out.end(), by_rank);
-      // No fold where a layout avoids it: when the best folds on this boundary (a chord that
-      // crosses a notch of a non-convex boundary), the first layout down the ranking whose
-      // positions do not fold goes first; the others keep their order.
-      if (out[0].quality && out[0].quality->inverted_quads > 0) {
-        for (size_t k = 1; k < out.size() && k <= kFoldFreeTries; ++k) {
-          budget -= static_cast<long long>(out[k].decomposition.topology.faces.size());
-          if (budget < 0) break;
-          if (options.deadline.expired()) return deadline_error("decomposition search");
-          if (!out[k].quality) {
-            auto q = measure_on(out[k].decomposition.topology, *boundary, options);
-            if (!q) return q.error();
-            out[k].quality = *q;
-            out[k].rank.min_scaled_jacobian = q->min_scaled_jacobian;
-            out[k].rank.mean_scaled_jacobian = q->mean_scaled_jacobian;
-          }
-          if (out[k].quality->inverted_quads == 0) {
-            std::rotate(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(k),
-                        out.begin() + static_cast<std::ptrdiff_t>(k) + 1);
-            break;
-          }
-        }
-      }
+      move_first_fold_free_to_front(out, measure);
+      if (failed) return *failed;
     }
   }
   return out;

@@ -185,12 +185,7 @@ Result<Quadrangulation> quadrangulate(const std::vector<int>& asked,
         !opts.boundary.ring.empty() || opts.odd_fill) {
       return q;
     }
-    RankOptions ro;
-    ro.limits = opts.limits;
-    ro.boundary = opts.boundary;
-    ro.geometry = opts.geometry;
-    ro.deadline = opts.deadline;
-    auto ranked = ranked_layouts(sides, ro);
+    auto ranked = ranked_layouts(sides, rank_options(opts));
     if (!ranked) return ranked.error();
     if (ranked->empty() || !ranked->front().quality ||
         ranked->front().quality->inverted_quads > 0) {

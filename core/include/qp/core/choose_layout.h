@@ -37,6 +37,10 @@ struct RankOptions {
   Deadline deadline;
 };
 
+/// The ranking options of a quadrangulation's: its limits, boundary, geometry and deadline, one
+/// position thread.
+RankOptions rank_options(const QuadrangulateOptions& options);
+
 /// Every alternative, best first (rank.h). For N <= 6: the catalogue layouts of
 /// list_alternatives (every feasible pattern and permutation with its recipe values, distinct
 /// meshes), then the decompositions that rank strictly better by valences than the best of
