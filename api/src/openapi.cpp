@@ -220,43 +220,32 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
        "where the counts allow, then fold-free positions on any simple boundary the topology "
        "admits, with fewer slivers than the Laplacian) or laplacian (the paper's Eq. 1-2 "
        "positions on the regular N-gon, exactly)"}};
-  s["QuadrangulateRequest"] = object({{"sides", sides},
-                                      {"pattern", schema_ref("PatternChoice")},
-                                      {"layout", schema_ref("Layout")},
-                                      {"prefer", prefer},
-                                      {"boundary", schema_ref("Boundary")},
-                                      {"geometry", geometry},
-                                      {"alternatives", kBoolean},
-                                      {"controls", kBoolean},
-                                      {"odd", odd},
-                                      {"deadline_ms", deadline_ms}},
-                                     {"sides"});
+  // The fields every result route takes (ResultParams), with the route's own in front.
+  const auto result_request = [&](ojson own) {
+    for (auto& [name, schema] : std::initializer_list<std::pair<const char*, ojson>>{
+             {"pattern", schema_ref("PatternChoice")},
+             {"layout", schema_ref("Layout")},
+             {"boundary", schema_ref("Boundary")},
+             {"geometry", geometry},
+             {"alternatives", kBoolean},
+             {"controls", kBoolean},
+             {"odd", odd},
+             {"deadline_ms", deadline_ms}}) {
+      own[name] = schema;
+    }
+    return own;
+  };
+  s["QuadrangulateRequest"] =
+      object(result_request({{"sides", sides}, {"prefer", prefer}}), {"sides"});
   s["AlternativesRequest"] = object({{"sides", sides}, {"deadline_ms", deadline_ms}}, {"sides"});
-  s["AdjustRequest"] =
-      object({{"sides", sides},
-              {"pattern", schema_ref("PatternChoice")},
-              {"layout", schema_ref("Layout")},
-              {"variable", kString},
-              {"direction", {{"type", "string"}, {"enum", {"increase", "decrease"}}}},
-              {"boundary", schema_ref("Boundary")},
-              {"geometry", geometry},
-              {"alternatives", kBoolean},
-              {"controls", kBoolean},
-              {"odd", odd},
-              {"deadline_ms", deadline_ms}},
-             {"sides", "variable", "direction"}, "pattern or layout is required");
-  s["TransferRequest"] = object({{"sides", sides},
-                                 {"pattern", schema_ref("PatternChoice")},
-                                 {"layout", schema_ref("Layout")},
-                                 {"from", kString},
-                                 {"to", kString},
-                                 {"boundary", schema_ref("Boundary")},
-                                 {"geometry", geometry},
-                                 {"alternatives", kBoolean},
-                                 {"controls", kBoolean},
-                                 {"odd", odd},
-                                 {"deadline_ms", deadline_ms}},
-                                {"sides", "from", "to"}, "pattern or layout is required");
+  s["AdjustRequest"] = object(
+      result_request({{"sides", sides},
+                      {"variable", kString},
+                      {"direction", {{"type", "string"}, {"enum", {"increase", "decrease"}}}}}),
+      {"sides", "variable", "direction"}, "pattern or layout is required");
+  s["TransferRequest"] =
+      object(result_request({{"sides", sides}, {"from", kString}, {"to", kString}}),
+             {"sides", "from", "to"}, "pattern or layout is required");
   ojson requests = array_of(schema_ref("QuadrangulateRequest"));
   requests["maxItems"] = config.max_batch;
   s["BatchRequest"] = object({{"requests", requests}, {"deadline_ms", deadline_ms}}, {"requests"});
