@@ -6,14 +6,22 @@
 #                             sets server_pid and server_port; returns non-zero on failure
 #   start_server_or_fail LOG CMD...   the same, or prints "0 passed, 1 failed" and exits 1
 #   server_suite_setup        makes $tmp, and an EXIT trap that stops $server_pid and removes it
+# Ports come from below the kernel's ephemeral range, so that an outgoing connection of a run
+# just before (curl, wrk, nginx to its upstreams; often in TIME_WAIT, where connect() fails
+# but bind() does too) cannot hold the port picked; a port any socket still uses is skipped.
 free_port() {
-  local p
+  local p low=32768 span
+  read -r low _ </proc/sys/net/ipv4/ip_local_port_range 2>/dev/null || true
+  span=$((low - 10000))
+  [ "$span" -ge 1000 ] || { low=32768; span=22768; }
   for _ in $(seq 200); do
-    p=$((20000 + RANDOM % 30000))
-    if ! (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then
-      echo "$p"
-      return 0
+    p=$((10000 + RANDOM % span))
+    (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null && continue
+    if command -v ss >/dev/null && [ -n "$(ss -Htan "( sport = :$p )" 2>/dev/null)" ]; then
+      continue
     fi
+    echo "$p"
+    return 0
   done
   return 1
 }
