@@ -14,6 +14,7 @@ root=$(pwd)
 bin="${1:-build/bin}"
 bin=$(cd "$bin" && pwd)
 seconds="${QP_DEPLOY_SECONDS:-16}"
+connections=8  # wrk's; also the most responses the kill can cut
 tmp=$(mktemp -d)
 pids=(0 0 0)
 nginx_pid=
@@ -89,7 +90,7 @@ for i in 0 1 2; do
     grep -q " up=127.0.0.1:${ports[$i]} " "$tmp/access.log"
 done
 
-WRK_MIX=valid wrk -t2 -c8 -d"${seconds}s" --timeout 10s -s tests/load/mix.lua \
+WRK_MIX=valid wrk -t2 -c"$connections" -d"${seconds}s" --timeout 10s -s tests/load/mix.lua \
   "http://127.0.0.1:$lb_port" >"$tmp/wrk.out" 2>&1 &
 wrk_pid=$!
 sleep $((seconds / 4))
@@ -128,12 +129,14 @@ done
 # cannot retry and closes the client's connection; wrk counts a read error. nginx logs each
 # such cut as "... while reading upstream" (not "... response header"), on replica 2. Any read
 # error beyond those cuts is a real failure.
-cuts=$(grep 'while reading upstream' "$tmp/nginx.log" | grep -c "upstream: \"http://127.0.0.1:${ports[1]}/")
-other_cuts=$(($(grep -c 'while reading upstream' "$tmp/nginx.log") - cuts))
+all_cuts=$(grep 'while reading upstream' "$tmp/nginx.log")
+cuts=$(grep -c "upstream: \"http://127.0.0.1:${ports[1]}/" <<<"$all_cuts")
+other_cuts=$(($(grep -c . <<<"$all_cuts") - cuts))
 check "no read errors at the client but responses SIGKILL cut mid-body ($cuts)" \
   test "$(value errors_read "$out")" -le "$cuts"
 check "no response cut on a replica that kept running" test "$other_cuts" -eq 0
-check "SIGKILL cut at most the responses in flight (8 connections)" test "$cuts" -le 8
+check "SIGKILL cut at most the responses in flight ($connections connections)" \
+  test "$cuts" -le "$connections"
 check "nginx logged no failed request" test "$non_200" -eq 0
 [ "$non_200" -eq 0 ] || awk '$2 != 200 && $2 != 499' "$tmp/access.log" | head -5
 check "requests arrived while a replica was down" test "$in_window" -gt 0

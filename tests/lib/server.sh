@@ -7,19 +7,23 @@
 #   start_server_or_fail LOG CMD...   the same, or prints "0 passed, 1 failed" and exits 1
 #   server_suite_setup        makes $tmp, and an EXIT trap that stops $server_pid and removes it
 # Ports come from below the kernel's ephemeral range, so that an outgoing connection of a run
-# just before (curl, wrk, nginx to its upstreams; often in TIME_WAIT, where connect() fails
-# but bind() does too) cannot hold the port picked; a port any socket still uses is skipped.
+# just before (curl, wrk, nginx to its upstreams) cannot hold the port picked; a port that any
+# socket still uses is skipped, TIME_WAIT included (connect() to it fails, and so does bind()).
+port_taken() {
+  if command -v ss >/dev/null; then
+    [ -n "$(ss -Htan "( sport = :$1 )" 2>/dev/null)" ]
+  else
+    (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null
+  fi
+}
 free_port() {
   local p low=32768 span
   read -r low _ </proc/sys/net/ipv4/ip_local_port_range 2>/dev/null || true
   span=$((low - 10000))
-  [ "$span" -ge 1000 ] || { low=32768; span=22768; }
+  [ "$span" -ge 1000 ] || span=22768
   for _ in $(seq 200); do
     p=$((10000 + RANDOM % span))
-    (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null && continue
-    if command -v ss >/dev/null && [ -n "$(ss -Htan "( sport = :$p )" 2>/dev/null)" ]; then
-      continue
-    fi
+    port_taken "$p" && continue
     echo "$p"
     return 0
   done
