@@ -17,14 +17,14 @@
 #include <string>
 #include <vector>
 
-#include "qp/core/build_topology.h"
-#include "qp/core/catalogue.h"
-#include "qp/core/explore.h"
-#include "qp/core/ilp.h"
-#include "qp/core/place_vertices.h"
-#include "qp/core/quadrangulate.h"
-#include "qp/core/select_pattern.h"
-#include "qp/core/selection_cache.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/explore/explore.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/geometry/place_vertices.h"
+#include "qp/core/select/ilp.h"
+#include "qp/core/select/select_pattern.h"
+#include "qp/core/select/selection_cache.h"
+#include "qp/core/topology/build_topology.h"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "qp/core/decompose.h"
+#include "qp/core/decompose/decompose.h"
 
 namespace {
 

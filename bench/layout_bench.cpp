@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "qp/core/decompose.h"
-#include "qp/core/quadrangulate.h"
-#include "qp/core/quality.h"
-#include "qp/core/rank.h"
+#include "qp/core/decompose/decompose.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/quality/quality.h"
+#include "qp/core/quality/rank.h"
 
 namespace {
 

@@ -12,28 +12,29 @@ add_custom_command(
   COMMENT "Embedding the pattern catalogue")
 
 add_library(qp_core
-  src/catalogue.cpp
-  src/ilp.cpp
-  src/exact_ilp.cpp
-  src/select_pattern.cpp
-  src/selection_cache.cpp
-  src/build_topology.cpp
-  src/place_vertices.cpp
-  src/untangle.cpp
-  src/frontal_cholesky.cpp
-  src/quadrangulate.cpp
-  src/explore.cpp
-  src/decompose.cpp
-  src/layout.cpp
-  src/chord_search.cpp
-  src/rank.cpp
-  src/choose_layout.cpp
-  src/layout_explore.cpp
-  src/quality.cpp
-  src/continue_surface.cpp
-  src/odd_loops.cpp
+  src/catalogue/catalogue.cpp
+  src/select/ilp.cpp
+  src/select/exact_ilp.cpp
+  src/select/select_pattern.cpp
+  src/select/selection_cache.cpp
+  src/topology/build_topology.cpp
+  src/geometry/place_vertices.cpp
+  src/geometry/untangle.cpp
+  src/geometry/frontal_cholesky.cpp
+  src/fill/quadrangulate.cpp
+  src/explore/explore.cpp
+  src/decompose/decompose.cpp
+  src/topology/layout.cpp
+  src/decompose/chord_search.cpp
+  src/quality/rank.cpp
+  src/choose/choose_layout.cpp
+  src/explore/layout_explore.cpp
+  src/quality/quality.cpp
+  src/geometry/continue_surface.cpp
+  src/geometry/odd_loops.cpp
   ${QP_CATALOGUE_CPP})
 add_library(qp::core ALIAS qp_core)
-target_include_directories(qp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(qp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(qp_core PRIVATE Eigen3::Eigen OpenMeshCore GLPK::GLPK qp_flags)
 target_compile_definitions(qp_core PRIVATE _USE_MATH_DEFINES)

@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   nlohmann::json cat = nlohmann::json::parse(in);
   std::ostringstream out;
   out << "// Generated from core/data/catalogue.json by tools/embed_catalogue.cpp. Do not edit.\n"
-         "#include \"qp/core/catalogue.h\"\n\nnamespace qp {\n\n"
+         "#include \"qp/core/catalogue/catalogue.h\"\n\nnamespace qp {\n\n"
          "const std::vector<PatternData>& catalogue_data() {\n"
          "  using R = LinearConstraint::Relation;\n"
          "  static const std::vector<PatternData> data = {\n";

@@ -7,7 +7,7 @@
 #include <limits>
 #include <span>
 
-#include "qp/core/catalogue.h"
+#include "qp/core/catalogue/catalogue.h"
 
 namespace qp::api {
 

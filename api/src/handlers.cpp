@@ -12,12 +12,12 @@
 
 #include "qp/api/errors.h"
 #include "qp/api/formats.h"
-#include "qp/core/catalogue.h"
-#include "qp/core/choose_layout.h"
-#include "qp/core/decompose.h"
-#include "qp/core/explore.h"
-#include "qp/core/quadrangulate.h"
-#include "qp/core/select_pattern.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/choose/choose_layout.h"
+#include "qp/core/decompose/decompose.h"
+#include "qp/core/explore/explore.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/select/select_pattern.h"
 #include "request_params.h"
 
 namespace qp::api {

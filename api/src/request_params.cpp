@@ -10,9 +10,9 @@
 #include <limits>
 #include <string>
 
-#include "qp/core/catalogue.h"
-#include "qp/core/quadrangulate.h"
-#include "qp/core/select_pattern.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/select/select_pattern.h"
 
 namespace qp::api::detail {
 namespace {

@@ -11,12 +11,12 @@
 #include <vector>
 
 #include "qp/api/handlers.h"
-#include "qp/core/explore.h"
-#include "qp/core/layout.h"
-#include "qp/core/odd_loops.h"
-#include "qp/core/place_vertices.h"
-#include "qp/core/quadrangulate.h"
+#include "qp/core/explore/explore.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/geometry/odd_loops.h"
+#include "qp/core/geometry/place_vertices.h"
 #include "qp/core/result.h"
+#include "qp/core/topology/layout.h"
 #include "qp/core/types.h"
 
 namespace qp::api::detail {

@@ -8,7 +8,7 @@
 #include <iostream>
 #include <thread>
 
-#include "qp/core/ilp.h"
+#include "qp/core/select/ilp.h"
 #include "qp/server/config.h"
 #include "qp/server/http_server.h"
 

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "qp/core/selection_cache.h"
+#include "qp/core/select/selection_cache.h"
 
 namespace qp::server {
 namespace {

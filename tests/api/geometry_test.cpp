@@ -9,7 +9,7 @@
 #include "qp/api/errors.h"
 #include "qp/api/handlers.h"
 #include "qp/api/router.h"
-#include "qp/core/quadrangulate.h"
+#include "qp/core/fill/quadrangulate.h"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "qp/api/errors.h"
-#include "qp/core/catalogue.h"
+#include "qp/core/catalogue/catalogue.h"
 
 namespace {
 

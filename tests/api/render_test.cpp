@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "qp/api/formats.h"
-#include "qp/core/explore.h"
-#include "qp/core/quadrangulate.h"
+#include "qp/core/explore/explore.h"
+#include "qp/core/fill/quadrangulate.h"
 #include "side_box.h"
 
 namespace {

@@ -1,4 +1,4 @@
-#include "qp/core/catalogue.h"
+#include "qp/core/catalogue/catalogue.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "qp/core/build_topology.h"
+#include "qp/core/topology/build_topology.h"
 
 namespace {
 

@@ -5,8 +5,8 @@
 #include <random>
 #include <thread>
 
-#include "qp/core/explore.h"
-#include "qp/core/quadrangulate.h"
+#include "qp/core/explore/explore.h"
+#include "qp/core/fill/quadrangulate.h"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // Surface continuation (boundary.ring): planes are filled exactly, a spherical cap comes back
 // close to the sphere, the boundary and the planar layout stay, bad rings are typed errors, and
 // without a ring nothing changes.
-#include "qp/core/continue_surface.h"
+#include "qp/core/geometry/continue_surface.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "qp/core/quadrangulate.h"
+#include "qp/core/fill/quadrangulate.h"
 
 namespace {
 

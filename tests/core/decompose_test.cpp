@@ -2,7 +2,7 @@
 // 4), random inputs up to N = 16, and unit tests of the chord welding. Every result passes
 // the same independent validity check as the core sweep (mesh_checks.h), rebuilds from its
 // layout, and never ranks below the plain corner-to-corner fan (rank.h).
-#include "qp/core/decompose.h"
+#include "qp/core/decompose/decompose.h"
 
 #include <gtest/gtest.h>
 
@@ -14,12 +14,12 @@
 #include <tuple>
 
 #include "mesh_checks.h"
-#include "qp/core/build_topology.h"
-#include "qp/core/catalogue.h"
-#include "qp/core/layout.h"
-#include "qp/core/quadrangulate.h"
-#include "qp/core/rank.h"
-#include "qp/core/select_pattern.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/quality/rank.h"
+#include "qp/core/select/select_pattern.h"
+#include "qp/core/topology/build_topology.h"
+#include "qp/core/topology/layout.h"
 #include "side_box.h"
 
 namespace {

@@ -1,6 +1,6 @@
 // Exploring the solution space: alternatives, explicit choices, adjust (checked against brute
 // force), transfers and controls.
-#include "qp/core/explore.h"
+#include "qp/core/explore/explore.h"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,10 @@
 #include <set>
 
 #include "mesh_checks.h"
-#include "qp/core/build_topology.h"
-#include "qp/core/catalogue.h"
-#include "qp/core/quadrangulate.h"
-#include "qp/core/select_pattern.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/select/select_pattern.h"
+#include "qp/core/topology/build_topology.h"
 #include "side_box.h"
 
 namespace {

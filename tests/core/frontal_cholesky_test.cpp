@@ -2,7 +2,7 @@
 // reach: several components, fronts on both sides of the small/blocked switch, random
 // diagonals, several right-hand sides, one and two threads; and a clear failure on a matrix
 // that is not positive definite.
-#include "frontal_cholesky.h"
+#include "geometry/frontal_cholesky.h"
 
 #include <gtest/gtest.h>
 

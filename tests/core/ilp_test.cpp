@@ -4,16 +4,16 @@
 // the recipe programs of every pattern over random inputs larger than the golden boxes, on random
 // programs (signs, relations, bounds and sizes the recipes never use, the same structures asked
 // again and again with new right-hand sides), and from many threads at once.
-#include "qp/core/ilp.h"
+#include "qp/core/select/ilp.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 #include <thread>
 
-#include "qp/core/build_topology.h"
-#include "qp/core/catalogue.h"
-#include "qp/core/select_pattern.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/select/select_pattern.h"
+#include "qp/core/topology/build_topology.h"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // Layouts: the arrangement builder (T-junctions, crossings, fans), its typed errors, the
 // ranking, the chord search's results at the index bound, and adjusting a decomposition.
-#include "qp/core/layout.h"
+#include "qp/core/topology/layout.h"
 
 #include <gtest/gtest.h>
 
@@ -12,14 +12,14 @@
 #include <set>
 
 #include "mesh_checks.h"
-#include "qp/core/build_topology.h"
-#include "qp/core/catalogue.h"
-#include "qp/core/choose_layout.h"
-#include "qp/core/decompose.h"
-#include "qp/core/explore.h"
-#include "qp/core/quadrangulate.h"
-#include "qp/core/rank.h"
-#include "qp/core/select_pattern.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/choose/choose_layout.h"
+#include "qp/core/decompose/decompose.h"
+#include "qp/core/explore/explore.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/quality/rank.h"
+#include "qp/core/select/select_pattern.h"
+#include "qp/core/topology/build_topology.h"
 
 namespace {
 

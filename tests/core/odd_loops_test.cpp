@@ -1,7 +1,7 @@
 // Odd loops with OddMode::kTriangle: exactly one triangle, on the boundary, every other face a
 // quad, the sides as asked, and everything downstream (singularities, quality, canonical key)
 // aware of the triangle.
-#include "qp/core/odd_loops.h"
+#include "qp/core/geometry/odd_loops.h"
 
 #include <gtest/gtest.h>
 
@@ -9,10 +9,10 @@
 #include <numbers>
 
 #include "mesh_checks.h"
-#include "qp/core/build_topology.h"
-#include "qp/core/explore.h"
-#include "qp/core/quadrangulate.h"
-#include "qp/core/quality.h"
+#include "qp/core/explore/explore.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/quality/quality.h"
+#include "qp/core/topology/build_topology.h"
 #include "side_box.h"
 
 namespace {

@@ -5,8 +5,8 @@
 #include <random>
 
 #include "mesh_checks.h"
-#include "qp/core/build_topology.h"
-#include "qp/core/catalogue.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/topology/build_topology.h"
 
 namespace {
 

@@ -13,13 +13,13 @@
 #include <set>
 
 #include "boundary_shapes.h"
-#include "laplacian_solver.h"
-#include "qp/core/build_topology.h"
-#include "qp/core/catalogue.h"
-#include "qp/core/decompose.h"
-#include "qp/core/quadrangulate.h"
-#include "qp/core/quality.h"
-#include "qp/core/select_pattern.h"
+#include "geometry/laplacian_solver.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/decompose/decompose.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/quality/quality.h"
+#include "qp/core/select/select_pattern.h"
+#include "qp/core/topology/build_topology.h"
 
 namespace {
 

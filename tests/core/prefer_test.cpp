@@ -4,13 +4,13 @@
 #include <gtest/gtest.h>
 
 #include "mesh_checks.h"
-#include "qp/core/build_topology.h"
-#include "qp/core/catalogue.h"
-#include "qp/core/choose_layout.h"
-#include "qp/core/explore.h"
-#include "qp/core/quadrangulate.h"
-#include "qp/core/rank.h"
-#include "qp/core/select_pattern.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/choose/choose_layout.h"
+#include "qp/core/explore/explore.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/quality/rank.h"
+#include "qp/core/select/select_pattern.h"
+#include "qp/core/topology/build_topology.h"
 #include "side_box.h"
 
 namespace {

@@ -1,5 +1,5 @@
 // The quality report on hand-built meshes whose values are known.
-#include "qp/core/quality.h"
+#include "qp/core/quality/quality.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The selection cache: LRU order and bounds, the off switch, and agreement with the uncached
 // selection when many threads share one small cache (so entries are evicted and refilled
 // while others read them).
-#include "qp/core/selection_cache.h"
+#include "qp/core/select/selection_cache.h"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "qp/core/quadrangulate.h"
-#include "qp/core/select_pattern.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/select/select_pattern.h"
 
 namespace {
 

@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "qp/core/build_topology.h"
-#include "qp/core/catalogue.h"
-#include "qp/core/explore.h"
-#include "qp/core/select_pattern.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/explore/explore.h"
+#include "qp/core/select/select_pattern.h"
+#include "qp/core/topology/build_topology.h"
 #include "side_box.h"
 
 namespace qp::testing {

@@ -10,11 +10,11 @@
 #include <sstream>
 #include <string>
 
-#include "qp/core/ilp.h"
+#include "qp/core/select/ilp.h"
 
 namespace {
 
-// Both ILP methods (qp/core/ilp.h) give the recorded answers.
+// Both ILP methods (qp/core/select/ilp.h) give the recorded answers.
 void expect_golden_answers();
 
 TEST(SelectionGolden, answers_equal_the_recorded_ones) { expect_golden_answers(); }

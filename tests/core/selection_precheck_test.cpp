@@ -6,10 +6,10 @@
 
 #include <functional>
 
-#include "qp/core/build_topology.h"
-#include "qp/core/catalogue.h"
-#include "qp/core/ilp.h"
-#include "qp/core/select_pattern.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/select/ilp.h"
+#include "qp/core/select/select_pattern.h"
+#include "qp/core/topology/build_topology.h"
 #include "side_box.h"
 
 namespace {

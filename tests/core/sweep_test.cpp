@@ -8,9 +8,9 @@
 #include <functional>
 
 #include "mesh_checks.h"
-#include "qp/core/catalogue.h"
-#include "qp/core/quadrangulate.h"
-#include "qp/core/select_pattern.h"
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/select/select_pattern.h"
 #include "side_box.h"
 
 namespace {

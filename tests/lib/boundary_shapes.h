@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "qp/core/place_vertices.h"
-#include "qp/core/quality.h"
+#include "qp/core/geometry/place_vertices.h"
+#include "qp/core/quality/quality.h"
 #include "qp/core/types.h"
 
 namespace qp::testing {

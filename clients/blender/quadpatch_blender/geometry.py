@@ -161,7 +161,7 @@ def outward_slope(chord, offset, normal, out):
     """The surface's rise per run outward from a loop vertex, from the offset to its ring
     point, after taking off the part the loop's own slope along `chord` (previous to next loop
     vertex) explains; None when the ring point is not outward of the loop. The server computes
-    the same (core/src/continue_surface.cpp)."""
+    the same (core/src/geometry/continue_surface.cpp)."""
     along = cross(normal, out)
     chord_run = dot(chord, along)
     along_slope = dot(chord, normal) / chord_run if abs(chord_run) > 1e-12 * length(chord) else 0

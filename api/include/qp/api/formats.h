@@ -5,11 +5,11 @@
 #include <string>
 #include <vector>
 
-#include "qp/core/choose_layout.h"
-#include "qp/core/decompose.h"
-#include "qp/core/explore.h"
-#include "qp/core/layout.h"
-#include "qp/core/quadrangulate.h"
+#include "qp/core/choose/choose_layout.h"
+#include "qp/core/decompose/decompose.h"
+#include "qp/core/explore/explore.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/topology/layout.h"
 
 namespace qp::api {
 

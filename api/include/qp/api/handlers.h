@@ -11,7 +11,7 @@
 #include "qp/api/worker_pool.h"
 #include "qp/core/deadline.h"
 #include "qp/core/result.h"
-#include "qp/core/selection_cache.h"
+#include "qp/core/select/selection_cache.h"
 #include "qp/core/types.h"
 
 namespace qp::api {

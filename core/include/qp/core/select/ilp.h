@@ -1,0 +1,84 @@
+#pragma once
+// Small integer linear programs, solved with GLPK. This is the only seam to GLPK: no other
+// file includes glpk.h. By default GLPK answers every program (IlpMethod::kGlpk, glp_intopt on
+// a freshly built problem); IlpMethod::kExact first tries an exact solver of our own, which
+// answers without GLPK where a certificate proves the optimum unique (or the program
+// infeasible): the answer GLPK gives, since an optimal solver has no other choice
+// (core/src/select/exact_ilp.h).
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "qp/core/catalogue/catalogue.h"
+
+namespace qp {
+
+/// An integer program over `num_vars` integer variables with box bounds.
+struct IntegerProgram {
+  int num_vars = 0;
+  std::vector<long long> lower;  ///< per variable
+  std::vector<long long> upper;  ///< per variable; kUnbounded for none
+  std::vector<LinearConstraint> rows;
+  std::vector<double> objective;  ///< per variable
+  bool maximize = true;
+
+  static constexpr long long kUnbounded = -1;
+
+  /// A program with `n` variables, bounds [0, inf), zero objective.
+  static IntegerProgram with_vars(int n);
+};
+
+/// How solve_integer_program and integer_range answer (process-wide; set it at start-up).
+enum class IlpMethod {
+  /// GLPK's glp_intopt (presolver on) for every program, on a problem built for it.
+  kGlpk,
+  /// The exact solver first (exact_ilp.h), glp_intopt where it cannot prove the optimum
+  /// unique. The same answers; about 10x faster selection (bench/README.md).
+  kExact,
+};
+void set_ilp_method(IlpMethod method);
+IlpMethod ilp_method();
+
+/// Solves the program. Returns the optimal integer vector, or nullopt when infeasible: the
+/// answer of GLPK's glp_intopt (presolver on), or with IlpMethod::kExact the unique optimum when
+/// an exact certificate proves it unique, else glp_intopt on the same data, so the answer is
+/// always what glp_intopt returns. GLPK prints nothing. Throws std::runtime_error for a solver
+/// failure other than infeasibility (a bug: our programs are small and bounded). Thread-safe.
+std::optional<std::vector<long long>> solve_integer_program(const IntegerProgram& ip);
+
+/// As solve_integer_program, but always by glp_intopt on a freshly built problem: the
+/// reference the faster path is tested against.
+std::optional<std::vector<long long>> solve_integer_program_glpk(const IntegerProgram& ip);
+
+/// How far solve_integer_program_within may stop short of a proven optimum.
+struct SolveLimits {
+  double relative_gap = 0.0;  ///< stop once within this relative gap of the bound (0: optimal)
+  int time_limit_ms = 0;      ///< stop after this long with the best point found (0: none)
+  /// Try the LP relaxation first: an optimal vertex that is an integer point (checked exactly)
+  /// is an integer optimum, and GLPK's branch and bound is skipped.
+  bool lp_first = true;
+};
+
+/// As solve_integer_program, but may return the best integer point found within the limits
+/// (decomposition search, decomp helper); nullopt when the program is infeasible or the time
+/// limit passed before any integer point was found.
+std::optional<std::vector<long long>> solve_integer_program_within(const IntegerProgram& ip,
+                                                                   const SolveLimits& limits);
+
+/// The smallest and largest value of variable `var` over the integer points of the program
+/// (its objective is ignored), or nullopt when there are none. Values, not solution vectors,
+/// so they are the same whichever exact method finds them: each end comes from glp_intopt, or
+/// with IlpMethod::kExact from the exact solver where it can tell.
+/// \pre the feasible set is bounded in `var`.
+std::optional<std::pair<long long, long long>> integer_range(const IntegerProgram& ip, int var);
+
+/// How the calling thread's programs have been answered (for tests and benchmarks): by an
+/// exact certificate, or by glp_intopt. integer_range counts each end.
+struct IlpCounters {
+  long long exact = 0;
+  long long glpk = 0;  ///< glp_intopt
+};
+IlpCounters ilp_counters();
+
+}  // namespace qp

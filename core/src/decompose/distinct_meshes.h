@@ -1,0 +1,49 @@
+#pragma once
+// Internal: tells whether a mesh was seen before. Identical meshes share (vertex count, face
+// count, sorted valences); canonical keys (explore.h), the costly part on large meshes, are
+// only computed among meshes that share that signature.
+
+#include <algorithm>
+#include <map>
+#include <vector>
+
+#include "qp/core/explore/explore.h"
+#include "qp/core/types.h"
+
+namespace qp::detail {
+
+class DistinctMeshes {
+ public:
+  /// True when no mesh identical to `t` was added before; then `t` is recorded as entry `id`.
+  /// `topology_of(id)` gives an earlier entry's mesh (the caller keeps them).
+  template <class Lookup>
+  bool add(const Topology& t, int id, Lookup topology_of) {
+    std::vector<int> signature{t.num_vertices, static_cast<int>(t.faces.size())};
+    for (const auto& s : t.singularities) signature.push_back(s.valence);
+    std::sort(signature.begin() + 2, signature.end());
+    auto& group = groups_[std::move(signature)];
+    if (group.empty()) {
+      group.push_back({id, {}});
+      return true;
+    }
+    auto key = canonical_key(t.num_vertices, t.faces, t.corners, t.sides);
+    for (auto& seen : group) {
+      if (seen.key.empty()) {
+        const Topology& s = topology_of(seen.id);
+        seen.key = canonical_key(s.num_vertices, s.faces, s.corners, s.sides);
+      }
+      if (seen.key == key) return false;
+    }
+    group.push_back({id, std::move(key)});
+    return true;
+  }
+
+ private:
+  struct Seen {
+    int id;
+    std::vector<int> key;  // computed once a second mesh shares the signature
+  };
+  std::map<std::vector<int>, std::vector<Seen>> groups_;
+};
+
+}  // namespace qp::detail

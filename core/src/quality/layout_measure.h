@@ -1,0 +1,54 @@
+// Internal to qp_core: measuring candidate layouts for the ranking (decompose.cpp,
+// choose_layout.cpp), with the positions the result would have.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+#include "qp/core/deadline.h"
+#include "qp/core/geometry/place_vertices.h"
+#include "qp/core/quality/quality.h"
+#include "qp/core/result.h"
+#include "qp/core/types.h"
+
+namespace qp {
+
+/// When the best layout folds on the requested boundary, at most this many more are measured
+/// for one that does not.
+inline constexpr size_t kFoldFreeTries = 24;
+
+/// The quality of topology `t` with positions on `boundary` placed as the result would have
+/// them. Errors: kDeadlineExceeded.
+inline Result<QualityReport> measure_layout(const Topology& t, const std::vector<Vec3>& boundary,
+                                            Geometry geometry, int threads,
+                                            const Deadline& deadline) {
+  PositionOptions po;
+  po.geometry = geometry;
+  po.threads = threads;
+  po.deadline = deadline;
+  auto pos = place_vertices(t, boundary, po);
+  if (!pos) return pos.error();
+  return measure_quality(QuadMesh{std::move(*pos), t.faces, t.corners, t.sides});
+}
+
+/// No fold where a layout avoids it: when `ranked[0]` was measured and folds (a chord or edge
+/// across a notch of a non-convex boundary), the first entry down the list whose positions do
+/// not fold goes first; the others keep their order. `measure(k)` sets `ranked[k].quality` and
+/// returns false to stop looking (budget, deadline). Entries have `std::optional<QualityReport>
+/// quality`.
+template <class Entry, class Measure>
+void move_first_fold_free_to_front(std::vector<Entry>& ranked, Measure&& measure) {
+  if (ranked.empty() || !ranked[0].quality || ranked[0].quality->inverted_quads == 0) return;
+  for (size_t k = 1; k < ranked.size() && k <= kFoldFreeTries; ++k) {
+    if (!ranked[k].quality && !measure(k)) return;
+    if (ranked[k].quality->inverted_quads == 0) {
+      std::rotate(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(k),
+                  ranked.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+      return;
+    }
+  }
+}
+
+}  // namespace qp

@@ -1,0 +1,218 @@
+// Topology stage. Uses the order-free form of polychord duplication (catalogue README 3.2):
+// every base edge gets multiplicity 1 + (value of the parameter whose polychord holds it) and
+// every base face becomes an m(ab) x m(bc) grid sharing edge points with its neighbours.
+// Padding then attaches rows along whole sides, and the permutation maps pattern corners
+// to input corners.
+#include "qp/core/topology/build_topology.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace qp {
+
+int permuted_side(int i, int permutation, int n) {
+  if (permutation < n) return (i + permutation) % n;
+  return n - 1 - ((i + permutation - n) % n);
+}
+
+std::vector<int> permute_sides(const std::vector<int>& sides, int permutation) {
+  const int n = static_cast<int>(sides.size());
+  std::vector<int> out(n);
+  for (int i = 0; i < n; ++i) out[i] = sides[permuted_side(i, permutation, n)];
+  return out;
+}
+
+std::vector<long long> pattern_side_counts(const Pattern& pattern,
+                                           const std::vector<long long>& values) {
+  std::vector<long long> l(pattern.constant.begin(), pattern.constant.end());
+  for (int j = 0; j < pattern.num_params; ++j) {
+    for (int s = 0; s < pattern.num_sides; ++s) l[s] += values[j] * pattern.columns[j][s];
+  }
+  return l;
+}
+
+namespace {
+
+class TopologyBuilder {
+ public:
+  TopologyBuilder(const Pattern& pattern, const std::vector<long long>& values)
+      : pattern_(pattern), values_(values) {}
+
+  Topology build(int permutation) {
+    const int n = pattern_.num_sides;
+    next_vertex_ = static_cast<int>(pattern_.data.labels.size());
+    reserve();
+    subdivide_edges();
+    for (size_t f = 0; f < pattern_.data.faces.size(); ++f) fill_face(static_cast<int>(f));
+    collect_sides();
+    for (int side = n - 1; side >= 0; --side) pad(side);
+    return remap(permutation);
+  }
+
+ private:
+  int multiplicity(int edge) const {
+    const int param = pattern_.edge_param[edge];
+    return param < 0 ? 1 : 1 + static_cast<int>(values_[param]);
+  }
+
+  void reserve() {
+    // F = sum over faces m1*m2 + padding; V - F = 1 + total/2 (README 3.5).
+    long long faces = 0;
+    for (size_t f = 0; f < pattern_.face_edges.size(); ++f) {
+      faces += static_cast<long long>(multiplicity(pattern_.face_edges[f][0])) *
+               multiplicity(pattern_.face_edges[f][1]);
+    }
+    long long total = 0;
+    for (long long l : pattern_side_counts(pattern_, values_)) total += l;
+    // Padding rows are bounded by the final sides; a rough upper bound is enough here.
+    faces_.reserve(static_cast<size_t>(faces + total * total / 8 + 16));
+  }
+
+  void subdivide_edges() {
+    edge_points_.resize(pattern_.edges.size());
+    for (size_t e = 0; e < pattern_.edges.size(); ++e) {
+      const int m = multiplicity(static_cast<int>(e));
+      edge_points_[e].resize(m - 1);
+      for (int k = 0; k < m - 1; ++k) edge_points_[e][k] = next_vertex_++;
+    }
+  }
+
+  // The k-th point (0..m) of edge `e` counted from label `from`.
+  int edge_point(int e, int from, int k) const {
+    const auto& pts = edge_points_[e];
+    const int m = static_cast<int>(pts.size()) + 1;
+    const int a = pattern_.edges[e][0], b = pattern_.edges[e][1];
+    if (from == b) k = m - k;
+    if (k == 0) return a;
+    if (k == m) return b;
+    return pts[k - 1];
+  }
+
+  void fill_face(int f) {
+    const auto& lab = pattern_.data.faces[f];
+    const auto& fe = pattern_.face_edges[f];
+    const int m1 = multiplicity(fe[0]), m2 = multiplicity(fe[1]);
+    if (multiplicity(fe[2]) != m1 || multiplicity(fe[3]) != m2) {
+      throw std::logic_error("pattern " + pattern_.key() +
+                             ": opposite edges differ in multiplicity");
+    }
+    // grid[i * (m2 + 1) + j] = P(i, j); i runs a->b, j runs a->d.
+    grid_.assign(static_cast<size_t>(m1 + 1) * (m2 + 1), -1);
+    auto at = [&](int i, int j) -> int& { return grid_[static_cast<size_t>(i) * (m2 + 1) + j]; };
+    for (int i = 0; i <= m1; ++i) {
+      at(i, 0) = edge_point(fe[0], lab[0], i);
+      at(i, m2) = edge_point(fe[2], lab[3], i);
+    }
+    for (int j = 1; j < m2; ++j) {
+      at(0, j) = edge_point(fe[3], lab[0], j);
+      at(m1, j) = edge_point(fe[1], lab[1], j);
+    }
+    for (int i = 1; i < m1; ++i) {
+      for (int j = 1; j < m2; ++j) at(i, j) = next_vertex_++;
+    }
+    for (int i = 0; i < m1; ++i) {
+      for (int j = 0; j < m2; ++j)
+        faces_.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  }
+
+  void collect_sides() {
+    const int n = pattern_.num_sides;
+    sides_.assign(n, {});
+    for (int s = 0; s < n; ++s) {
+      const auto& labels = pattern_.side_labels[s];
+      sides_[s].push_back(labels[0]);
+      for (size_t k = 0; k + 1 < labels.size(); ++k) {
+        const int u = labels[k], w = labels[k + 1];
+        const int e = find_edge(u, w);
+        const int m = multiplicity(e);
+        for (int t = 1; t <= m; ++t) sides_[s].push_back(edge_point(e, u, t));
+      }
+    }
+  }
+
+  int find_edge(int u, int w) const {
+    const int a = std::min(u, w), b = std::max(u, w);
+    for (size_t e = 0; e < pattern_.edges.size(); ++e) {
+      if (pattern_.edges[e][0] == a && pattern_.edges[e][1] == b) return static_cast<int>(e);
+    }
+    throw std::logic_error("pattern " + pattern_.key() + ": side edge missing");
+  }
+
+  void pad(int side) {
+    const int n = pattern_.num_sides;
+    long long rows = 0;
+    for (int j = 0; j < pattern_.num_params; ++j) {
+      if (pattern_.padding_side[j] == side) rows += values_[j];
+    }
+    const int prev = (side + n - 1) % n, next = (side + 1) % n;
+    for (long long r = 0; r < rows; ++r) {
+      const auto& s = sides_[side];
+      std::vector<int> t(s.size());
+      for (auto& v : t) v = next_vertex_++;
+      for (size_t k = 0; k + 1 < s.size(); ++k) faces_.push_back({s[k + 1], s[k], t[k], t[k + 1]});
+      sides_[prev].push_back(t.front());
+      sides_[next].insert(sides_[next].begin(), t.back());
+      sides_[side] = std::move(t);
+    }
+  }
+
+  Topology remap(int permutation) {
+    const int n = pattern_.num_sides;
+    Topology topo;
+    topo.num_vertices = next_vertex_;
+    topo.sides.resize(n);
+    const bool reflect = permutation >= n;
+    for (int i = 0; i < n; ++i) {
+      auto& out = topo.sides[permuted_side(i, permutation, n)];
+      out = std::move(sides_[i]);
+      if (reflect) std::reverse(out.begin(), out.end());
+    }
+    if (reflect) {
+      for (auto& q : faces_) std::swap(q[1], q[3]);
+    }
+    topo.faces = std::move(faces_);
+    topo.corners.resize(n);
+    for (int i = 0; i < n; ++i) topo.corners[i] = topo.sides[i].front();
+    topo.singularities =
+        find_singularities(topo.num_vertices, topo.faces, topo.corners, topo.sides);
+    return topo;
+  }
+
+  const Pattern& pattern_;
+  const std::vector<long long>& values_;
+  int next_vertex_ = 0;
+  std::vector<std::vector<int>> edge_points_;
+  std::vector<int> grid_;
+  std::vector<Quad> faces_;
+  std::vector<std::vector<int>> sides_;
+};
+
+}  // namespace
+
+Topology build_topology(const Pattern& pattern, const std::vector<long long>& values,
+                        int permutation) {
+  return TopologyBuilder(pattern, values).build(permutation);
+}
+
+std::vector<Singularity> find_singularities(int num_vertices, const std::vector<Quad>& faces,
+                                            const std::vector<int>& corners,
+                                            const std::vector<std::vector<int>>& sides) {
+  // In an all-quad disk an interior vertex has as many edges as faces, a boundary vertex one
+  // edge more. Allowance: 0 inside, +1 on a side, +2 at a corner.
+  std::vector<int> valence(num_vertices, 0);
+  for (const auto& q : faces) {
+    for (int k = 0; k < face_size(q); ++k) ++valence[q[k]];  // also right for a triangle
+  }
+  for (const auto& side : sides) {
+    for (size_t k = 1; k + 1 < side.size(); ++k) valence[side[k]] += 2;
+  }
+  for (int c : corners) valence[c] += 3;
+  std::vector<Singularity> out;
+  for (int v = 0; v < num_vertices; ++v) {
+    if (valence[v] != 4) out.push_back({v, valence[v]});
+  }
+  return out;
+}
+
+}  // namespace qp
