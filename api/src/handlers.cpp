@@ -18,6 +18,7 @@
 #include "qp/core/explore/explore.h"
 #include "qp/core/fill/quadrangulate.h"
 #include "qp/core/select/select_pattern.h"
+#include "qp/core/solve.h"
 #include "request_params.h"
 
 namespace qp::api {
@@ -73,135 +74,66 @@ int position_threads(const RequestContext& context) {
   return context.cores == 0 ? fallback : std::min<int>(fallback, static_cast<int>(context.cores));
 }
 
-QuadrangulateOptions options_for(const ResultParams& p, const ApiConfig& config,
-                                 const Deadline& deadline, int threads) {
-  QuadrangulateOptions opts;
-  opts.limits = config.limits;
-  opts.boundary = p.boundary;
-  opts.geometry = p.geometry;
-  opts.selection_cache = config.selection_cache.get();
-  opts.deadline = deadline;
-  opts.prefer = p.prefer;
-  opts.position_threads = threads;
-  opts.odd_fill = p.odd_fill;
-  return opts;
-}
-
-RankOptions rank_options(const BoundarySpec& boundary, const ApiConfig& config,
-                         const Deadline& deadline, Geometry geometry = Geometry::kSmooth) {
-  RankOptions ro;
-  ro.limits = config.limits;
-  ro.boundary = boundary;
-  ro.deadline = deadline;
-  ro.geometry = geometry;
-  return ro;
-}
-
-// Every alternative, best first (core ranked_layouts): the catalogue layouts and, for N <= 6,
-// the decompositions that rank strictly better by valences; above six sides the
-// decompositions. Each entry carries its layout.
+// Every alternative, best first, each with its layout.
 ojson alternatives_json(int num_sides, const std::vector<RankedLayout>& ranked) {
   ojson list = ojson::array();
   for (const auto& r : ranked) list.push_back(ranked_alternative_json(num_sides, r));
   return list;
 }
 
-Result<ojson> alternatives_list(const std::vector<int>& sides, const BoundarySpec& boundary,
-                                const ApiConfig& config, const Deadline& deadline,
-                                Geometry geometry = Geometry::kSmooth) {
-  auto ranked = ranked_layouts(sides, rank_options(boundary, config, deadline, geometry));
-  if (!ranked) return ranked.error();
-  if (deadline.expired()) return deadline_error("the alternatives list");
-  return alternatives_json(static_cast<int>(sides.size()), *ranked);
+// The core request of a decoded result body (the transport's deadline and cores applied).
+PatchRequest patch_request(const ResultParams& p, const ApiConfig& config, const Deadline& deadline,
+                           int threads) {
+  PatchRequest req;
+  req.sides = p.odd_fill ? p.odd_fill->sides : p.sides;
+  req.odd = p.odd;
+  if (p.layout) {
+    req.layout = Layout{true, {}, *p.layout};
+  } else if (p.pattern) {
+    req.layout = Layout{false, *p.pattern, {}};
+  }
+  req.context.limits = config.limits;
+  req.context.boundary = p.boundary;
+  req.context.geometry = p.geometry;
+  req.context.deadline = deadline;
+  req.context.threads = threads;
+  req.context.selection_cache = config.selection_cache.get();
+  req.prefer = p.prefer;
+  req.alternatives = p.alternatives;
+  req.controls = p.controls;
+  return req;
 }
 
-// The result body of a built mesh plus the requested extras: alternatives (computed here
-// unless `alternatives` already holds them), and controls (of the pattern, or of every
-// variable of a decomposition layout).
-Response respond(const Quadrangulation& q, const ResultParams& p, const ojson* alternatives,
-                 const ApiConfig& config, const Deadline& deadline, Format format) {
+// The result body of a solved request: the mesh plus the alternatives and controls asked for.
+Response respond(const PatchSolution& s, Format format) {
+  const Quadrangulation& q = s.patch;
   ojson extra = ojson::object();
-  const int n = static_cast<int>(p.sides.size());
-  if (p.alternatives) {
-    if (alternatives) {
-      extra["alternatives"] = *alternatives;
-    } else {
-      auto list = alternatives_list(p.sides, p.boundary, config, deadline, p.geometry);
-      if (!list) return from_error(list.error());
-      extra["alternatives"] = std::move(*list);
-    }
-  }
-  if (p.controls) {
-    if (q.layout.decomposed) {
-      extra["controls"] = layout_controls_json(controls(p.sides, q.layout.decomposition));
-    } else {
-      extra["controls"] = controls_json(n, q.choice, controls(p.sides, q.choice));
-    }
-  }
-  if (deadline.expired()) return from_error(deadline_error("the result"));
+  const int n = static_cast<int>(q.sides.size());
+  if (s.alternatives) extra["alternatives"] = alternatives_json(n, *s.alternatives);
+  if (s.layout_controls) extra["controls"] = layout_controls_json(*s.layout_controls);
+  if (s.pattern_controls) extra["controls"] = controls_json(n, q.choice, *s.pattern_controls);
   return render(q, format, &extra);
 }
 
-// The mesh of a checked choice and its extras.
-Response respond_with_choice(const ResultParams& p, const PatternChoice& choice,
-                             const ApiConfig& config, const Deadline& deadline, int threads,
-                             Format format) {
-  auto q = realise(p.sides, choice, options_for(p, config, deadline, threads));
-  if (!q) return from_error(q.error());
-  return respond(*q, p, nullptr, config, deadline, format);
+// The name of a pattern's parameter `index` (the parser resolved names to indices).
+std::string variable_name(const ResultParams& p, int index) {
+  return find_pattern(static_cast<int>(p.sides.size()), p.pattern->id)->data.parameters[index];
 }
 
-// The mesh of a decomposition layout (checked by the core: fields "layout...") and its extras.
-Response respond_with_layout(const ResultParams& p, const DecompositionLayout& layout,
-                             const ApiConfig& config, const Deadline& deadline, int threads,
-                             Format format) {
-  auto q =
-      quadrangulate(p.sides, Layout{true, {}, layout}, options_for(p, config, deadline, threads));
-  if (!q) return from_error(q.error());
-  return respond(*q, p, nullptr, config, deadline, format);
-}
-
-// /v1/quadrangulate (and each batch entry): an explicit pattern or layout; else, above six
-// sides or with prefer fewest_singularities, the best-ranked layout; with prefer quality the
-// quality search; else the paper's default selection.
-Response compute_result(const ResultParams& p, const ApiConfig& config, const Deadline& deadline,
-                        int threads, Format format) {
-  if (deadline.expired()) return from_error(deadline_error("the queue"));
-  if (p.layout) return respond_with_layout(p, *p.layout, config, deadline, threads, format);
-  if (p.pattern) return respond_with_choice(p, *p.pattern, config, deadline, threads, format);
-  const int n = static_cast<int>(p.sides.size());
-  if (patterns_for(n).empty() || p.prefer == Prefer::kFewestSingularities) {
-    auto ranked = ranked_layouts(p.sides, rank_options(p.boundary, config, deadline, p.geometry));
-    if (!ranked) return from_error(ranked.error());
-    if (deadline.expired()) return from_error(deadline_error("the decomposition search"));
-    if (ranked->empty()) {
-      return from_error(
-          make_error(ErrorCode::kNoPattern, "no layout found for these sides", "sides"));
-    }
-    const RankedLayout& best = ranked->front();
-    const auto opts = options_for(p, config, deadline, threads);
-    auto q = best.decomposition ? realise(p.sides, *best.decomposition, opts)
-                                : realise(p.sides, best.layout.pattern, opts);
-    if (!q) return from_error(q.error());
-    const ojson list = p.alternatives ? alternatives_json(n, *ranked) : ojson();
-    return respond(*q, p, p.alternatives ? &list : nullptr, config, deadline, format);
-  }
-  if (p.prefer == Prefer::kQuality) {
-    auto chosen = quality_layout(p.sides, options_for(p, config, deadline, threads));
-    if (!chosen) return from_error(chosen.error());
-    return respond_with_choice(p, *chosen, config, deadline, threads, format);
-  }
-  auto selected = select_default(p.sides, config.limits, config.selection_cache.get());
-  if (!selected) return from_error(selected.error());
-  return respond_with_choice(p, *selected, config, deadline, threads, format);
+// Solves `request` and renders the answer.
+Response solve_and_respond(const PatchRequest& request, Format format) {
+  auto s = solve(request);
+  if (!s) return from_error(s.error());
+  return respond(*s, format);
 }
 
 Response quadrangulate_json(const json& body, const ApiConfig& config, Format format,
                             const RequestContext& context) {
   auto p = parse_quadrangulate(body, config);
   if (!p) return from_error(p.error());
-  return compute_result(*p, config, effective_deadline(context, p->deadline_ms),
-                        position_threads(context), format);
+  return solve_and_respond(patch_request(*p, config, effective_deadline(context, p->deadline_ms),
+                                         position_threads(context)),
+                           format);
 }
 
 }  // namespace
@@ -228,11 +160,16 @@ Response handle_alternatives(std::string_view body, const ApiConfig& config,
                              const RequestContext& context) {
   auto p = decode(body, config, &parse_alternatives);
   if (!p) return from_error(p.error());
-  auto list = alternatives_list(p->sides, BoundarySpec{}, config,
-                                effective_deadline(context, p->deadline_ms));
-  if (!list) return from_error(list.error());
+  RankOptions options;
+  options.limits = config.limits;
+  options.deadline = effective_deadline(context, p->deadline_ms);
+  auto ranked = ranked_layouts(p->sides, options);
+  if (!ranked) return from_error(ranked.error());
+  if (options.deadline.expired()) return from_error(deadline_error("the alternatives list"));
   Response r;
-  r.body = dump(ojson{{"sides", p->sides}, {"alternatives", *list}});
+  r.body =
+      dump(ojson{{"sides", p->sides},
+                 {"alternatives", alternatives_json(static_cast<int>(p->sides.size()), *ranked)}});
   return r;
 }
 
@@ -241,15 +178,12 @@ Response handle_adjust(std::string_view body, const ApiConfig& config, Format fo
   auto p = decode(body, config, &parse_adjust);
   if (!p) return from_error(p.error());
   const ResultParams& q = p->result;
-  const Deadline deadline = effective_deadline(context, q.deadline_ms);
-  if (q.layout) {
-    auto next = adjust(q.sides, *q.layout, p->variable_name, p->direction);
-    if (!next) return from_error(next.error());
-    return respond_with_layout(q, *next, config, deadline, position_threads(context), format);
-  }
-  auto next = adjust(q.sides, *q.pattern, p->variable, p->direction);
-  if (!next) return from_error(next.error());
-  return respond_with_choice(q, *next, config, deadline, position_threads(context), format);
+  PatchRequest req = patch_request(q, config, effective_deadline(context, q.deadline_ms),
+                                   position_threads(context));
+  req.edit.kind = Edit::Kind::kAdjust;
+  req.edit.variable = q.layout ? p->variable_name : variable_name(q, p->variable);
+  req.edit.direction = p->direction;
+  return solve_and_respond(req, format);
 }
 
 Response handle_transfer(std::string_view body, const ApiConfig& config, Format format,
@@ -257,15 +191,12 @@ Response handle_transfer(std::string_view body, const ApiConfig& config, Format 
   auto p = decode(body, config, &parse_transfer);
   if (!p) return from_error(p.error());
   const ResultParams& q = p->result;
-  const Deadline deadline = effective_deadline(context, q.deadline_ms);
-  if (q.layout) {
-    auto next = transfer(q.sides, *q.layout, p->from_name, p->to_name);
-    if (!next) return from_error(next.error());
-    return respond_with_layout(q, *next, config, deadline, position_threads(context), format);
-  }
-  auto next = transfer(q.sides, *q.pattern, p->from, p->to);
-  if (!next) return from_error(next.error());
-  return respond_with_choice(q, *next, config, deadline, position_threads(context), format);
+  PatchRequest req = patch_request(q, config, effective_deadline(context, q.deadline_ms),
+                                   position_threads(context));
+  req.edit.kind = Edit::Kind::kTransfer;
+  req.edit.from = q.layout ? p->from_name : variable_name(q, p->from);
+  req.edit.to = q.layout ? p->to_name : variable_name(q, p->to);
+  return solve_and_respond(req, format);
 }
 
 Response handle_batch(std::string_view body, const ApiConfig& config,

@@ -10,6 +10,7 @@
 #include "qp/core/decompose/decompose.h"
 #include "qp/core/geometry/odd_loops.h"
 #include "qp/core/geometry/place_vertices.h"
+#include "qp/core/options.h"
 #include "qp/core/quality/quality.h"
 #include "qp/core/result.h"
 #include "qp/core/select/selection_cache.h"
@@ -17,13 +18,6 @@
 #include "qp/core/types.h"
 
 namespace qp {
-
-/// Which layout the default selection returns (wire "prefer").
-enum class Prefer {
-  kPaper,                ///< the paper's default pattern (N <= 6), bit-identical to the paper
-  kFewestSingularities,  ///< the best-ranked layout (rank.h) among patterns and decompositions
-  kQuality,              ///< fewest irregular vertices, no straight corner if any, best min SJ
-};
 
 struct QuadrangulateOptions {
   Limits limits;

@@ -9,16 +9,11 @@
 #include <vector>
 
 #include "qp/core/geometry/place_vertices.h"
+#include "qp/core/options.h"
 #include "qp/core/result.h"
 #include "qp/core/types.h"
 
 namespace qp {
-
-/// What an odd edge total gets.
-enum class OddMode {
-  kError,     ///< kOddTotal (the paper's behaviour; the default)
-  kTriangle,  ///< quads and exactly one triangle on the longest side
-};
 
 /// How an odd loop is filled: as the even patch `extended`, whose added boundary vertex is
 /// merged with a neighbour afterwards.

@@ -8,36 +8,11 @@
 #include <vector>
 
 #include "qp/core/deadline.h"
+#include "qp/core/options.h"
 #include "qp/core/result.h"
 #include "qp/core/types.h"
 
 namespace qp {
-
-/// How positions are computed.
-enum class Geometry {
-  /// Default boundary: the convex polygon inscribed in a circle whose sides are proportional
-  /// to the counts (equal edges) when it exists and has no corner sharper than about 17 degrees
-  /// or flatter than about 163 degrees (sine of every interior angle >= 0.3), else the regular
-  /// N-gon. Interior: fold-free on every simple boundary the topology admits, fewer slivers.
-  kSmooth,
-  /// The paper: regular N-gon (lens for N = 2) and the uniform Laplacian (Eq. 1-2).
-  kLaplacian,
-};
-
-/// Where the boundary goes.
-struct BoundarySpec {
-  enum class Kind {
-    kDefault,  ///< computed from the counts (see Geometry)
-    kCorners,  ///< `points` holds the N corners; sides straight, equally spaced
-    kPoints,   ///< `points` holds every boundary vertex in order from corner 0 (sum of sides)
-  };
-  Kind kind = Kind::kDefault;
-  std::vector<Vec3> points;
-  /// Optional (empty: none): the surface just outside the boundary, one point per boundary
-  /// vertex in order from corner 0 (as `points`); the interior then continues that surface
-  /// with matching tangents (continue_surface.h) instead of spanning the loop flat.
-  std::vector<Vec3> ring;
-};
 
 /// Options of the positions stage.
 struct PositionOptions {

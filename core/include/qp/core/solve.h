@@ -1,0 +1,68 @@
+#pragma once
+// One request, one pipeline: the entry every route and the command line call for a patch.
+// solve() validates the sides once, plans an odd loop, applies an edit of a given layout,
+// decides the layout (an explicit one, or the preference's: the paper's default, the ranking,
+// the quality search, a decomposition above six sides, the fold fallback) in one place, then
+// builds the mesh and places the vertices (fill/quadrangulate.h), and adds the alternatives
+// and controls the request asks for.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "qp/core/choose/choose_layout.h"
+#include "qp/core/explore/explore.h"
+#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/options.h"
+#include "qp/core/result.h"
+#include "qp/core/topology/layout.h"
+
+namespace qp {
+
+/// An edit of the request's layout, made before it is built (paper sections 2.4 and 2.5).
+struct Edit {
+  enum class Kind { kNone, kAdjust, kTransfer };
+  Kind kind = Kind::kNone;
+  /// kAdjust: the variable to move (a pattern parameter's name, or a decomposition layout's
+  /// variable as explore.h names them).
+  std::string variable;
+  Direction direction = Direction::kIncrease;
+  /// kTransfer: move one unit from `from` to `to`.
+  std::string from, to;
+};
+
+/// What one patch request asks for.
+struct PatchRequest {
+  /// The edge counts as asked (an odd total is allowed with OddMode::kTriangle).
+  std::vector<int> sides;
+  /// An explicit layout (checked against the sides); none: the preference decides. With an odd
+  /// loop it is a layout of the extended sides (an odd-loop answer's `layout`).
+  std::optional<Layout> layout;
+  /// Applied to `layout` before it is built; needs a layout.
+  Edit edit;
+  Context context;
+  Prefer prefer = Prefer::kPaper;
+  OddMode odd = OddMode::kError;
+  bool positions = true;      ///< false leaves every vertex at the origin (topology only)
+  bool alternatives = false;  ///< also rank every alternative layout
+  bool controls = false;      ///< also say which variables can move
+};
+
+/// The answer to a PatchRequest.
+struct PatchSolution {
+  Quadrangulation patch;
+  /// Every alternative, best first (choose_layout.h), when asked for.
+  std::optional<std::vector<RankedLayout>> alternatives;
+  /// When asked for: the controls of the pattern, or of the decomposition layout.
+  std::optional<Controls> pattern_controls;
+  std::optional<LayoutControls> layout_controls;
+};
+
+/// Solves one patch request. Errors: those of validate_sides (field "sides"), of check_layout
+/// (fields "layout..."), kUnknownVariable (fields "variable", "from", "to"),
+/// kAdjustmentInfeasible, kTransferInfeasible, kInvalidField for an edit without a layout,
+/// those of boundary_positions and continue_surface (fields "boundary..."), kNoPattern (never
+/// for valid input), kDeadlineExceeded.
+Result<PatchSolution> solve(const PatchRequest& request);
+
+}  // namespace qp

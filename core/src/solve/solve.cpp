@@ -1,0 +1,172 @@
+// One request, one pipeline (solve.h).
+#include "qp/core/solve.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "qp/core/catalogue/catalogue.h"
+#include "qp/core/select/select_pattern.h"
+
+namespace qp {
+namespace {
+
+// The options the fill stage builds with, from the request's.
+QuadrangulateOptions fill_options(const PatchRequest& request, std::optional<OddFill> odd_fill) {
+  QuadrangulateOptions o;
+  o.limits = request.context.limits;
+  o.boundary = request.context.boundary;
+  o.positions = request.positions;
+  o.selection_cache = request.context.selection_cache;
+  o.position_threads = request.context.threads;
+  o.geometry = request.context.geometry;
+  o.prefer = request.prefer;
+  o.deadline = request.context.deadline;
+  o.odd = request.odd;
+  o.odd_fill = std::move(odd_fill);
+  return o;
+}
+
+// The parameter index of a pattern variable named `name` (kUnknownVariable naming `field`).
+Result<int> pattern_variable(const Pattern& pattern, const std::string& name, const char* field) {
+  const auto& names = pattern.data.parameters;
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) {
+    return make_error(ErrorCode::kUnknownVariable,
+                      "pattern " + pattern.key() + " has no variable '" + name + "'", field);
+  }
+  return static_cast<int>(it - names.begin());
+}
+
+// `layout` after the request's edit (adjust or transfer), or as it is without one.
+Result<Layout> apply_edit(const std::vector<int>& sides, Layout layout, const Edit& edit) {
+  if (edit.kind == Edit::Kind::kNone) return layout;
+  if (layout.decomposed) {
+    auto next = edit.kind == Edit::Kind::kAdjust
+                    ? adjust(sides, layout.decomposition, edit.variable, edit.direction)
+                    : transfer(sides, layout.decomposition, edit.from, edit.to);
+    if (!next) return next.error();
+    layout.decomposition = std::move(*next);
+    return layout;
+  }
+  const Pattern& pattern = *find_pattern(static_cast<int>(sides.size()), layout.pattern.id);
+  Result<PatternChoice> next = layout.pattern;
+  if (edit.kind == Edit::Kind::kAdjust) {
+    auto v = pattern_variable(pattern, edit.variable, "variable");
+    if (!v) return v.error();
+    next = adjust(sides, layout.pattern, *v, edit.direction);
+  } else {
+    auto from = pattern_variable(pattern, edit.from, "from");
+    if (!from) return from.error();
+    auto to = pattern_variable(pattern, edit.to, "to");
+    if (!to) return to.error();
+    next = transfer(sides, layout.pattern, *from, *to);
+  }
+  if (!next) return next.error();
+  layout.pattern = std::move(*next);
+  return layout;
+}
+
+// The mesh of the best-ranked layout of `ranked`.
+Result<Quadrangulation> realise_best(const std::vector<int>& sides,
+                                     const std::vector<RankedLayout>& ranked,
+                                     const QuadrangulateOptions& options) {
+  if (ranked.empty()) {
+    return make_error(ErrorCode::kNoPattern, "no layout found for these sides", "sides");
+  }
+  const RankedLayout& best = ranked.front();
+  return best.decomposition ? realise(sides, *best.decomposition, options)
+                            : realise(sides, best.layout.pattern, options);
+}
+
+// The layout the preference picks, built. `ranked` receives the ranking when it was computed
+// (the alternatives list reuses it).
+Result<Quadrangulation> decide_and_realise(const std::vector<int>& sides,
+                                           const QuadrangulateOptions& options,
+                                           std::optional<std::vector<RankedLayout>>& ranked) {
+  const int n = static_cast<int>(sides.size());
+  auto rank = [&]() -> std::optional<Error> {
+    if (ranked) return std::nullopt;
+    auto r = ranked_layouts(sides, rank_options(options));
+    if (!r) return r.error();
+    ranked = std::move(*r);
+    return std::nullopt;
+  };
+  if (patterns_for(n).empty() || options.prefer == Prefer::kFewestSingularities) {
+    if (auto err = rank()) return *err;
+    if (options.deadline.expired()) return deadline_error("the decomposition search");
+    return realise_best(sides, *ranked, options);
+  }
+  if (options.prefer == Prefer::kQuality) {
+    auto chosen = quality_layout(sides, options);
+    if (!chosen) return chosen.error();
+    return realise(sides, *chosen, options);
+  }
+  auto choice = select_default(sides, options.limits, options.selection_cache);
+  if (!choice) return choice.error();
+  auto q = realise(sides, *choice, options);
+  // The paper's layout can fold on a non-convex boundary whatever the positions do (an edge
+  // of the layout across a notch); with the default geometry the ranking's first fold-free
+  // layout is taken then. geometry laplacian keeps the paper's answer as it is.
+  if (!q || !q->quality || q->quality->inverted_quads == 0 ||
+      options.geometry != Geometry::kSmooth ||
+      options.boundary.kind == BoundarySpec::Kind::kDefault || !options.boundary.ring.empty() ||
+      options.odd_fill) {
+    return q;
+  }
+  if (auto err = rank()) return *err;
+  if (ranked->empty() || !ranked->front().quality || ranked->front().quality->inverted_quads > 0) {
+    return q;
+  }
+  return realise_best(sides, *ranked, options);
+}
+
+}  // namespace
+
+Result<PatchSolution> solve(const PatchRequest& request) {
+  const Context& context = request.context;
+  if (context.deadline.expired()) return deadline_error("the queue");
+  std::optional<OddFill> odd_fill;
+  if (request.odd == OddMode::kTriangle) odd_fill = plan_odd_fill(request.sides);
+  const std::vector<int> sides = odd_fill ? odd_fill->extended : request.sides;
+  if (auto err = validate_sides(sides, context.limits)) return *err;
+  const QuadrangulateOptions options = fill_options(request, std::move(odd_fill));
+
+  std::optional<Layout> layout = request.layout;
+  if (layout) {
+    if (auto err = check_layout(sides, *layout, context.limits)) return *err;
+    auto edited = apply_edit(sides, std::move(*layout), request.edit);
+    if (!edited) return edited.error();
+    layout = std::move(*edited);
+  } else if (request.edit.kind != Edit::Kind::kNone) {
+    return make_error(ErrorCode::kInvalidField,
+                      "an adjust or transfer needs the layout it edits: send the result's layout",
+                      "layout");
+  }
+
+  PatchSolution out;
+  auto q = layout ? realise(sides, *layout, options)
+                  : decide_and_realise(sides, options, out.alternatives);
+  if (!q) return q.error();
+  out.patch = std::move(*q);
+  if (request.alternatives) {
+    if (!out.alternatives) {
+      auto ranked = ranked_layouts(sides, rank_options(options));
+      if (!ranked) return ranked.error();
+      out.alternatives = std::move(*ranked);
+    }
+    if (context.deadline.expired()) return deadline_error("the alternatives list");
+  } else {
+    out.alternatives.reset();
+  }
+  if (request.controls) {
+    if (out.patch.layout.decomposed) {
+      out.layout_controls = controls(sides, out.patch.layout.decomposition);
+    } else {
+      out.pattern_controls = controls(sides, out.patch.choice);
+    }
+  }
+  if (context.deadline.expired()) return deadline_error("the result");
+  return out;
+}
+
+}  // namespace qp
