@@ -218,9 +218,9 @@ void register_all(const std::string& set, const std::vector<Sides>& inputs) {
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  // QP_ILP=exact: the exact solver first (IlpMethod::kExact); default GLPK for every program.
-  if (const char* m = std::getenv("QP_ILP"); m && std::string(m) == "exact") {
-    qp::set_ilp_method(qp::IlpMethod::kExact);
+  // QP_ILP=glpk: GLPK for every program (IlpMethod::kGlpk); default the exact solver first.
+  if (const char* m = std::getenv("QP_ILP"); m && std::string(m) == "glpk") {
+    qp::set_ilp_method(qp::IlpMethod::kGlpk);
   }
   const auto sets = read_inputs(QP_BENCH_INPUTS);
   for (const auto& [name, inputs] : sets) {

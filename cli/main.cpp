@@ -14,6 +14,7 @@
 
 #include "qp/api/errors.h"
 #include "qp/api/handlers.h"
+#include "qp/core/select/ilp.h"
 
 namespace {
 
@@ -34,6 +35,8 @@ options:
                   laplacian (the paper's Eq. 1-2 on the regular N-gon); every form (a JSON
                   body's own "geometry" wins)
   --prefer P      paper (default), fewest_singularities or quality (positional and batch)
+  --ilp M         integer programs: exact (default; an exact solver first, GLPK for every
+                  program it cannot certify) or glpk (GLPK for every one): the same answers
 a JSON request may hold "layout" (from a result or an alternative) to rebuild that mesh
 )";
 
@@ -127,7 +130,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if ((a == "--obj" || a == "--svg" || a == "--max-total" || a == "--odd" || a == "--prefer" ||
-         a == "--geometry") &&
+         a == "--geometry" || a == "--ilp") &&
         i + 1 < args.size()) {
       const std::string value = args[++i];
       if (a == "--obj") obj_path = value;
@@ -142,6 +145,10 @@ int main(int argc, char** argv) {
         if (value != "smooth" && value != "laplacian")
           return usage_error("--geometry must be smooth or laplacian");
         geometry = value;
+      }
+      if (a == "--ilp") {
+        if (value != "exact" && value != "glpk") return usage_error("--ilp must be exact or glpk");
+        qp::set_ilp_method(value == "glpk" ? qp::IlpMethod::kGlpk : qp::IlpMethod::kExact);
       }
       if (a == "--max-total") {
         try {

@@ -152,11 +152,11 @@ const Setting kSettings[] = {
        return e;
      }},
     {"--ilp", "QP_ILP",
-     "integer programs: glpk (default: GLPK answers every one) or exact (an exact solver "
-     "first, GLPK for ties; the same answers, a faster selection)",
+     "integer programs: exact (default: an exact solver first, GLPK for every program it "
+     "cannot certify) or glpk (GLPK answers every one; the same answers, a slower selection)",
      [](ServerConfig& c, const std::string& v) -> std::string {
-       if (v != "glpk" && v != "exact") return "ilp must be glpk or exact, got '" + v + "'";
-       c.ilp_exact = v == "exact";
+       if (v != "glpk" && v != "exact") return "ilp must be exact or glpk, got '" + v + "'";
+       c.ilp_glpk = v == "glpk";
        return {};
      }},
     {"--batch-threads", "QP_BATCH_THREADS",

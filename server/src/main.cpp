@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   }
   const auto& config = outcome.config;
   spdlog::set_level(spdlog::level::from_str(config.log_level));
-  qp::set_ilp_method(config.ilp_exact ? qp::IlpMethod::kExact : qp::IlpMethod::kGlpk);
+  qp::set_ilp_method(config.ilp_glpk ? qp::IlpMethod::kGlpk : qp::IlpMethod::kExact);
 
   // SIGTERM/SIGINT are taken by sigwait on a normal thread, which stops the server; the
   // mask is set before any thread starts so that every thread inherits it.

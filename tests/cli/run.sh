@@ -128,4 +128,16 @@ check "--geometry with another value is refused" test "$(jq -r .error.code "$tmp
 echo '{"sides":[4,4,4,4],"geometry":"fast"}' | "$bin" quadrangulate >/dev/null 2>"$tmp/err"
 check "a body's other geometry is a 400 invalid_field" test "$(jq -r .error.field "$tmp/err")" = "geometry"
 
+# --ilp: GLPK for every program gives the same answers as the exact solver first (the default).
+for a in 1 4 7 11; do for b in 2 5 9; do for rest in "" "6" "3 8" "2 7 5"; do
+  sum=$((a + b)); for r in $rest; do sum=$((sum + r)); done
+  echo "$a $b $rest $((sum % 2 == 0 ? 2 : 3))"
+done; done; done >"$tmp/ilp_inputs.txt"
+"$bin" batch <"$tmp/ilp_inputs.txt" >"$tmp/ilp_exact.json" 2>/dev/null
+"$bin" batch --ilp glpk <"$tmp/ilp_inputs.txt" >"$tmp/ilp_glpk.json" 2>/dev/null
+check "--ilp glpk: every batch answer as by default" cmp -s "$tmp/ilp_exact.json" "$tmp/ilp_glpk.json"
+check "--ilp glpk: the batch answered every line" test "$(grep -c '"mesh"' "$tmp/ilp_glpk.json")" = "48"
+"$bin" 8 6 4 10 --ilp cplex >/dev/null 2>"$tmp/err"
+check "--ilp with another value is refused" test "$(jq -r .error.code "$tmp/err")" = "invalid_field"
+
 finish

@@ -19,11 +19,11 @@ namespace {
 
 using Program = qp::IntegerProgram;
 
-// Every equality test runs with both methods; the process default (kGlpk) is restored after.
+// Every equality test runs with both methods; the process default (kExact) is restored after.
 class IlpMethods : public ::testing::TestWithParam<qp::IlpMethod> {
  protected:
   void SetUp() override { qp::set_ilp_method(GetParam()); }
-  void TearDown() override { qp::set_ilp_method(qp::IlpMethod::kGlpk); }
+  void TearDown() override { qp::set_ilp_method(qp::IlpMethod::kExact); }
   bool exact() const { return GetParam() == qp::IlpMethod::kExact; }
 };
 
@@ -218,8 +218,8 @@ void random_default_selections(int& count) {
   }
 }
 
-TEST(Ilp, most_default_selections_need_no_glpk_with_the_exact_method) {
-  qp::set_ilp_method(qp::IlpMethod::kExact);
+TEST(Ilp, most_default_selections_need_no_glpk_by_default) {
+  ASSERT_EQ(qp::ilp_method(), qp::IlpMethod::kExact);
   const auto before = qp::ilp_counters();
   int selections = 0;
   ASSERT_NO_FATAL_FAILURE(random_default_selections(selections));
@@ -229,15 +229,15 @@ TEST(Ilp, most_default_selections_need_no_glpk_with_the_exact_method) {
   // Ties (several optimal parameter vectors) still go to GLPK; they are a small minority.
   EXPECT_GT(exact, 8 * glpk);
   EXPECT_GT(glpk, 0);
-  qp::set_ilp_method(qp::IlpMethod::kGlpk);
 }
 
-TEST(Ilp, every_default_selection_program_goes_to_glpk_by_default) {
-  ASSERT_EQ(qp::ilp_method(), qp::IlpMethod::kGlpk);
+TEST(Ilp, every_default_selection_program_goes_to_glpk_with_the_glpk_method) {
+  qp::set_ilp_method(qp::IlpMethod::kGlpk);
   const auto before = qp::ilp_counters();
   int selections = 0;
   ASSERT_NO_FATAL_FAILURE(random_default_selections(selections));
   const auto after = qp::ilp_counters();
+  qp::set_ilp_method(qp::IlpMethod::kExact);
   EXPECT_EQ(after.exact, before.exact);
   EXPECT_GE(after.glpk - before.glpk, selections);  // at least one program each, all GLPK's
 }

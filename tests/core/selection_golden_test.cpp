@@ -19,10 +19,10 @@ void expect_golden_answers();
 
 TEST(SelectionGolden, answers_equal_the_recorded_ones) { expect_golden_answers(); }
 
-TEST(SelectionGolden, answers_equal_the_recorded_ones_with_the_exact_method) {
-  qp::set_ilp_method(qp::IlpMethod::kExact);
-  expect_golden_answers();
+TEST(SelectionGolden, answers_equal_the_recorded_ones_with_glpk_for_every_program) {
   qp::set_ilp_method(qp::IlpMethod::kGlpk);
+  expect_golden_answers();
+  qp::set_ilp_method(qp::IlpMethod::kExact);
 }
 
 void expect_golden_answers() {

@@ -165,15 +165,15 @@ TEST(ServerConfig, batch_threads_size_one_shared_pool) {
 
 namespace {
 
-TEST(ServerConfig, ilp_chooses_glpk_or_the_exact_solver_first) {
-  EXPECT_FALSE(parse_config({}, env({})).config.ilp_exact);
-  auto exact = parse_config({"--ilp", "exact"}, env({}));
-  ASSERT_TRUE(exact.error.empty()) << exact.error;
-  EXPECT_TRUE(exact.config.ilp_exact);
-  auto from_env = parse_config({}, env({{"QP_ILP", "exact"}}));
+TEST(ServerConfig, ilp_chooses_the_exact_solver_first_or_glpk) {
+  EXPECT_FALSE(parse_config({}, env({})).config.ilp_glpk);
+  auto glpk = parse_config({"--ilp", "glpk"}, env({}));
+  ASSERT_TRUE(glpk.error.empty()) << glpk.error;
+  EXPECT_TRUE(glpk.config.ilp_glpk);
+  auto from_env = parse_config({}, env({{"QP_ILP", "glpk"}}));
   ASSERT_TRUE(from_env.error.empty()) << from_env.error;
-  EXPECT_TRUE(from_env.config.ilp_exact);
-  EXPECT_FALSE(parse_config({"--ilp", "glpk"}, env({{"QP_ILP", "exact"}})).config.ilp_exact);
+  EXPECT_TRUE(from_env.config.ilp_glpk);
+  EXPECT_FALSE(parse_config({"--ilp", "exact"}, env({{"QP_ILP", "glpk"}})).config.ilp_glpk);
   EXPECT_NE(parse_config({"--ilp", "cplex"}, env({})).error.find("ilp"), std::string::npos);
 }
 

@@ -192,7 +192,8 @@ Result<PatternChoice> adjust(const std::vector<int>& sides, const PatternChoice&
   } else {
     ip.upper[k] = cur[k] - 1;
   }
-  auto sol = solve_integer_program(ip);
+  // A min-L1 program (N + 2M rows): GLPK is its solver of record.
+  auto sol = solve_integer_program_glpk(ip);
   if (!sol) {
     return make_error(ErrorCode::kAdjustmentInfeasible,
                       "no parameter values for these sides let " + p->data.parameters[k] +

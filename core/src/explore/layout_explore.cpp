@@ -344,7 +344,8 @@ Result<DecompositionLayout> adjust(const std::vector<int>& sides, const Decompos
                       variable + " is already at its " + (up ? "largest" : "smallest") + " value",
                       "variable");
   }
-  auto sol = solve_integer_program(program(md, k, direction, true));
+  // The min-L1 program: GLPK is its solver of record.
+  auto sol = solve_integer_program_glpk(program(md, k, direction, true));
   if (!sol) {
     return make_error(
         ErrorCode::kAdjustmentInfeasible,

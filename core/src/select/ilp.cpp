@@ -1,11 +1,11 @@
-// The ILP layer. By default (IlpMethod::kGlpk) every program goes to GLPK's glp_intopt
-// (presolver on, terminal output off) on a problem built for it. With IlpMethod::kExact the
-// exact solver of exact_ilp.h is asked first: when it proves the optimum unique (or the
-// program infeasible) that is the answer, the one GLPK would return too, since an optimal
-// solver has no other choice; ties, and whatever it cannot prove, go to glp_intopt on the
+// The ILP layer. By default (IlpMethod::kExact) the exact solver of exact_ilp.h is asked
+// first: when it proves the optimum unique (or the program infeasible) that is the answer, the
+// one GLPK would return too, since an optimal solver has no other choice; ties, and whatever
+// it cannot prove, go to GLPK's glp_intopt (presolver on, terminal output off) on the
 // thread's problem object of that program structure (matrix, relations, objective built once
 // per thread, only the bounds rewritten per query: the same data as a fresh problem's, so the
-// same answer).
+// same answer). With IlpMethod::kGlpk every program goes to glp_intopt on a problem built for
+// it.
 #include "qp/core/select/ilp.h"
 
 #include <glpk.h>
@@ -62,7 +62,7 @@ GlpkThreadState& glpk_state() {
   return state;
 }
 
-std::atomic<IlpMethod> g_method{IlpMethod::kGlpk};
+std::atomic<IlpMethod> g_method{IlpMethod::kExact};
 
 // Structure of a program for GLPK: sizes, sense, objective (bit patterns) and every row's
 // relation and coefficients. Right-hand sides and bounds are not part of it.

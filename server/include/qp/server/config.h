@@ -33,9 +33,9 @@ struct ServerConfig {
   std::chrono::milliseconds write_timeout{5000};
   std::chrono::milliseconds keep_alive_timeout{5000};
   std::size_t keep_alive_max = 100;  ///< requests on one connection before it is closed
-  /// The integer programs: GLPK for every one (default), or the exact solver first where it
-  /// proves the optimum unique (same answers, faster selection; qp/core/select/ilp.h).
-  bool ilp_exact = false;
+  /// The integer programs: the exact solver first where it proves the optimum, GLPK for the
+  /// rest (default), or GLPK for every one (same answers; qp/core/select/ilp.h).
+  bool ilp_glpk = false;
   std::string log_level = "info";         ///< spdlog level name
   std::string static_dir;                 ///< web editor files; empty = none
   std::vector<std::string> cors_origins;  ///< allowed origins; "*" = any; empty = no CORS

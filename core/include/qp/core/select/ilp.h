@@ -1,10 +1,10 @@
 #pragma once
 // Small integer linear programs, solved with GLPK. This is the only seam to GLPK: no other
-// file includes glpk.h. By default GLPK answers every program (IlpMethod::kGlpk, glp_intopt on
-// a freshly built problem); IlpMethod::kExact first tries an exact solver of our own, which
-// answers without GLPK where a certificate proves the optimum unique (or the program
+// file includes glpk.h. By default (IlpMethod::kExact) an exact solver of our own is asked
+// first and answers without GLPK where a certificate proves the optimum unique (or the program
 // infeasible): the answer GLPK gives, since an optimal solver has no other choice
-// (core/src/select/exact_ilp.h).
+// (core/src/select/exact_ilp.h); every program it cannot certify goes to GLPK.
+// IlpMethod::kGlpk has glp_intopt answer every program, on a freshly built problem.
 
 #include <optional>
 #include <utility>
@@ -31,11 +31,11 @@ struct IntegerProgram {
 
 /// How solve_integer_program and integer_range answer (process-wide; set it at start-up).
 enum class IlpMethod {
+  /// The default: the exact solver first (exact_ilp.h), glp_intopt where it cannot prove the
+  /// optimum unique. The same answers as kGlpk; about 10x faster selection (bench/README.md).
+  kExact,
   /// GLPK's glp_intopt (presolver on) for every program, on a problem built for it.
   kGlpk,
-  /// The exact solver first (exact_ilp.h), glp_intopt where it cannot prove the optimum
-  /// unique. The same answers; about 10x faster selection (bench/README.md).
-  kExact,
 };
 void set_ilp_method(IlpMethod method);
 IlpMethod ilp_method();
@@ -47,8 +47,9 @@ IlpMethod ilp_method();
 /// failure other than infeasibility (a bug: our programs are small and bounded). Thread-safe.
 std::optional<std::vector<long long>> solve_integer_program(const IntegerProgram& ip);
 
-/// As solve_integer_program, but always by glp_intopt on a freshly built problem: the
-/// reference the faster path is tested against.
+/// As solve_integer_program, but always by glp_intopt on a freshly built problem, whatever the
+/// method: the reference the faster path is tested against, and the solver of the min-L1
+/// adjust programs (larger than the exact solver takes; GLPK is their solver of record).
 std::optional<std::vector<long long>> solve_integer_program_glpk(const IntegerProgram& ip);
 
 /// How far solve_integer_program_within may stop short of a proven optimum.
