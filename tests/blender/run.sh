@@ -40,9 +40,19 @@ blender_rc=$?
 grep -E '^(FAIL|FIGURE|Traceback|  File|[A-Za-z]+Error|\|)|passed, ' "$tmp/blender.log" || true
 if [ "$blender_rc" -ne 0 ] && ! grep -q ' passed, ' "$tmp/blender.log"; then tail -20 "$tmp/blender.log"; fi
 
+# Registered by a script (import, register()), in a Blender of its own: no add-on entry.
+QUADPATCH_URL="$url" timeout 120 blender -b --factory-startup -noaudio --python-exit-code 1 \
+  --python "$root/tests/blender/register_test.py" -- --addons "$root/clients/blender" \
+  --dead-url "$dead_url" >"$tmp/register.log" 2>&1
+register_rc=$?
+grep -E '^(FAIL|Traceback|  File|[A-Za-z]+Error)|passed, ' "$tmp/register.log" || true
+if [ "$register_rc" -ne 0 ] && ! grep -q ' passed, ' "$tmp/register.log"; then
+  tail -20 "$tmp/register.log"
+fi
+
 passed=0
 failed=0
-for log in "$tmp/client.log" "$tmp/blender.log"; do
+for log in "$tmp/client.log" "$tmp/blender.log" "$tmp/register.log"; do
   line=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' "$log" | tail -1)
   if [ -z "$line" ]; then
     failed=$((failed + 1))
@@ -54,6 +64,7 @@ for log in "$tmp/client.log" "$tmp/blender.log"; do
 done
 [ "$client_rc" -eq 0 ] || [ "$failed" -gt 0 ] || failed=1
 [ "$blender_rc" -eq 0 ] || [ "$failed" -gt 0 ] || failed=1
+[ "$register_rc" -eq 0 ] || [ "$failed" -gt 0 ] || failed=1
 echo "tests/blender wall time: $((($(date +%s%N) - started) / 1000000)) ms after the server started"
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

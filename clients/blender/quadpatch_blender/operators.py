@@ -10,13 +10,33 @@ from . import fill
 from . import geometry as geo
 from . import quadpatch_client as qpc
 
+DEFAULT_TIMEOUT = 10.0  # seconds; the preferences' default
+
 # Variable names of the last layout, for the redo panel's search (the panel cannot ask the
 # server while it draws).
 _last_variables = []
 
 
+class DefaultPreferences:
+    """The preferences' defaults, for an add-on registered by a script (`import
+    quadpatch_blender; quadpatch_blender.register()`): Blender then lists no add-on entry for
+    it, so there are no stored preferences. The URL is read from $QUADPATCH_URL at each call."""
+
+    stored = False
+
+    @property
+    def server_url(self):
+        return qpc.default_url()
+
+    timeout = DEFAULT_TIMEOUT
+
+
 def preferences(context):
-    return context.preferences.addons[__package__].preferences
+    """The add-on's preferences, or DefaultPreferences when it was not enabled through
+    Blender's add-on list."""
+    addon = context.preferences.addons.get(__package__)
+    prefs = getattr(addon, "preferences", None)
+    return prefs if prefs is not None else DefaultPreferences()
 
 
 def client_for(context):

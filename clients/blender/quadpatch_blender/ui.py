@@ -2,6 +2,7 @@
 
 import bpy
 
+from . import operators
 from . import quadpatch_client as qpc
 
 
@@ -13,7 +14,8 @@ class QuadpatchPreferences(bpy.types.AddonPreferences):
         description="Base URL of the quadpatch server (default: $QUADPATCH_URL when set, else "
         "http://127.0.0.1:8080)")
     timeout: bpy.props.FloatProperty(
-        name="Timeout", default=10.0, min=0.1, max=600.0, unit='TIME_ABSOLUTE',
+        name="Timeout", default=operators.DEFAULT_TIMEOUT, min=0.1, max=600.0,
+        unit='TIME_ABSOLUTE',
         description="Seconds to wait for the server before giving up")
 
     def draw(self, context):
@@ -55,8 +57,11 @@ class VIEW3D_PT_quadpatch(bpy.types.Panel):
 
     def draw(self, context):
         layout = self.layout
-        prefs = context.preferences.addons[__package__].preferences
-        layout.prop(prefs, "server_url", text="Server")
+        prefs = operators.preferences(context)
+        if getattr(prefs, "stored", True):
+            layout.prop(prefs, "server_url", text="Server")
+        else:  # registered by a script: no stored preferences to edit
+            layout.label(text=f"Server: {prefs.server_url} ($QUADPATCH_URL)")
         row = layout.row(align=True)
         row.operator("mesh.quadpatch_fill", icon='MOD_REMESH')
         row.operator("quadpatch.check_server", text="", icon='URL')
