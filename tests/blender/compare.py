@@ -1,33 +1,121 @@
-"""Grid Fill and quadpatch side by side on the test holes (tests/blender/run.sh --docs DIR).
+"""Grid Fill and quadpatch Fill side by side, hole by hole, both with their default options.
 
-Runs inside the Blender process of fill_test.py (`t` is that module: its builders and
-helpers). For every hole and both fills: faces, irregular vertices, minimum and mean corner
-scaled Jacobian (3D, against each face's own normal), the largest distance from the sphere
-where there is one, and the operator's wall time; one SVG top view per fill (the hole seen
-along its loop's normal) into DIR, and the markdown table on stdout.
+Runs inside the Blender process of fill_test.py: `run(check, figure, docs=None, hold=False)`.
+Every hole of holes.COMPARISON (an outline with two rings of quads around it) and of
+docs/blender.md's own objects is filled once by Grid Fill (`bpy.ops.mesh.fill_grid()`) and
+once by the add-on, and both fills are measured by the same rule:
+
+- irregular: new interior vertices of valence other than 4, plus loop vertices whose new faces
+  split the hole's angle there badly: no face, or |angle / faces - 90 degrees| > 45 degrees,
+  the angle measured in the loop's best-fit plane (Newell's normal);
+- min SJ: the smallest scaled Jacobian over all quad corners, (e1 x e2) . n / (|e1| |e2|)
+  against the quad's own Newell normal n, as the service's quality block; mean SJ: the mean
+  over the quads of their smallest corner.
+
+It prints the markdown table of docs/blender.md (stdout, lines starting with "|"); with `docs`
+it also writes one SVG top view per fill there. With `hold`, each hole checks that the add-on's
+fill is at least as good as Grid Fill's (irregular no more, min SJ at least Grid Fill's - 0.05;
+a hole Grid Fill refuses counts as won when the add-on fills it) and that it is better on most.
 """
 
 import math
 import os
+import sys
 import tempfile
 import time
 
 import bmesh
 import bpy
+from mathutils import Vector
 
-from quadpatch_blender import geometry as geo
+import holes
+
+SJ_SLACK = 0.05
+
+
+# -- the scene -----------------------------------------------------------------------------
+
+
+def clear_scene():
+    if bpy.context.object and bpy.context.object.mode != 'OBJECT':
+        bpy.ops.object.mode_set(mode='OBJECT')
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    for me in list(bpy.data.meshes):
+        bpy.data.meshes.remove(me)
+
+
+def edit_bm(obj):
+    bm = bmesh.from_edit_mesh(obj.data)
+    bm.verts.ensure_lookup_table()
+    bm.edges.ensure_lookup_table()
+    bm.faces.ensure_lookup_table()
+    return bm
+
+
+def make_object(name, bm):
+    clear_scene()
+    me = bpy.data.meshes.new(name)
+    bm.to_mesh(me)
+    bm.free()
+    obj = bpy.data.objects.new(name, me)
+    bpy.context.collection.objects.link(obj)
+    bpy.context.view_layer.objects.active = obj
+    obj.select_set(True)
+    bpy.ops.object.mode_set(mode='EDIT')
+    bpy.ops.mesh.select_mode(type='EDGE')
+    return obj
+
+
+def deselect_all(bm):
+    for seq in (bm.verts, bm.edges, bm.faces):
+        for item in seq:
+            item.select = False
+
+
+def select_loop(obj, keys):
+    """Selects the border edges whose both ends are loop vertices; returns the loop's vertex
+    indices in order."""
+    bm = edit_bm(obj)
+    deselect_all(bm)
+    edges = [e for e in bm.edges if e.is_boundary and all(holes.key(v.co) in keys
+                                                          for v in e.verts)]
+    for e in edges:
+        e.select_set(True)
+    bmesh.update_edit_mesh(obj.data)
+    return loop_order(edges)
+
+
+def loop_order(edges):
+    """The vertex indices of a closed chain of edges, in order (any start and direction)."""
+    around = {}
+    for e in edges:
+        a, b = (v.index for v in e.verts)
+        around.setdefault(a, []).append(b)
+        around.setdefault(b, []).append(a)
+    start = min(around)
+    order, prev = [start], None
+    while True:
+        cur = order[-1]
+        nxt = [v for v in around[cur] if v != prev]
+        if not nxt or nxt[0] == start or len(order) > len(around):
+            break
+        prev = cur
+        order.append(nxt[0])
+    return order
 
 
 def capture_reports(run):
     """Runs `run()` with the process's stdout captured (Blender prints operator reports there
     in background mode); returns (result, text)."""
-    import sys
     sys.stdout.flush()
     saved = os.dup(1)
     with tempfile.TemporaryFile(mode="w+b") as out:
         os.dup2(out.fileno(), 1)
         try:
             result = run()
+        except RuntimeError as e:  # an operator's error report, raised
+            result = e
         finally:
             sys.stdout.flush()
             os.dup2(saved, 1)
@@ -36,103 +124,111 @@ def capture_reports(run):
         return result, out.read().decode("utf-8", "replace")
 
 
-def loop_order(bm, loop_ids):
-    """The loop's vertices in order (any start and direction)."""
-    ids = set(loop_ids)
-    adj = {i: [] for i in ids}
-    for e in bm.edges:
-        a, b = e.verts[0].index, e.verts[1].index
-        if a in ids and b in ids and e.select:
-            adj[a].append(b)
-            adj[b].append(a)
-    start = min(ids)
-    order, prev, cur = [start], None, start
-    while True:
-        nxt = [v for v in adj[cur] if v != prev]
-        if not nxt or nxt[0] == start:
-            break
-        order.append(nxt[0])
-        prev, cur = cur, nxt[0]
-        if len(order) > len(ids):
-            break
-    return order
+# -- the measure ---------------------------------------------------------------------------
 
 
-def measure(t, obj, before, loop, seconds, sphere):
-    """Metrics of the faces added since `before`."""
-    bm = t.edit_bm(obj)
-    new = t.new_faces_of(bm, before)
-    points = [tuple(bm.verts[i].co) for i in loop]
-    normal = geo.plane_normal(points)
-    # The fill's side: new faces should face along +normal; if not, the loop ran the other way.
-    if new and sum(geo.dot(tuple(f.normal), normal) for f in new) < 0:
-        normal = geo.scale(normal, -1.0)
-        points = points[::-1]
-        loop = loop[::-1]
-    turns = geo.turning_angles(points, normal)
-    expected = {loop[i]: max(1, round((math.pi - turns[i]) / (math.pi / 2)))
-                for i in range(len(loop))}
+def newell(points):
+    n = Vector((0.0, 0.0, 0.0))
+    for i, a in enumerate(points):
+        b = points[(i + 1) % len(points)]
+        n.x += (a.y - b.y) * (a.z + b.z)
+        n.y += (a.z - b.z) * (a.x + b.x)
+        n.z += (a.x - b.x) * (a.y + b.y)
+    return n
+
+
+def hole_angles(points, normal):
+    """The hole's angle at each loop vertex (radians, in the plane orthogonal to `normal`,
+    the loop running counter-clockwise around it): pi minus the signed turn."""
+    u = normal.orthogonal().normalized()
+    v = normal.cross(u)
+    flat = [(p.dot(u), p.dot(v)) for p in points]
+    out = []
+    for i in range(len(flat)):
+        p, q, r = flat[i - 1], flat[i], flat[(i + 1) % len(flat)]
+        ax, ay = q[0] - p[0], q[1] - p[1]
+        bx, by = r[0] - q[0], r[1] - q[1]
+        out.append(math.pi - math.atan2(ax * by - ay * bx, ax * bx + ay * by))
+    return out
+
+
+def quad_corners_sj(face):
+    p = [v.co for v in face.verts]
+    n = newell(p)
+    if n.length == 0:
+        return [-1.0] * 4
+    n.normalize()
+    out = []
+    for i in range(4):
+        e1, e2 = p[(i + 1) % 4] - p[i], p[i - 1] - p[i]
+        lengths = e1.length * e2.length
+        out.append(e1.cross(e2).dot(n) / lengths if lengths > 0 else -1.0)
+    return out
+
+
+def measure(bm, loop, new):
+    """The measure of the faces `new` filling the loop (vertex indices in order)."""
+    verts = [bm.verts[i] for i in loop]
+    points = [v.co.copy() for v in verts]
+    normal = newell(points)
+    if new and sum(f.normal.dot(normal) for f in new) < 0:  # the fill's side
+        verts, points = verts[::-1], points[::-1]
+        normal = newell(points)
+    normal.normalize()
+    angles = hole_angles(points, normal)
     faces_at = {}
     for f in new:
         for v in f.verts:
             faces_at[v] = faces_at.get(v, 0) + 1
-    irregular = []
-    for v, count in faces_at.items():
-        if v.index in expected:
-            if count != expected[v.index]:
-                irregular.append((v, 4 + count - expected[v.index]))  # like valence 5 or 3
-        elif len(v.link_edges) != 4:
-            irregular.append((v, len(v.link_edges)))
-    qualities, corners = [], []
+    irregular = []  # (vertex, what: "3", "5", ... for inner vertices, "angle" on the loop)
+    for v, angle in zip(verts, angles):
+        k = faces_at.get(v, 0)
+        if k == 0 or abs(angle / k - math.pi / 2) > math.pi / 4:
+            irregular.append((v, "loop"))
+    on_loop = set(verts)
+    inner = {v for f in new for v in f.verts if v not in on_loop}
+    for v in inner:
+        if len(v.link_edges) != 4:
+            irregular.append((v, str(len(v.link_edges))))
+    worst, mins = 1.0, []
     for f in new:
-        if len(f.verts) != 4:
-            continue
-        n = f.normal
-        p = [v.co for v in f.verts]
-        worst = 1.0
-        for i in range(4):
-            e1, e2 = p[(i + 1) % 4] - p[i], p[i - 1] - p[i]
-            l = e1.length * e2.length
-            sj = e1.cross(e2).dot(n) / l if l > 0 else -1.0
-            corners.append(sj)
-            worst = min(worst, sj)
-        qualities.append(worst)
-    inner = {v for f in new for v in f.verts if v.index not in expected}
-    distance = (max((abs(v.co.length - 1.0) for v in inner), default=0.0) if sphere else None)
+        if len(f.verts) == 4:
+            sj = quad_corners_sj(f)
+            worst = min(worst, min(sj))
+            mins.append(min(sj))
     return {
         "faces": len(new),
+        "quads": sum(len(f.verts) == 4 for f in new),
         "triangles": sum(len(f.verts) == 3 for f in new),
-        "other": sum(len(f.verts) > 4 for f in new),
         "irregular": irregular,
-        "min_sj": min(corners) if corners else None,
-        "mean_sj": sum(qualities) / len(qualities) if qualities else None,
-        "distance": distance,
-        "ms": seconds * 1000.0,
+        "min_sj": worst if mins else None,
+        "mean_sj": sum(mins) / len(mins) if mins else None,
         "normal": normal,
-        "loop": loop,
-        "new": new,
-        "bm": bm,
+        "verts": verts,
+        "inner": inner,
     }
 
 
-def svg(path, title, m, old_near):
-    """A top view: the hole seen along its normal, new faces blue, old faces around grey,
-    the loop red, irregular vertices by valence (3 blue, 5 yellow, others purple)."""
-    bm, normal = m["bm"], m["normal"]
-    u, v = geo.plane_basis(normal)
-    loop_pts = [tuple(bm.verts[i].co) for i in m["loop"]]
-    centre = tuple(sum(p[d] for p in loop_pts) / len(loop_pts) for d in range(3))
-    radius = max(geo.length(geo.sub(p, centre)) for p in loop_pts)
+# -- pictures ------------------------------------------------------------------------------
 
-    def project(co):
-        d = geo.sub(tuple(co), centre)
-        return geo.dot(d, u), geo.dot(d, v)
 
-    view = radius * 1.45
+def svg(path, title, bm, m, new, old):
+    """A top view along the loop's normal: new faces blue (a triangle orange), old faces
+    grey, the loop red; irregular vertices marked: valence 3 blue, 5 yellow, other purple, a
+    loop vertex whose angle is split badly a red ring."""
+    normal = m["normal"]
+    u = normal.orthogonal().normalized()
+    v = normal.cross(u)
+    loop_pts = [x.co for x in m["verts"]]
+    centre = sum(loop_pts, Vector()) / len(loop_pts)
+    coords = [((p - centre).dot(u), (p - centre).dot(v)) for p in loop_pts]
+    span = max(max(abs(x), abs(y)) for x, y in coords)
+    view = span * 1.45
     size, margin = 420, 16
 
     def px(co):
-        x, y = project(co)
+        d = co - centre
+        x, y = d.dot(u), d.dot(v)
         return (margin + (x + view) / (2 * view) * (size - 2 * margin),
                 size - margin - (y + view) / (2 * view) * (size - 2 * margin))
 
@@ -145,104 +241,174 @@ def svg(path, title, m, old_near):
            f'<text x="{margin}" y="{size + 16}" font-family="sans-serif" font-size="11" '
            f'fill="#222">{title}</text>',
            '<g fill="#eeeeee" stroke="#a8a8a8" stroke-width="0.7">']
-    for f in old_near(bm, centre, normal, radius * 1.6):
-        out.append(f'<polygon points="{poly(f)}"/>')
+    reach = span * 2.2
+    for f in old:
+        c = f.calc_center_median()
+        if (c - centre).length < reach and f.normal.dot(normal) > 0.05:
+            out.append(f'<polygon points="{poly(f)}"/>')
     out.append('</g><g fill="#dfe8f5" stroke="#33415c" stroke-width="0.9" '
                'stroke-linejoin="round">')
-    for f in m["new"]:
-        fill = ' fill="#f6b26b"' if len(f.verts) == 3 else ""
-        out.append(f'<polygon points="{poly(f)}"{fill}/>')
+    for f in new:
+        colour = ' fill="#f6b26b"' if len(f.verts) == 3 else ""
+        out.append(f'<polygon points="{poly(f)}"{colour}/>')
     out.append('</g>')
     loop_px = " ".join(f"{x:.1f},{y:.1f}" for x, y in (px(p) for p in loop_pts))
     out.append(f'<polygon points="{loop_px}" fill="none" stroke="#d7263d" stroke-width="1.6"/>')
-    colours = {3: "#2f6fdf", 5: "#f2c400"}
-    for vert, valence in m["irregular"]:
+    colours = {"3": "#2f6fdf", "5": "#f2c400"}
+    for vert, what in m["irregular"]:
         x, y = px(vert.co)
-        out.append(f'<circle cx="{x:.1f}" cy="{y:.1f}" r="4" stroke="#000" stroke-width="0.7" '
-                   f'fill="{colours.get(valence, "#9b30d9")}"/>')
+        if what == "loop":
+            out.append(f'<circle cx="{x:.1f}" cy="{y:.1f}" r="5" fill="none" '
+                       'stroke="#d7263d" stroke-width="1.8"/>')
+        else:
+            out.append(f'<circle cx="{x:.1f}" cy="{y:.1f}" r="4" stroke="#000" '
+                       f'stroke-width="0.7" fill="{colours.get(what, "#9b30d9")}"/>')
     out.append("</svg>")
     with open(path, "w") as fh:
         fh.write("\n".join(out) + "\n")
 
 
-def old_faces_near(before):
-    def pick(bm, centre, normal, reach):
-        out = []
-        for f in bm.faces:
-            if tuple(vv.index for vv in f.verts) not in before.old_faces:
-                continue
-            c = tuple(f.calc_center_median())
-            if geo.length(geo.sub(c, centre)) < reach and geo.dot(tuple(f.normal), normal) > 0.05:
-                out.append(f)
-        return out
-    return pick
+# -- the holes -----------------------------------------------------------------------------
 
 
-def run(docs, t, check, figure):
-    os.makedirs(docs, exist_ok=True)
-    cases = [
-        ("sphere", "UV sphere, cap of 2 rings deleted (32 edges)", t.uv_sphere, True, {}),
-        ("sphere3", "UV sphere, cap of 3 rings deleted (32 edges)",
-         lambda: t.uv_sphere(cap_rings=3), True, {}),
-        ("suzanne", "Suzanne, 13 faces on the head deleted (20 edges)", t.suzanne, False, {}),
-        ("hexagon", "grid, 6-sided hole (24 edges)", lambda: t.polygon_hole(6, 6), False, {}),
-        ("octagon", "grid, 8-sided hole (24 edges)", lambda: t.polygon_hole(8, 6), False, {}),
-        ("hendecagon", "grid, 11-sided hole (32 edges)",
-         lambda: t.polygon_hole(11, 8, sides=[3] * 10 + [2]), False, {}),
-        ("square", "grid, 10 x 10 hole (40 edges)", lambda: t.grid_hole(10, 10, grid=30), False,
-         {}),
-        ("cylinder", "cylinder, end cap removed (32 edges)", t.cylinder, False, {}),
-        ("ngon", "grid, 14-sided N-gon", t.ngon_grid, False, {}),
-        ("odd", "UV sphere (31 segments), cap removed (31 edges)", lambda: t.uv_sphere(31), True,
-         {"odd": 'TRIANGLE'}),
+def docs_holes():
+    """docs/blender.md's holes on whole objects: (name, title, kind, builder, how), how being
+    'loop' (select the hole's border) or 'ngon' (select the face; Grid Fill gets its border
+    after the face is deleted)."""
+    return [
+        ("sphere", "UV sphere, cap of 2 rings deleted", "curved", holes.uv_sphere, "loop"),
+        ("sphere3", "UV sphere, cap of 3 rings deleted", "curved",
+         lambda: holes.uv_sphere(cap_rings=3), "loop"),
+        ("suzanne", "Suzanne, 13 faces on the head deleted", "curved", holes.suzanne, "loop"),
+        ("hexagon", "grid, 6-sided hole", "near-regular", lambda: holes.polygon_hole(6, 6),
+         "loop"),
+        ("octagon", "grid, 8-sided hole", "near-regular", lambda: holes.polygon_hole(8, 6),
+         "loop"),
+        ("hendecagon", "grid, 11-sided hole", "many-sided",
+         lambda: holes.polygon_hole(11, 8, sides=[3] * 10 + [2]), "loop"),
+        ("square", "grid, 10 x 10 hole", "rectangle",
+         lambda: holes.grid_hole(10, 10, grid=30), "loop"),
+        ("cylinder", "cylinder, end cap removed", "round", holes.cylinder, "loop"),
+        ("ngon", "grid, 14-sided N-gon face", "rectangle", lambda: (holes.ngon_grid(), None),
+         "ngon"),
     ]
+
+
+def all_holes():
+    return ([(n, t, k, b, "loop") for n, t, k, b in holes.COMPARISON] + docs_holes())
+
+
+def prepare(name, build, how, method):
+    """The object with its hole selected for `method`; returns (obj, loop indices)."""
+    bm, keys = build()
+    obj = make_object(name, bm)
+    if how == "ngon":
+        bm = edit_bm(obj)
+        deselect_all(bm)
+        big = max(bm.faces, key=lambda f: len(f.verts))
+        ring = {holes.key(v.co) for v in big.verts}
+        if method == "quadpatch":
+            big.select_set(True)
+            loop = loop_order(list(big.edges))
+            bmesh.update_edit_mesh(obj.data)
+            return obj, loop
+        bmesh.ops.delete(bm, geom=[big], context='FACES_ONLY')
+        bmesh.update_edit_mesh(obj.data)
+        return obj, select_loop(obj, ring)
+    return obj, select_loop(obj, keys)
+
+
+def fill_once(name, build, how, method):
+    obj, loop = prepare(name, build, how, method)
+    bm = edit_bm(obj)
+    old = {tuple(v.index for v in f.verts) for f in bm.faces}
+    started = time.perf_counter()
+    op = bpy.ops.mesh.fill_grid if method == "grid" else bpy.ops.mesh.quadpatch_fill
+    result, text = capture_reports(op)
+    seconds = time.perf_counter() - started
+    bm = edit_bm(obj)
+    new = [f for f in bm.faces if tuple(v.index for v in f.verts) not in old]
+    reason = " ".join(line.split(":", 1)[-1].strip() for line in text.splitlines()
+                      if line.startswith(("Error", "Warning")))
+    if isinstance(result, Exception) and not reason:
+        reason = str(result).split("\n")[0]
+    m = measure(bm, loop, new) if new else None
+    if m:
+        m["ms"] = seconds * 1000.0
+        m["old"] = [f for f in bm.faces if f not in set(new)]
+        m["new"] = new
+        m["bm"] = bm
+    last = bpy.context.window_manager.quadpatch_last
+    chosen = len(last.sides.split(",")) if method == "quadpatch" and m and last.sides else None
+    return {"m": m, "reason": reason, "sides": chosen,
+            "score": getattr(last, "score", "") if method == "quadpatch" else ""}
+
+
+def verdict(grid, qp):
+    """'better', 'as good' or 'worse' for the add-on against Grid Fill (see the module)."""
+    if qp["m"] is None:
+        return "worse"
+    if grid["m"] is None:
+        return "better"
+    g, q = grid["m"], qp["m"]
+    gi, qi = len(g["irregular"]), len(q["irregular"])
+    gs, qs = g["min_sj"] or -1.0, q["min_sj"] or -1.0
+    if qi > gi or qs < gs - SJ_SLACK:
+        return "worse"
+    if qi < gi or qs > gs + SJ_SLACK:
+        return "better"
+    return "as good"
+
+
+def cell(r):
+    m = r["m"]
+    if m is None:
+        return "refused"
+    tri = f" (+{m['triangles']} tri)" if m["triangles"] else ""
+    return f"{m['quads']}{tri} / {len(m['irregular'])} / {m['min_sj']:.2f}"
+
+
+def run(check, figure, docs=None, hold=False):
+    if docs:
+        os.makedirs(docs, exist_ok=True)
     rows = []
-    for key, title, build, sphere, props in cases:
+    for name, title, kind, build, how in all_holes():
+        out = {}
         for method in ("grid", "quadpatch"):
-            obj = t.make_object(key, build())
-            if key == "ngon":
-                t.select_ngon(obj)
-                if method == "grid":  # Grid Fill fills loops: remove the face, keep its border
-                    bm = t.edit_bm(obj)
-                    face = [f for f in bm.faces if f.select][0]
-                    bmesh.ops.delete(bm, geom=[face], context='FACES_ONLY')
-                    bmesh.update_edit_mesh(obj.data)
-                    t.select_edges(obj, lambda e: e.is_boundary and all(
-                        -2 - 1e-6 <= vv.co.x <= 2 + 1e-6 and -1 - 1e-6 <= vv.co.y <= 2 + 1e-6
-                        for vv in e.verts))
-            else:
-                t.select_boundary(obj)
-            before = t.Before(obj)
-            loop = loop_order(t.edit_bm(obj), list(before.loop))
-            start = time.perf_counter()
-            if method == "grid":
-                result, text = capture_reports(lambda: bpy.ops.mesh.fill_grid())
-            else:
-                result, text = capture_reports(lambda: t.fill(**props))
-            seconds = time.perf_counter() - start
-            m = measure(t, obj, before, loop, seconds, sphere)
-            refused = m["faces"] == 0
-            reason = " ".join(line.split(":", 1)[-1].strip() for line in text.splitlines()
-                              if line.startswith(("Info", "Error", "Warning")))
-            if method == "quadpatch":
-                check(f"docs {key}: quadpatch filled", not refused, reason)
-            name = f"{key}-{method}.svg"
-            if not refused:
+            r = fill_once(name, build, how, method)
+            out[method] = r
+            if docs and r["m"]:
                 label = "Grid Fill" if method == "grid" else "quadpatch"
-                svg(os.path.join(docs, name), f"{label}: {title}", m, old_faces_near(before))
-            rows.append((key, title, method, refused, reason, m, name))
-    lines = ["| hole | fill | faces | irregular | min SJ | mean SJ | sphere dist. | time | view |",
-             "|---|---|---|---|---|---|---|---|---|"]
-    for key, title, method, refused, reason, m, name in rows:
-        label = "Grid Fill" if method == "grid" else "quadpatch"
-        if refused:
-            lines.append(f"| {title} | {label} | refused: {reason or 'no faces'} | | | | | "
-                         f"{m['ms']:.1f} ms | |")
-            continue
-        faces = str(m["faces"]) + (f" ({m['triangles']} tri)" if m["triangles"] else "")
-        dist = f"{m['distance'] * 100:.2f} %" if m["distance"] is not None else ""
-        lines.append(f"| {title} | {label} | {faces} | {len(m['irregular'])} | "
-                     f"{m['min_sj']:.2f} | {m['mean_sj']:.2f} | {dist} | {m['ms']:.1f} ms | "
-                     f"[svg](blender/{name}) |")
+                file = os.path.join(docs, f"{name}-{method}.svg")
+                svg(file, f"{label}: {title}", r["m"]["bm"], r["m"], r["m"]["new"], r["m"]["old"])
+            if r["m"]:  # the bmesh goes with the object
+                r["edges"] = len(r["m"]["verts"])
+                for k in ("bm", "new", "old", "verts", "inner", "normal"):
+                    r["m"].pop(k, None)
+        edges = out["quadpatch"].get("edges") or out["grid"].get("edges") or 0
+        v = verdict(out["grid"], out["quadpatch"])
+        rows.append((name, title, kind, edges, out["grid"], out["quadpatch"], v))
+        check(f"compare {name}: the add-on fills it", out["quadpatch"]["m"] is not None,
+              out["quadpatch"]["reason"])
+        if hold:
+            check(f"compare {name}: the add-on's fill at least as good as Grid Fill's "
+                  "(irregular no more, min SJ at least Grid Fill's - 0.05)", v != "worse",
+                  f"Grid Fill {cell(out['grid'])}, quadpatch {cell(out['quadpatch'])}")
+    better = sum(r[6] == "better" for r in rows)
+    if hold:
+        check("compare: the add-on's fill better than Grid Fill's on most holes",
+              better > len(rows) / 2, f"{better} of {len(rows)}")
+    lines = ["| hole | kind | edges | Grid Fill quads / irregular / min SJ | "
+             "quadpatch quads / irregular / min SJ | N | verdict | views |",
+             "|---|---|---|---|---|---|---|---|"]
+    for name, title, kind, edges, grid, qp, v in rows:
+        views = " ".join(f"[{label}](blender/{name}-{method}.svg)"
+                         for method, label, r in (("grid", "grid", grid), ("quadpatch", "qp", qp))
+                         if r["m"])
+        lines.append(f"| {title} | {kind} | {edges} | {cell(grid)} | {cell(qp)} | "
+                     f"{qp['sides'] or ''} | {v} | {views} |")
     print("\n".join(lines))
-    figure("docs", f"{len(rows)} fills compared (the table above), views in {docs}")
+    worse = sum(r[6] == "worse" for r in rows)
+    figure("compare", f"{len(rows)} holes: the add-on better on {better}, as good on "
+           f"{len(rows) - better - worse}, worse on {worse}")
+    return rows

@@ -6,9 +6,9 @@ Run by tests/blender/run.sh:
 
 Enables the add-on from the tree (DIR holds quadpatch_blender/), fills real holes and checks
 each result; prints one line per check and "N passed, N failed". --zip also installs the
-add-on from that zip into the user scripts folder and fills with it. --docs DIR also runs
-Grid Fill on the same holes and writes the side-by-side table (markdown) and one SVG top view
-per fill into DIR.
+add-on from that zip into the user scripts folder and fills with it. Then compare.py fills
+every hole of holes.py once with Grid Fill and once with the add-on and prints the table;
+--docs DIR also writes one SVG top view per fill into DIR.
 """
 
 import argparse
@@ -34,9 +34,11 @@ parser.add_argument("--docs")
 args = parser.parse_args(argv)
 
 sys.path.insert(0, args.addons)
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # compare.py
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # holes.py, compare.py
 addon_utils.enable("quadpatch_blender", default_set=True, handle_error=None)
 from quadpatch_blender import geometry as geo  # noqa: E402
+from holes import (cylinder, grid_hole, key, l_hole, ngon_grid, polygon_hole,  # noqa: E402
+                   suzanne, uv_sphere)
 
 ADDON = "quadpatch_blender"
 passed = 0
@@ -117,117 +119,6 @@ def select_edges(obj, edge_test):
 def select_boundary(obj):
     """Selects the border edges of the object's hole."""
     select_edges(obj, lambda e: e.is_boundary and all(key(v.co) in hole_keys for v in e.verts))
-
-
-def key(co):
-    return tuple(round(c, 5) for c in co)
-
-
-def with_hole(bm, faces):
-    """Deletes `faces` as Delete > Faces does (with the edges and vertices only they use) and
-    returns (bm, keys of the hole's loop vertices): the border of the deleted region."""
-    region = set(faces)
-    keys = {key(v.co) for f in region for e in f.edges
-            if sum(g in region for g in e.link_faces) == 1 for v in e.verts}
-    bmesh.ops.delete(bm, geom=list(region), context='FACES')
-    return bm, keys
-
-
-def uv_sphere(segments=32, rings=16, cap_rings=2):
-    """A unit UV sphere with the top `cap_rings` rings of faces deleted."""
-    bm = bmesh.new()
-    bmesh.ops.create_uvsphere(bm, u_segments=segments, v_segments=rings, radius=1.0)
-    limit = math.cos(math.pi * cap_rings / rings) - 1e-6
-    return with_hole(bm, [f for f in bm.faces if all(v.co.z >= limit for v in f.verts)])
-
-
-def suzanne():
-    """Suzanne with the 13 faces within two rings of face 313 deleted (top of the head, left):
-    a non-planar (height range a third of its width), non-convex (8 notches) loop of 20
-    edges that projects to a simple polygon on its best-fit plane."""
-    bm = bmesh.new()
-    bmesh.ops.create_monkey(bm)
-    bm.faces.ensure_lookup_table()
-    region = {bm.faces[313]}
-    front = set(region)
-    for _ in range(2):
-        front = {g for f in front for e in f.edges for g in e.link_faces} - region
-        region |= front
-    return with_hole(bm, region)
-
-
-def polygon_hole(corners, cells=6, grid=16, sides=None):
-    """A planar grid with a hole whose border is a regular polygon with `corners` corners: a
-    block of cells x cells faces is deleted, its border vertices are moved onto the polygon
-    (`sides` edges per side, in order), and the grid around is relaxed so no face folds."""
-    bm = bmesh.new()
-    bmesh.ops.create_grid(bm, x_segments=grid, y_segments=grid, size=grid / 2)
-    half = cells / 2
-    bm, _ = with_hole(bm, [f for f in bm.faces if all(
-        abs(v.co.x) <= half + 1e-6 and abs(v.co.y) <= half + 1e-6 for v in f.verts)])
-    loop = [v for v in bm.verts if max(abs(v.co.x), abs(v.co.y)) <= half + 1e-6]
-    loop.sort(key=lambda v: math.atan2(v.co.y, v.co.x) % (2 * math.pi))
-    n = len(loop)
-    sides = sides or [n // corners] * corners
-    assert sum(sides) == n, (sides, n)
-    radius = half * 1.12
-    at = 0
-    for k, count in enumerate(sides):
-        a = 2 * math.pi * k / corners
-        b = 2 * math.pi * (k + 1) / corners
-        pa = (radius * math.cos(a), radius * math.sin(a))
-        pb = (radius * math.cos(b), radius * math.sin(b))
-        for j in range(count):
-            t = j / count
-            loop[at].co.x = pa[0] + t * (pb[0] - pa[0])
-            loop[at].co.y = pa[1] + t * (pb[1] - pa[1])
-            at += 1
-    fixed = set(loop) | {v for v in bm.verts if v.is_boundary}
-    free = [v for v in bm.verts if v not in fixed]
-    for _ in range(30):
-        bmesh.ops.smooth_vert(bm, verts=free, factor=0.5, use_axis_x=True, use_axis_y=True)
-    return bm, {key(v.co) for v in loop}
-
-
-def grid_hole(cells_x, cells_y, grid=24):
-    """A planar grid with a cells_x x cells_y block of faces deleted in its middle."""
-    bm = bmesh.new()
-    bmesh.ops.create_grid(bm, x_segments=grid, y_segments=grid, size=grid / 2)
-    return with_hole(bm, [f for f in bm.faces if all(
-        abs(v.co.x) <= cells_x / 2 + 1e-6 and abs(v.co.y) <= cells_y / 2 + 1e-6
-        for v in f.verts)])
-
-
-def l_hole(grid=16):
-    """A planar grid with an L-shaped hole (6 turns, one of them a notch)."""
-    bm = bmesh.new()
-    bmesh.ops.create_grid(bm, x_segments=grid, y_segments=grid, size=grid / 2)
-
-    def inside(c):
-        return -3 < c.x < 3 and -3 < c.y < 3 and not (c.x > 0 and c.y > 0)
-
-    return with_hole(bm, [f for f in bm.faces if inside(f.calc_center_median())])
-
-
-def cylinder(segments=32):
-    """A closed cylinder (N-gon caps) with its top cap removed."""
-    bm = bmesh.new()
-    bmesh.ops.create_cone(bm, cap_ends=True, cap_tris=False, segments=segments, radius1=1.0,
-                          radius2=1.0, depth=2.0)
-    return with_hole(bm, [f for f in bm.faces if len(f.verts) > 4 and
-                          f.calc_center_median().z > 0])
-
-
-def ngon_grid():
-    """A planar grid with a 4 x 3 block of faces dissolved into one 14-sided N-gon."""
-    bm = bmesh.new()
-    bmesh.ops.create_grid(bm, x_segments=10, y_segments=10, size=5)
-    block = [f for f in bm.faces if all(-2 - 1e-6 <= v.co.x <= 2 + 1e-6 and
-                                        -1 - 1e-6 <= v.co.y <= 2 + 1e-6 for v in f.verts)]
-    bmesh.ops.dissolve_faces(bm, faces=block)
-    bmesh.ops.dissolve_verts(bm, verts=[v for v in bm.verts if not v.is_boundary and
-                                        len(v.link_edges) == 2])
-    return bm
 
 
 def select_ngon(obj):
@@ -749,11 +640,13 @@ def main():
             import traceback
             traceback.print_exc()
             check(f"{test.__name__} ran", False, repr(e))
-    if args.docs:
-        import types
-
-        import compare
-        compare.run(args.docs, types.SimpleNamespace(**globals()), check, figure)
+    import compare
+    try:
+        compare.run(check, figure, docs=args.docs)
+    except Exception as e:
+        import traceback
+        traceback.print_exc()
+        check("compare ran", False, repr(e))
     if args.zip:
         try:
             test_zip_install()

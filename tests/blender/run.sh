@@ -3,8 +3,9 @@
 # loopback port: the client's unittest file with the system python3, then one headless Blender
 # that enables the add-on from the tree, fills real holes and checks them, and installs the
 # add-on from a zip of its folder (docs/blender.md).
-# Usage: tests/blender/run.sh BIN_DIR [--docs DIR]   (--docs: also Grid Fill side by side:
-#        the markdown table of docs/blender.md on stdout, one SVG per fill into DIR)
+# Usage: tests/blender/run.sh BIN_DIR [--docs DIR]   (every run prints the table of Grid Fill
+#        and the add-on side by side, hole by hole (compare.py); --docs also writes
+#        one SVG per fill into DIR)
 set -uo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 bin="$(cd "${1:-$root/build/bin}" && pwd)"
