@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <span>
 
@@ -183,24 +184,116 @@ nlohmann::ordered_json quality_json(const QualityReport& r) {
           {"forced_nonconvex_faces", r.forced_nonconvex_faces}};
 }
 
+void append_json_number(std::string& out, double v) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  char text[40];
+  char* p = text;
+  if (std::signbit(v)) {
+    *p++ = '-';
+    v = -v;
+  }
+  if (v == 0) {
+    std::memcpy(p, "0.0", 3);
+    out.append(text, p + 3);
+    return;
+  }
+  // The shortest text that reads back as v. Where std::to_chars writes it in fixed notation
+  // with a fraction and at most 15 digits before the point (most coordinates), that is the
+  // layout below as well.
+  char* fixed_end = std::to_chars(p, text + sizeof text, v).ptr;
+  const char* dot = static_cast<const char*>(std::memchr(p, '.', fixed_end - p));
+  if (dot && dot - p <= 15 && !std::memchr(dot, 'e', fixed_end - dot)) {
+    out.append(text, fixed_end);
+    return;
+  }
+  // Otherwise from the digits and exponent of "d.ddde+XX".
+  char sci[32];
+  const char* end = std::to_chars(sci, sci + sizeof sci, v, std::chars_format::scientific).ptr;
+  char digits[20];
+  int len = 0;
+  const char* c = sci;
+  digits[len++] = *c++;
+  if (*c == '.') {
+    for (++c; *c != 'e'; ++c) digits[len++] = *c;
+  }
+  ++c;  // 'e'
+  const bool negative_exponent = *c == '-';
+  int exponent = 0;
+  for (++c; c < end; ++c) exponent = exponent * 10 + (*c - '0');
+  if (negative_exponent) exponent = -exponent;
+  // Laid out as nlohmann's dump lays out numbers: fixed notation from 1e-4 to below 1e15 (a
+  // ".0" on whole numbers), otherwise d.ddd, 'e', a sign and at least two exponent digits.
+  const int point = exponent + 1;  // where the decimal point falls, counted from the first digit
+  constexpr int kMaxPoint = 15, kMinPoint = -3;
+  if (len <= point && point <= kMaxPoint) {
+    std::memcpy(p, digits, len);
+    p += len;
+    std::memset(p, '0', point - len);
+    p += point - len;
+    *p++ = '.';
+    *p++ = '0';
+  } else if (0 < point && point <= kMaxPoint) {
+    std::memcpy(p, digits, point);
+    p += point;
+    *p++ = '.';
+    std::memcpy(p, digits + point, len - point);
+    p += len - point;
+  } else if (kMinPoint <= point && point <= 0) {
+    *p++ = '0';
+    *p++ = '.';
+    std::memset(p, '0', -point);
+    p += -point;
+    std::memcpy(p, digits, len);
+    p += len;
+  } else {
+    *p++ = digits[0];
+    if (len > 1) {
+      *p++ = '.';
+      std::memcpy(p, digits + 1, len - 1);
+      p += len - 1;
+    }
+    *p++ = 'e';
+    int e = point - 1;
+    *p++ = e < 0 ? '-' : '+';
+    if (e < 0) e = -e;
+    if (e >= 100) *p++ = static_cast<char>('0' + e / 100);
+    *p++ = static_cast<char>('0' + e / 10 % 10);
+    *p++ = static_cast<char>('0' + e % 10);
+  }
+  out.append(text, p);
+}
+
 namespace {
 
-// Writers producing exactly what nlohmann's dump() writes for the same values (numbers with
-// its own shortest round-trip formatting, non-finite numbers as null).
+// The writers below append the result body as the tree dump of result_json would write it:
+// the same fields in the same order, numbers through append_json_number.
 void put_int(std::string& out, long long v) {
   char buf[24];
   const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
   out.append(buf, end);
 }
 
-void put_double(std::string& out, double v) {
-  if (!std::isfinite(v)) {
-    out += "null";
-    return;
+// A JSON string; every name written here is the catalogue's or ours (ASCII), but quotes,
+// backslashes and control characters are escaped all the same.
+void put_string(std::string& out, std::string_view text) {
+  out += '"';
+  for (char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (u < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", u);
+      out += buf;
+    } else {
+      out += ch;
+    }
   }
-  char buf[64];
-  char* end = nlohmann::detail::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, end);
+  out += '"';
 }
 
 template <class Ints>
@@ -215,37 +308,176 @@ void put_int_array(std::string& out, const Ints& values) {
   out += ']';
 }
 
+// {"name": value, ...} of a choice's variables.
+void put_variables(std::string& out, const Pattern& p, const PatternChoice& choice) {
+  out += '{';
+  for (int j = 0; j < p.num_params; ++j) {
+    if (j) out += ',';
+    put_string(out, p.data.parameters[j]);
+    out += ':';
+    put_int(out, choice.variables[j]);
+  }
+  out += '}';
+}
+
+// choice_json's text.
+void put_choice(std::string& out, int num_sides, const PatternChoice& choice) {
+  const Pattern* p = find_pattern(num_sides, choice.id);
+  out += "{\"id\":";
+  put_int(out, choice.id);
+  out += ",\"key\":";
+  put_string(out, p->key());
+  out += ",\"permutation\":";
+  put_int(out, choice.permutation);
+  out += ",\"variables\":";
+  put_variables(out, *p, choice);
+  out += ",\"irregular_vertices\":";
+  put_int(out, p->irregular_count());
+  out += '}';
+}
+
+// choice_fields' members (no braces).
+void put_choice_fields(std::string& out, int num_sides, const PatternChoice& choice) {
+  const Pattern* p = find_pattern(num_sides, choice.id);
+  out += "\"id\":";
+  put_int(out, choice.id);
+  out += ",\"permutation\":";
+  put_int(out, choice.permutation);
+  out += ",\"variables\":";
+  put_variables(out, *p, choice);
+}
+
+void put_chord_end(std::string& out, const ChordEnd& e) {
+  if (e.kind == ChordEnd::Kind::kBoundary) {
+    out += "{\"boundary\":";
+    put_int(out, e.vertex);
+    out += '}';
+    return;
+  }
+  out += "{\"chord\":";
+  put_int(out, e.chord);
+  out += ",\"at\":";
+  put_int(out, e.at);
+  out += e.left ? ",\"side\":\"left\"}" : ",\"side\":\"right\"}";
+}
+
+// layout_json's text.
+void put_layout(std::string& out, int num_sides, const Layout& layout,
+                const std::vector<SubPatch>& parts) {
+  if (!layout.decomposed) {
+    out += "{\"kind\":\"pattern\",";
+    put_choice_fields(out, num_sides, layout.pattern);
+    out += '}';
+    return;
+  }
+  out += "{\"kind\":\"decomposition\",\"chords\":[";
+  const auto& chords = layout.decomposition.chords;
+  for (size_t i = 0; i < chords.size(); ++i) {
+    if (i) out += ',';
+    out += "{\"from\":";
+    put_chord_end(out, chords[i].from);
+    out += ",\"to\":";
+    put_chord_end(out, chords[i].to);
+    out += ",\"edges\":";
+    put_int(out, chords[i].edges);
+    out += '}';
+  }
+  out += "],\"parts\":[";
+  for (size_t i = 0; i < layout.decomposition.parts.size() && i < parts.size(); ++i) {
+    if (i) out += ',';
+    out += '{';
+    put_choice_fields(out, static_cast<int>(parts[i].sides.size()), layout.decomposition.parts[i]);
+    out += '}';
+  }
+  out += "]}";
+}
+
+void put_quality(std::string& out, const QualityReport& r) {
+  out += "{\"min_scaled_jacobian\":";
+  append_json_number(out, r.min_scaled_jacobian);
+  out += ",\"mean_scaled_jacobian\":";
+  append_json_number(out, r.mean_scaled_jacobian);
+  out += ",\"poor_quads\":";
+  put_int(out, r.poor_quads);
+  out += ",\"free_poor_quads\":";
+  put_int(out, r.free_poor_quads);
+  out += ",\"inverted_quads\":";
+  put_int(out, r.inverted_quads);
+  out += ",\"forced_nonconvex_quads\":";
+  put_int(out, r.forced_nonconvex_quads);
+  out += ",\"straight_corners\":";
+  put_int(out, r.straight_corners);
+  out += ",\"max_valence\":";
+  put_int(out, r.max_valence);
+  out += ",\"triangles\":";
+  put_int(out, r.triangles);
+  out += ",\"poor_faces\":";
+  put_int_array(out, r.poor_faces);
+  out += ",\"inverted_faces\":";
+  put_int_array(out, r.inverted_faces);
+  out += ",\"forced_nonconvex_faces\":";
+  put_int_array(out, r.forced_nonconvex_faces);
+  out += '}';
+}
+
 }  // namespace
 
 std::string result_json_text(const Quadrangulation& q, const nlohmann::ordered_json* extra_fields) {
   const int n = static_cast<int>(q.sides.size());
   std::string out;
-  out.reserve(128 + q.mesh.vertices.size() * 64 + q.mesh.faces.size() * 24);
+  out.reserve(512 + q.mesh.vertices.size() * 64 + q.mesh.faces.size() * 24);
   out += "{\"sides\":";
   put_int_array(out, q.sides);
   out += ",\"pattern\":";
-  const nlohmann::ordered_json layout = layout_json(n, q.layout, q.decomposition);
   if (q.pattern) {
-    out += dump(choice_json(n, q.choice));
+    put_choice(out, n, q.choice);
   } else {
-    out += dump(decomposition_pattern_json(q.irregular_count, layout));
-    out += ",\"decomposition\":";
-    out += dump(decomposition_json(q.decomposition));
-    out += ",\"chords\":";
-    out += dump(chords_json(q.chords));
+    out +=
+        "{\"id\":null,\"key\":\"decomposition\",\"permutation\":null,\"variables\":{},"
+        "\"irregular_vertices\":";
+    put_int(out, q.irregular_count);
+    out += ",\"layout\":";
+    put_layout(out, n, q.layout, q.decomposition);
+    out += "},\"decomposition\":[";
+    for (size_t i = 0; i < q.decomposition.size(); ++i) {
+      const SubPatch& part = q.decomposition[i];
+      if (i) out += ',';
+      out += "{\"sides\":";
+      put_int_array(out, part.sides);
+      out += ",\"corners\":[";
+      for (size_t k = 0; k < part.boundary.size(); ++k) {
+        if (k) out += ',';
+        put_int(out, part.boundary[k].front());
+      }
+      out += "],\"pattern\":";
+      put_choice(out, static_cast<int>(part.sides.size()), part.choice);
+      out += '}';
+    }
+    out += "],\"chords\":[";
+    for (size_t i = 0; i < q.chords.size(); ++i) {
+      if (i) out += ',';
+      out += "{\"from\":";
+      put_int(out, q.chords[i].from);
+      out += ",\"to\":";
+      put_int(out, q.chords[i].to);
+      out += ",\"edges\":";
+      put_int(out, q.chords[i].edges);
+      out += '}';
+    }
+    out += ']';
   }
   out += ",\"layout\":";
-  out += dump(layout);
+  put_layout(out, n, q.layout, q.decomposition);
   out += ",\"mesh\":{\"vertices\":[";
   for (size_t i = 0; i < q.mesh.vertices.size(); ++i) {
     if (i) out += ',';
     const auto& v = q.mesh.vertices[i];
     out += '[';
-    put_double(out, v[0]);
+    append_json_number(out, v[0]);
     out += ',';
-    put_double(out, v[1]);
+    append_json_number(out, v[1]);
     out += ',';
-    put_double(out, v[2]);
+    append_json_number(out, v[2]);
     out += ']';
   }
   out += "],\"faces\":[";
@@ -281,7 +513,7 @@ std::string result_json_text(const Quadrangulation& q, const nlohmann::ordered_j
   }
   if (q.quality) {
     out += ",\"quality\":";
-    out += dump(quality_json(*q.quality));
+    put_quality(out, *q.quality);
   }
   if (extra_fields) {
     static const char* const kOwn[] = {"sides",          "pattern", "decomposition", "chords",

@@ -18,8 +18,9 @@ nlohmann::ordered_json choice_json(int num_sides, const PatternChoice& choice);
 /// The result body: sides, pattern, (decomposition, chords when decomposed,) mesh,
 /// singularities, quality (when positions were placed).
 nlohmann::ordered_json result_json(const Quadrangulation& q);
-/// The same text as dump(result_json(q)) with `extra_fields` appended, written straight into
-/// one string (no JSON tree for the mesh arrays).
+/// The JSON of result_json(q) with `extra_fields` appended, written straight into one string
+/// (no JSON tree): the fields and their order of dump(result_json(q)), the numbers as
+/// append_json_number writes them (the same values).
 std::string result_json_text(const Quadrangulation& q,
                              const nlohmann::ordered_json* extra_fields = nullptr);
 /// The "pattern" of a decomposed result: `{"id": null, "key": "decomposition",
@@ -61,6 +62,11 @@ std::string to_obj(const QuadMesh& mesh);
 /// An SVG picture of the mesh (x, y of the positions): faces, edges, corners, and the
 /// irregular vertices coloured by valence (3 blue, 5 yellow, others distinct).
 std::string to_svg(const Quadrangulation& q);
+
+/// Appends `v` as a JSON number: the shortest digits that read back as exactly `v`
+/// (std::to_chars), laid out as nlohmann's dump lays out numbers (fixed notation from 1e-4 to
+/// below 1e15, a ".0" on whole numbers, d.ddde+XX otherwise); non-finite values as null.
+void append_json_number(std::string& out, double v);
 
 /// Serialises with invalid UTF-8 replaced (never throws on user-supplied strings).
 std::string dump(const nlohmann::ordered_json& j);
