@@ -53,15 +53,18 @@ double quad_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
   return q;
 }
 
-Vec3 patch_normal(const QuadMesh& mesh) {
-  const std::vector<int> loop = boundary_loop(mesh);
+namespace {
+
+// The patch normal from the boundary loop and each face's Newell vector (parallel to
+// mesh.faces).
+Vec3 patch_normal_of(const QuadMesh& mesh, const std::vector<int>& loop,
+                     const std::vector<Vec3>& face_newell) {
   Vec3 n = newell([&](int i) -> const Vec3& { return mesh.vertices[loop[i]]; },
                   static_cast<int>(loop.size()));
   const double loop_area = norm(n);
   Vec3 faces{0, 0, 0};
   double face_area = 0;
-  for (const auto& q : mesh.faces) {
-    const Vec3 f = newell([&](int i) -> const Vec3& { return mesh.vertices[q[i]]; }, face_size(q));
+  for (const Vec3& f : face_newell) {
     for (int d = 0; d < 3; ++d) faces[d] += f[d];
     face_area += norm(f);
   }
@@ -71,25 +74,44 @@ Vec3 patch_normal(const QuadMesh& mesh) {
   return unit_or(n, Vec3{0, 0, 1});
 }
 
+std::vector<Vec3> face_newells(const QuadMesh& mesh) {
+  std::vector<Vec3> out;
+  out.reserve(mesh.faces.size());
+  for (const auto& q : mesh.faces) {
+    // The vertex count as a constant, so that the cyclic successor needs no division.
+    const auto at = [&](int i) -> const Vec3& { return mesh.vertices[q[i]]; };
+    out.push_back(face_size(q) == 4 ? newell(at, 4) : newell(at, 3));
+  }
+  return out;
+}
+
+}  // namespace
+
+Vec3 patch_normal(const QuadMesh& mesh) {
+  return patch_normal_of(mesh, boundary_loop(mesh), face_newells(mesh));
+}
+
 QualityReport measure_quality(const QuadMesh& mesh) {
   QualityReport r;
   const int nv = static_cast<int>(mesh.vertices.size());
-  const Vec3 normal = patch_normal(mesh);
+  const std::vector<int> loop = boundary_loop(mesh);
+  const std::vector<Vec3> face_newell = face_newells(mesh);
+  const Vec3 normal = patch_normal_of(mesh, loop, face_newell);
 
-  // Valence (paper convention) and, per boundary vertex, how many quads hold it.
-  std::vector<int> faces_at(nv, 0), allowance(nv, 0);
+  // Valence (paper convention) and, per boundary vertex, how many quads hold it; `kind` is 2
+  // on a corner, 1 elsewhere on the boundary, 0 inside.
+  std::vector<int> faces_at(nv, 0);
   for (const auto& q : mesh.faces) {
     for (int k = 0; k < face_size(q); ++k) ++faces_at[q[k]];
   }
-  std::vector<char> is_corner(nv, 0), on_boundary(nv, 0);
-  for (int c : mesh.corners) is_corner[c] = 1;
-  const std::vector<int> loop = boundary_loop(mesh);
-  for (int v : loop) on_boundary[v] = 1;
+  std::vector<char> kind(nv, 0);
+  for (int v : loop) kind[v] = 1;
+  for (int c : mesh.corners) kind[c] = 2;
   for (int v = 0; v < nv; ++v) {
-    allowance[v] = is_corner[v] ? 3 : (on_boundary[v] ? 2 : 0);
-    if (faces_at[v] > 0 || allowance[v] > 0)
-      r.max_valence = std::max(r.max_valence, faces_at[v] + allowance[v]);
-    if (on_boundary[v] && !is_corner[v] && faces_at[v] == 1) ++r.straight_corners;
+    const int allowance = kind[v] == 2 ? 3 : (kind[v] == 1 ? 2 : 0);
+    if (faces_at[v] > 0 || allowance > 0)
+      r.max_valence = std::max(r.max_valence, faces_at[v] + allowance);
+    if (kind[v] == 1 && faces_at[v] == 1) ++r.straight_corners;
   }
 
   double sum = 0;
@@ -101,25 +123,36 @@ QualityReport measure_quality(const QuadMesh& mesh) {
       continue;
     }
     ++quads;
-    const Vec3 nq_raw = newell([&](int i) -> const Vec3& { return mesh.vertices[q[i]]; }, 4);
+    const Vec3& nq_raw = face_newell[f];
     const double signed_area = 0.5 * dot(nq_raw, normal);
     Vec3 n = unit_or(nq_raw, normal);
     if (dot(n, normal) < 0) n = {-n[0], -n[1], -n[2]};
+    // Edge i runs from corner i to corner i + 1; corner i's edges are edge i and the reverse
+    // of edge i - 1 (negation is exact, so this is corner_value's arithmetic with each edge
+    // length computed once).
+    Vec3 edge[4];
+    double length[4];
+    for (int i = 0; i < 4; ++i) {
+      edge[i] = sub(mesh.vertices[q[(i + 1) % 4]], mesh.vertices[q[i]]);
+      length[i] = norm(edge[i]);
+    }
     double quality = 1.0;
     bool unforced_negative = false, forced_negative = false, free_poor = false;
     for (int i = 0; i < 4; ++i) {
-      const double v = corner_value(mesh.vertices[q[i]], mesh.vertices[q[(i + 1) % 4]],
-                                    mesh.vertices[q[(i + 3) % 4]], n);
+      const int before = (i + 3) % 4;
+      const Vec3& e1 = edge[i];
+      const Vec3 e2{-edge[before][0], -edge[before][1], -edge[before][2]};
+      const double l = length[i] * length[before];
+      const double v = !(l > 0) ? -1.0 : dot(cross(e1, e2), n) / l;
       quality = std::min(quality, v);
-      if (v < kPoorQuality &&
-          !(on_boundary[q[i]] && on_boundary[q[(i + 1) % 4]] && on_boundary[q[(i + 3) % 4]]))
+      if (v < kPoorQuality && !(kind[q[i]] && kind[q[(i + 1) % 4]] && kind[q[before]]))
         free_poor = true;
       if (v < -kStraightTolerance) {
         // Forced: the quad is the only one at this boundary vertex, so its corner there is the
         // boundary's own angle, negative only where the boundary turns clockwise (a reflex
         // vertex; in 3D seen along this quad's normal, since a side bent out of the surface is
         // straight to within its bending there).
-        if (on_boundary[q[i]] && faces_at[q[i]] == 1) {
+        if (kind[q[i]] && faces_at[q[i]] == 1) {
           forced_negative = true;
         } else {
           unforced_negative = true;
