@@ -21,6 +21,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
 find_package(GLPK REQUIRED)
+find_package(lemon REQUIRED CONFIG)  # LEMON_INCLUDE_DIRS, LEMON_LIBRARIES
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 

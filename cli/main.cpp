@@ -3,17 +3,22 @@
 //   quadpatch batch                                side lists on stdin, one JSON line each
 //   quadpatch alternatives 3 5 2 4                 feasible layouts
 //   quadpatch quadrangulate|adjust|transfer        JSON request on stdin
+//   quadpatch network [CAGE] [--edge-length L]     a patch network (JSON on stdin, or a cage file)
 // Invalid input: the JSON error on stderr and exit status 2.
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "qp/api/errors.h"
 #include "qp/api/handlers.h"
+#include "qp/core/network/cage_io.h"
 
 namespace {
 
@@ -26,6 +31,9 @@ constexpr const char* kUsage = R"(usage:
   quadpatch quadrangulate [--obj F] [--svg F]     JSON request on stdin (see README)
   quadpatch adjust                                JSON request on stdin
   quadpatch transfer                              JSON request on stdin
+  quadpatch network [--obj F]                     a patch network, JSON request on stdin
+  quadpatch network CAGE --edge-length L [--obj F] [--regularity W]
+                                                  the faces of an .obj/.off/.ply cage as patches
 options:
   --max-total N   cap on the sum of the sides (default 2000)
   --odd MODE      an odd total: error (default, odd_total) or triangle (quads and one
@@ -34,6 +42,8 @@ options:
                   laplacian (the paper's Eq. 1-2 on the regular N-gon); every form (a JSON
                   body's own "geometry" wins)
   --prefer P      paper (default), fewest_singularities or quality (positional and batch)
+  --edge-length L target edge length of a cage's mesh (network with a cage file)
+  --regularity W  weight of the regularity term of a cage's counts (default 0)
 a JSON request may hold "layout" (from a result or an alternative) to rebuild that mesh
 )";
 
@@ -113,12 +123,62 @@ bool write_renderings(const Handler& handler, const std::string& obj_path,
   return true;
 }
 
+// `quadpatch network`: a JSON network on stdin, or the faces of a cage file as its patches.
+int run_network(const std::vector<std::string>& positional, const qp::api::ApiConfig& config,
+                const std::string& obj_path, std::optional<double> edge_length,
+                std::optional<double> regularity, const std::string& geometry,
+                const std::string& prefer) {
+  if (positional.size() > 2) return usage_error("network takes at most one cage file");
+  const auto write_obj = [&](const Response& r) {
+    return obj_path.empty() || r.status >= 400 || write_file(obj_path, r.body);
+  };
+  if (positional.size() == 1) {
+    if (edge_length || regularity) {
+      return usage_error(
+          "--edge-length and --regularity are for a cage file; a JSON network "
+          "gives edge_length and regularity itself");
+    }
+    std::string body = with_geometry(read_stdin(), geometry);
+    Response r = qp::api::handle_network(body, config);
+    if (r.status < 400 && !obj_path.empty() &&
+        !write_obj(qp::api::handle_network(body, config, qp::api::Format::kObj))) {
+      return usage_error("cannot write " + obj_path);
+    }
+    return emit(r);
+  }
+  if (!edge_length) return usage_error("a cage file needs --edge-length");
+  auto cage = qp::read_cage(positional[1]);
+  if (!cage)
+    return emit(
+        qp::api::error_response(cage.error().code, cage.error().message, cage.error().field));
+  qp::NetworkRequest request;
+  request.vertices = std::move(cage->vertices);
+  request.patches = std::move(cage->faces);
+  request.edge_length = *edge_length;
+  if (regularity) request.regularity = *regularity;
+  if (geometry == "laplacian") request.context.geometry = qp::Geometry::kLaplacian;
+  if (prefer == "fewest_singularities") request.prefer = qp::Prefer::kFewestSingularities;
+  if (prefer == "quality") request.prefer = qp::Prefer::kQuality;
+  if (!prefer.empty() && prefer != "paper" && prefer != "fewest_singularities" &&
+      prefer != "quality") {
+    return usage_error("--prefer must be paper, fewest_singularities or quality");
+  }
+  if (!obj_path.empty()) {
+    Response obj = qp::api::solve_network_request(request, config, qp::api::Format::kObj, {});
+    if (obj.status >= 400) return emit(obj);
+    if (!write_file(obj_path, obj.body)) return usage_error("cannot write " + obj_path);
+  }
+  return emit(
+      qp::api::solve_network_request(std::move(request), config, qp::api::Format::kJson, {}));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   qp::api::ApiConfig config;
   std::string obj_path, svg_path, odd, prefer, geometry;
+  std::optional<double> edge_length, regularity;
   std::vector<std::string> positional;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -127,7 +187,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if ((a == "--obj" || a == "--svg" || a == "--max-total" || a == "--odd" || a == "--prefer" ||
-         a == "--geometry") &&
+         a == "--geometry" || a == "--edge-length" || a == "--regularity") &&
         i + 1 < args.size()) {
       const std::string value = args[++i];
       if (a == "--obj") obj_path = value;
@@ -142,6 +202,14 @@ int main(int argc, char** argv) {
         if (value != "smooth" && value != "laplacian")
           return usage_error("--geometry must be smooth or laplacian");
         geometry = value;
+      }
+      if (a == "--edge-length" || a == "--regularity") {
+        char* end = nullptr;
+        const double v = std::strtod(value.c_str(), &end);
+        if (end == value.c_str() || *end != '\0' || !std::isfinite(v)) {
+          return usage_error(a + " needs a number");
+        }
+        (a == "--edge-length" ? edge_length : regularity) = v;
       }
       if (a == "--max-total") {
         try {
@@ -171,6 +239,8 @@ int main(int argc, char** argv) {
       return usage_error("cannot write " + (obj_path.empty() ? svg_path : obj_path));
     return emit(r);
   }
+  if (command == "network")
+    return run_network(positional, config, obj_path, edge_length, regularity, geometry, prefer);
   if (command == "adjust")
     return emit(qp::api::handle_adjust(with_geometry(read_stdin(), geometry), config));
   if (command == "transfer")

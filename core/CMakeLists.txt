@@ -33,9 +33,19 @@ add_library(qp_core
   src/geometry/continue_surface.cpp
   src/geometry/odd_loops.cpp
   src/solve/solve.cpp
+  src/network/counts.cpp
+  src/network/regularity.cpp
+  src/network/tjoin.cpp
+  src/network/network.cpp
+  src/network/cage_io.cpp
   ${QP_CATALOGUE_CPP})
 add_library(qp::core ALIAS qp_core)
 target_include_directories(qp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(qp_core PRIVATE Eigen3::Eigen OpenMeshCore GLPK::GLPK qp_flags)
+# LEMON (header templates plus a small static library): the network counts' matching.
+target_include_directories(qp_core SYSTEM PRIVATE ${LEMON_INCLUDE_DIRS})
+target_link_libraries(qp_core PRIVATE ${LEMON_LIBRARIES})
+# LEMON 1.3's maps call std::allocator::construct, removed in C++20: its one seam is C++17.
+set_source_files_properties(src/network/tjoin.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_compile_definitions(qp_core PRIVATE _USE_MATH_DEFINES)

@@ -19,6 +19,7 @@ constexpr ErrorInfo kTable[] = {
     {ErrorCode::kTransferInfeasible, "transfer_infeasible", 422},
     {ErrorCode::kNoPattern, "no_pattern", 422},
     {ErrorCode::kDeadlineExceeded, "deadline_exceeded", 503},
+    {ErrorCode::kCountsInfeasible, "counts_infeasible", 422},
     {ErrorCode::kMalformedJson, "malformed_json", 400},
     {ErrorCode::kPayloadTooLarge, "payload_too_large", 413},
     {ErrorCode::kUnsupportedMediaType, "unsupported_media_type", 415},

@@ -379,6 +379,123 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                         {"alternatives", array_of(schema_ref("Alternative"))},
                         {"controls", schema_ref("Controls")}},
                        {"sides", "pattern", "mesh", "singularities"});
+  // Networks.
+  const ojson ends = {{"type", "array"},
+                      {"items", {{"type", "integer"}, {"minimum", 0}}},
+                      {"minItems", 2},
+                      {"maxItems", 2}};
+  const ojson curve_count =
+      object({{"ends", ends},
+              {"curve", {{"type", "integer"}, {"minimum", 0}}},
+              {"count", {{"type", "integer"}, {"minimum", 1}}},
+              {"target", kNumber},
+              {"patches", int_array},
+              {"first_vertex", kInteger}},
+             {"count"},
+             "a curve's count, the curve named by its ends (or, where two curves share ends, by "
+             "curve: its index in the answer's counts); an entry of an answer's counts may be sent "
+             "back as it is");
+  s["CurveCount"] = curve_count;
+  ojson patch_entry = {
+      {"oneOf",
+       ojson::array(
+           {{{"type", "array"}, {"items", {{"type", "integer"}, {"minimum", 0}}}},
+            object({{"corners", array_of({{"type", "integer"}, {"minimum", 0}})},
+                    {"curves", array_of({{"type", "integer"}, {"minimum", -1}})}},
+                   {"corners"},
+                   "corners, and per side the index in curves of its curve (-1: by its ends): "
+                   "needed where two curves share both ends")})},
+      {"description", "a patch: its corners (vertex indices) in order"}};
+  ojson patches = array_of(patch_entry);
+  patches["minItems"] = 1;
+  patches["maxItems"] = config.max_patches;
+  s["NetworkRequest"] = object(
+      {{"vertices", array_of(point)},
+       {"patches", patches},
+       {"curves",
+        array_of(object({{"ends", ends}, {"points", array_of(point)}}, {"ends"},
+                        "a curve that is not straight: its polyline's points between its ends"))},
+       {"edge_length",
+        {{"type", "number"},
+         {"description",
+          "target length of a mesh edge (> 0): a curve's target count is its length "
+          "divided by this"}}},
+       {"fixed", array_of(schema_ref("CurveCount"))},
+       {"previous", array_of(schema_ref("CurveCount"))},
+       {"regularity",
+        {{"type", "number"},
+         {"minimum", 0},
+         {"maximum", 1000},
+         {"default", 0},
+         {"description",
+          "weight of the regularity term (docs/network.md) against one edge of "
+          "deviation; 0: the exact minimum of the deviation alone"}}},
+       {"geometry", geometry},
+       {"prefer", prefer},
+       {"deadline_ms", deadline_ms},
+       {"fill", {{"type", "boolean"}, {"default", true}, {"description", "false: counts only"}}}},
+      {"vertices", "patches", "edge_length"});
+  ojson patch_quality = object({{"min_scaled_jacobian", nullable_number},
+                                {"mean_scaled_jacobian", nullable_number},
+                                {"poor_quads", kInteger},
+                                {"inverted_quads", kInteger},
+                                {"max_valence", kInteger}},
+                               {"min_scaled_jacobian", "mean_scaled_jacobian", "poor_quads",
+                                "inverted_quads", "max_valence"});
+  s["NetworkResponse"] = object(
+      {{"counts",
+        array_of(object({{"ends", ends},
+                         {"count", kInteger},
+                         {"target", kNumber},
+                         {"patches", int_array},
+                         {"first_vertex", kInteger}},
+                        {"ends", "count", "target", "patches", "first_vertex"},
+                        "one per curve: explicit curves first, then by first use; its interior "
+                        "mesh vertices are first_vertex .. first_vertex + count - 2, from "
+                        "ends[0]"))},
+       {"deviation", kNumber},
+       {"optimal", kBoolean},
+       {"changed",
+        {{"type", "integer"},
+         {"description",
+          "curves whose count differs from "
+          "previous"}}},
+       {"regularity", object({{"weight", kNumber},
+                              {"irregularity", kNumber},
+                              {"gap", kNumber},
+                              {"time_limit_ms", kInteger}},
+                             {"weight", "irregularity", "gap", "time_limit_ms"})},
+       {"mesh",
+        object({{"vertices", array_of(point3)},
+                {"faces",
+                 array_of(
+                     {{"type", "array"}, {"items", kInteger}, {"minItems", 4}, {"maxItems", 4}})}},
+               {"vertices", "faces"},
+               "one welded mesh: vertex i < len(request vertices) is network vertex i, then "
+               "each curve's interior vertices, then each patch's own")},
+       {"patches", array_of(object({{"sides", int_array},
+                                    {"layout", schema_ref("Layout")},
+                                    {"irregular_vertices", kInteger},
+                                    {"faces",
+                                     {{"type", "array"},
+                                      {"items", kInteger},
+                                      {"minItems", 2},
+                                      {"maxItems", 2},
+                                      {"description", "[first face, number of faces]"}}},
+                                    {"quality", patch_quality}},
+                                   {"sides", "layout", "irregular_vertices", "faces"}))},
+       {"quality", object({{"min_scaled_jacobian", nullable_number},
+                           {"mean_scaled_jacobian", nullable_number},
+                           {"poor_quads", kInteger},
+                           {"inverted_quads", kInteger},
+                           {"irregular_vertices", kInteger},
+                           {"max_valence", kInteger},
+                           {"valences", int_array}},
+                          {"min_scaled_jacobian", "mean_scaled_jacobian", "poor_quads",
+                           "inverted_quads", "irregular_vertices", "max_valence", "valences"},
+                          "the whole mesh; valences count vertices other than network vertices by "
+                          "valence (on a border curve: edges + 1), so 4 is regular everywhere")}},
+      {"counts", "deviation", "optimal"});
   s["AlternativesResponse"] =
       object({{"sides", int_array}, {"alternatives", array_of(schema_ref("Alternative"))}},
              {"sides", "alternatives"});
@@ -398,17 +515,20 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                                            {"key", "sides", "id", "variables", "columns",
                                             "constant", "irregular_vertices", "default_order"}))}},
              {"patterns"});
-  s["Limits"] = object(
-      {{"max_sides", {{"type", "integer"}, {"example", config.limits.max_sides}}},
-       {"max_total", {{"type", "integer"}, {"example", config.limits.max_total}}},
-       {"max_batch", {{"type", "integer"}, {"example", config.max_batch}}},
-       {"batch_budget", {{"type", "number"}, {"example", limits.batch_budget}}},
-       {"max_body_bytes", {{"type", "integer"}, {"example", limits.max_body_bytes}}},
-       {"deadline_seconds", {{"type", "number"}, {"example", limits.deadline_seconds}}}},
-      {"max_sides", "max_total", "max_batch", "batch_budget", "max_body_bytes", "deadline_seconds"},
-      "the limits of this server: most sides, largest edge total (else too_large), most "
-      "entries of a batch and its budget in largest requests, largest body in bytes "
-      "(payload_too_large), and the deadline of a request (deadline_exceeded)");
+  s["Limits"] =
+      object({{"max_sides", {{"type", "integer"}, {"example", config.limits.max_sides}}},
+              {"max_total", {{"type", "integer"}, {"example", config.limits.max_total}}},
+              {"max_batch", {{"type", "integer"}, {"example", config.max_batch}}},
+              {"max_patches", {{"type", "integer"}, {"example", config.max_patches}}},
+              {"max_quads", {{"type", "integer"}, {"example", config.max_quads}}},
+              {"batch_budget", {{"type", "number"}, {"example", limits.batch_budget}}},
+              {"max_body_bytes", {{"type", "integer"}, {"example", limits.max_body_bytes}}},
+              {"deadline_seconds", {{"type", "number"}, {"example", limits.deadline_seconds}}}},
+             {"max_sides", "max_total", "max_batch", "max_patches", "max_quads", "batch_budget",
+              "max_body_bytes", "deadline_seconds"},
+             "the limits of this server: most sides, largest edge total (else too_large), most "
+             "entries of a batch and its budget in largest requests, largest body in bytes "
+             "(payload_too_large), and the deadline of a request (deadline_exceeded)");
   s["Health"] =
       object({{"status", {{"type", "string"}, {"enum", {"ok"}}}}, {"limits", schema_ref("Limits")}},
              {"status", "limits"});
@@ -436,6 +556,18 @@ std::string build(const ApiConfig& config, const RouteLimits& limits) {
   add_compute_errors(batch_responses);
   paths["/v1/batch"]["post"] = post_op("Many quadrangulations, computed in parallel",
                                        "BatchRequest", batch_responses, false);
+  ojson network_responses = {
+      {"200",
+       {{"description", "the counts and the welded mesh (JSON, or OBJ with ?format=obj)"},
+        {"content",
+         {{"application/json", {{"schema", schema_ref("NetworkResponse")}}},
+          {"text/plain", {{"schema", kString}}}}}}}};
+  add_compute_errors(network_responses);
+  add_errors(network_responses, {422});
+  ojson network_op = post_op("Fill a patch network with one conforming quad mesh", "NetworkRequest",
+                             network_responses, false);
+  network_op["parameters"][0]["schema"]["enum"] = {"json", "obj"};
+  paths["/v1/network"]["post"] = network_op;
   paths["/v1/patterns"]["get"] =
       get_op("The pattern catalogue", json_content(schema_ref("Patterns")), true);
   paths["/v1/limits"]["get"] =

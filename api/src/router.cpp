@@ -78,6 +78,7 @@ class RequestScan : public nlohmann::json_sax<nlohmann::json> {
   ScannedPatch top;
   std::vector<ScannedPatch> entries;  // the "requests" array's objects and arrays, in order
   double deadline_ms = 0;
+  long long patches = 0;  // entries of a top-level "patches" array (a network)
 
   bool null() override { return true; }
   bool boolean(bool v) override {
@@ -106,6 +107,7 @@ class RequestScan : public nlohmann::json_sax<nlohmann::json> {
   bool binary(binary_t&) override { return true; }
   bool start_object(std::size_t) override {
     ++depth_;
+    if (depth_ == 3 && in_patches_) ++patches;
     if (depth_ == 3 && in_requests_) {
       entries.emplace_back();
       in_entry_ = true;
@@ -125,13 +127,15 @@ class RequestScan : public nlohmann::json_sax<nlohmann::json> {
     ++depth_;
     if (depth_ == 2 && key_[1] == "requests") in_requests_ = true;
     if (depth_ == 2 && key_[1] == "sides") in_top_sides_ = true;
+    if (depth_ == 2 && key_[1] == "patches") in_patches_ = true;
+    if (depth_ == 3 && in_patches_) ++patches;
     if (depth_ == 3 && in_requests_) entries.emplace_back();  // an entry that is no object
     if (depth_ == 4 && in_entry_ && key_[3] == "sides") in_entry_sides_ = true;
     return depth_ <= max_depth_;
   }
   bool end_array() override {
     if (depth_ == 4) in_entry_sides_ = false;
-    if (depth_ == 2) in_requests_ = in_top_sides_ = false;
+    if (depth_ == 2) in_requests_ = in_top_sides_ = in_patches_ = false;
     --depth_;
     return true;
   }
@@ -161,6 +165,7 @@ class RequestScan : public nlohmann::json_sax<nlohmann::json> {
   std::size_t depth_ = 0;
   std::array<std::string, 4> key_;  // the last key read at depths 1..3
   bool in_requests_ = false, in_entry_ = false, in_top_sides_ = false, in_entry_sides_ = false;
+  bool in_patches_ = false;
 };
 
 // Faces a patch of `n` sides and `total` edges is expected to have (fitted on the catalogue's
@@ -211,6 +216,15 @@ RequestCost request_cost(std::string_view path, std::string_view body, const Api
     out.threads = std::max(1u, std::min(config.batch_threads, n));
     return out;
   }
+  if (path == "/v1/network") {
+    // About 40 us a patch of the sizes networks have (counts, fill, weld, JSON), on as many
+    // threads as a batch.
+    out.work_us = std::max(out.work_us, 40.0 * static_cast<double>(scan.patches));
+    out.threads = std::max(
+        1u, std::min<unsigned>(config.batch_threads,
+                               static_cast<unsigned>(std::min<long long>(scan.patches, 1 << 16))));
+    return out;
+  }
   ScannedPatch top = scan.top;
   if (path == "/v1/alternatives") top.alternatives = false;  // the list is all it computes
   out.work_us = std::max(out.work_us, patch_work(top, max_sides));
@@ -223,6 +237,7 @@ std::string limits_json(const ApiConfig& config, const RouteLimits& limits) {
   nlohmann::ordered_json j = {
       {"max_sides", config.limits.max_sides},    {"max_total", config.limits.max_total},
       {"max_batch", config.max_batch},           {"batch_budget", limits.batch_budget},
+      {"max_patches", config.max_patches},       {"max_quads", config.max_quads},
       {"max_body_bytes", limits.max_body_bytes}, {"deadline_seconds", limits.deadline_seconds}};
   return dump(j);
 }
@@ -347,6 +362,15 @@ Router make_api_router(const ApiConfig& config, const RouteLimits& limits) {
         true);
   };
   json_route("/v1/alternatives", &handle_alternatives);
+  router.add(
+      "POST", "/v1/network",
+      [config](const HttpRequest& request) {
+        Response error;
+        auto format = query_format(request, true, error);
+        if (!format) return error;
+        return handle_network(request.body, config, *format, request.context);
+      },
+      true);
   router.add(
       "POST", "/v1/batch",
       [config, limits](const HttpRequest& request) {

@@ -140,6 +140,15 @@ const Setting kSettings[] = {
      [](ServerConfig& c, const std::string& v) {
        return set_int(c.api.max_batch, v, 1, 100000, "max-batch");
      }},
+    {"--max-patches", "QP_MAX_PATCHES", "most patches in one /v1/network (default 20000)",
+     [](ServerConfig& c, const std::string& v) {
+       return set_int(c.api.max_patches, v, 1, 10'000'000, "max-patches");
+     }},
+    {"--max-quads", "QP_MAX_QUADS",
+     "most quads one /v1/network may build, estimated from its counts (default 2000000)",
+     [](ServerConfig& c, const std::string& v) {
+       return set_int(c.api.max_quads, v, 1, 1'000'000'000, "max-quads");
+     }},
     {"--cache-size", "QP_CACHE_SIZE",
      "entries of the default-selection cache, 0 turns it off (default 4096)",
      [](ServerConfig& c, const std::string& v) {

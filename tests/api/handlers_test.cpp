@@ -317,6 +317,12 @@ TEST(Errors, every_code_is_produced_with_its_status) {
       {"transfer_infeasible", "",
        qp::api::handle_transfer(with_choice(R"("from":"p0","to":"x")"), kConfig)},
       {"not_found", "", qp::api::error_response(qp::ErrorCode::kNotFound, "x")},
+      {"counts_infeasible", "patches[0]",
+       qp::api::handle_network(
+           R"({"vertices":[[0,0],[1,0],[1,1],[0,1]],"patches":[[0,1,2,3]],"edge_length":0.5,)"
+           R"("fixed":[{"ends":[0,1],"count":1},{"ends":[1,2],"count":1},)"
+           R"({"ends":[2,3],"count":1},{"ends":[3,0],"count":2}]})",
+           kConfig)},
       {"deadline_exceeded", "",
        qp::api::handle_quadrangulate(R"({"sides":[8,6,4,10]})", kConfig, Format::kJson,
                                      expired_context())},

@@ -52,6 +52,9 @@ std::string valid_body(const std::string& path) {
   if (path == "/v1/transfer")
     return R"({"sides":[8,6,4,10],)" + choice + R"(,"from":"p0","to":"p2"})";
   if (path == "/v1/batch") return R"({"requests":[{"sides":[8,6,4,10]}]})";
+  if (path == "/v1/network") {
+    return R"({"vertices":[[0,0],[1,0],[1,1],[0,1]],"patches":[[0,1,2,3]],"edge_length":0.25})";
+  }
   return R"({"sides":[8,6,4,10]})";
 }
 
@@ -191,13 +194,15 @@ TEST(Router, limits_route_and_health_state_the_configured_limits) {
   config.limits.max_sides = 12;
   config.limits.max_total = 900;
   config.max_batch = 17;
+  config.max_patches = 300;
+  config.max_quads = 5000;
   qp::api::RouteLimits limits;
   limits.batch_budget = 2.5;
   limits.max_body_bytes = 4096;
   limits.deadline_seconds = 1.5;
   const qp::api::Router r = qp::api::make_api_router(config, limits);
-  const json expected = {{"max_sides", 12},        {"max_total", 900},
-                         {"max_batch", 17},        {"batch_budget", 2.5},
+  const json expected = {{"max_sides", 12},        {"max_total", 900},       {"max_batch", 17},
+                         {"max_patches", 300},     {"max_quads", 5000},      {"batch_budget", 2.5},
                          {"max_body_bytes", 4096}, {"deadline_seconds", 1.5}};
   const Response answer = r.dispatch(get("/v1/limits"));
   ASSERT_EQ(answer.status, 200);
@@ -239,6 +244,12 @@ TEST(RequestCost, prices_patches_decompositions_alternatives_and_batches) {
   EXPECT_DOUBLE_EQ(batch.work_us, large.work_us + 3 * small.work_us);
   EXPECT_EQ(batch.threads, config.batch_threads);
   EXPECT_EQ(cost("/v1/batch", R"({"requests":[{"sides":[8,6,4,10]}]})").threads, 1u);
+  // A network costs per patch (lists or objects), on the batch's threads.
+  const auto network =
+      cost("/v1/network", R"({"vertices":[[0,0],[1,0],[1,1],[0,1]],"patches":[[0,1,2],)"
+                          R"({"corners":[0,2,3]}],"edge_length":0.5})");
+  EXPECT_DOUBLE_EQ(network.work_us, 80);
+  EXPECT_EQ(network.threads, 2u);
   // The heaviest request the default limits allow is thousands of times a small one.
   const auto heavy = cost("/v1/quadrangulate",
                           R"({"sides":[125,125,125,125,125,125,125,125,125,125,125,125,125,125,)"

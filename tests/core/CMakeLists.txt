@@ -15,8 +15,14 @@ add_executable(qp_core_tests
   prefer_test.cpp
   quality_test.cpp
   odd_loops_test.cpp
-  continue_surface_test.cpp)
+  continue_surface_test.cpp
+  network_test.cpp
+  classic_matching.cpp)
 target_link_libraries(qp_core_tests PRIVATE qp::core nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads qp_flags)
+# network_test.cpp checks the counts against the classic T-join reduction, also in LEMON.
+target_include_directories(qp_core_tests SYSTEM PRIVATE ${LEMON_INCLUDE_DIRS})
+target_link_libraries(qp_core_tests PRIVATE ${LEMON_LIBRARIES})
+set_source_files_properties(classic_matching.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_compile_definitions(qp_core_tests PRIVATE
   QP_PROJECT_CATALOGUE="${PROJECT_SOURCE_DIR}/core/data/catalogue.json"
   QP_SHARED_CATALOGUE="${PROJECT_SOURCE_DIR}/../shared/patterns/catalogue.json"

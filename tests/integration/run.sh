@@ -116,7 +116,7 @@ check "request id header" test -n "$(header X-Request-Id)"
 req GET /v1/limits
 check "limits 200" test "$status" = 200
 check "limits state the flags and defaults" test "$(jq \
-  '. == {"max_sides":16,"max_total":2000,"max_batch":256,"batch_budget":4,"max_body_bytes":65536,"deadline_seconds":10}' \
+  '. == {"max_sides":16,"max_total":2000,"max_batch":256,"max_patches":20000,"max_quads":2000000,"batch_budget":4,"max_body_bytes":65536,"deadline_seconds":10}' \
   "$tmp/body")" = true
 healthz_limits=$(curl -s "$base/healthz" | jq -c .limits)
 check "healthz carries the same limits" test "$healthz_limits" = "$(jq -c . "$tmp/body")"
@@ -174,6 +174,41 @@ req POST /v1/batch '{"requests":[{"sides":[8,6,4,10]},{"sides":[3,5,2,3]},{"side
 check "batch 200" test "$status" = 200
 check "batch keeps order" test "$(jq -c '[.results[] | .sides // .error.code]' "$tmp/body")" = '[[8,6,4,10],"odd_total",[3,5,2,4]]'
 
+# A network: two quads and a triangle fan around a shared vertex, one curve bent.
+network='{"vertices":[[0,0,0],[1,0,0],[2,0,0],[2,1,0],[1,1,0],[0,1,0],[1,2,0]],
+  "patches":[[0,1,4,5],[1,2,3,4],[5,4,6],[4,3,6]],
+  "curves":[{"ends":[1,4],"points":[[1.2,0.5,0]]}],"edge_length":0.2}'
+req POST /v1/network "$network"
+check "network 200" test "$status" = 200
+check "network counts per curve" test "$(jq '.counts | length' "$tmp/body")" = 10
+check "network optimal" test "$(jq .optimal "$tmp/body")" = true
+check "network quads only" test "$(jq -c '[.mesh.faces[] | length] | unique' "$tmp/body")" = '[4]'
+check "network patch totals even" test "$(jq '[.patches[] | (.sides | add) % 2] | unique' -c "$tmp/body")" = '[0]'
+check "network vertices kept" test "$(jq -c '.mesh.vertices[6]' "$tmp/body")" = '[1,2,0]'
+check "network faces partitioned" test "$(jq '([.patches[].faces[1]] | add) == (.mesh.faces | length)' "$tmp/body")" = true
+check "network no fold" test "$(jq .quality.inverted_quads "$tmp/body")" = 0
+# Each directed edge at most once (one orientation) and each edge in at most two faces.
+check "network one orientation" test "$(jq '[.mesh.faces[] | . as $f | range(4) | [$f[.], $f[(. + 1) % 4]]] | (length == (unique | length))' "$tmp/body")" = true
+network_faces=$(jq '.mesh.faces | length' "$tmp/body")
+prev=$(jq -c '.counts' "$tmp/body")
+req POST '/v1/network?format=obj' "$network"
+check "network obj 200" test "$status" = 200
+check "network obj faces" test "$(grep -c '^f ' "$tmp/body")" = "$network_faces"
+fix=$(echo "$network" | jq -c --argjson p "$prev" '. + {previous: $p, fixed: [{ends: [0, 1], count: ($p[0].count + 2)}], fill: false}')
+req POST /v1/network "$fix"
+check "network fix + previous moves only the fixed curve" test "$(jq .changed "$tmp/body")" = 1
+check "network counts only" test "$(jq 'has("mesh")' "$tmp/body")" = false
+req POST /v1/network "$(echo "$network" | jq -c '. + {regularity: 0.5}')"
+check "network regularity 200" test "$status" = 200
+check "network regularity block" test "$(jq -r '.regularity.weight' "$tmp/body")" = 0.5
+expect_error "network bad index" POST /v1/network '{"vertices":[[0,0],[1,0],[1,1]],"patches":[[0,1,5]],"edge_length":0.5}' 400 invalid_field
+check "network bad index names it" test "$(jq -r .error.field "$tmp/body")" = 'patches[0][2]'
+expect_error "network third patch" POST /v1/network '{"vertices":[[0,0],[1,0],[1,1],[0,1],[2,2]],"patches":[[0,1,2],[1,0,3],[0,1,4]],"edge_length":0.5}' 400 invalid_field
+expect_error "network 17 sides" POST /v1/network "$(jq -cn '{vertices: [range(17) | [., 0]], patches: [[range(17)]], edge_length: 0.5}')" 422 unsupported_sides
+expect_error "network infeasible fix" POST /v1/network '{"vertices":[[0,0],[1,0],[1,1],[0,1]],"patches":[[0,1,2,3]],"edge_length":0.5,"fixed":[{"ends":[0,1],"count":1},{"ends":[1,2],"count":1},{"ends":[2,3],"count":1},{"ends":[3,0],"count":2}]}' 422 counts_infeasible
+expect_error "network too many quads" POST /v1/network '{"vertices":[[0,0],[1,0],[1,1],[0,1]],"patches":[[0,1,2,3]],"edge_length":0.0001}' 413 too_large
+expect_error "network svg" POST '/v1/network?format=svg' "$network" 400 invalid_field
+
 req GET /v1/patterns
 check "patterns 200" test "$status" = 200
 check "patterns fields" test "$(jq '[.patterns[] | has("sides") and has("id") and has("variables") and has("columns") and has("constant") and has("irregular_vertices")] | all' "$tmp/body")" = true
@@ -188,6 +223,7 @@ while read -r method path; do
     /v1/adjust) data="{\"sides\":[8,6,4,10],\"pattern\":$choice,\"variable\":\"p1\",\"direction\":\"decrease\"}" ;;
     /v1/transfer) data="{\"sides\":[8,6,4,10],\"pattern\":$choice,\"from\":\"p1\",\"to\":\"p3\"}" ;;
     /v1/batch) data='{"requests":[{"sides":[2,2]}]}' ;;
+    /v1/network) data='{"vertices":[[0,0],[1,0],[1,1],[0,1]],"patches":[[0,1,2,3]],"edge_length":0.5}' ;;
     *) data='{"sides":[3,5,2,4]}' ;;
   esac
   if [ "$method" = get ]; then req GET "$path"; else req POST "$path" "$data"; fi
@@ -220,7 +256,7 @@ check "405 lists Allow" test "$(header Allow)" = "POST, OPTIONS"
 expect_error "unsupported media type" POST /v1/quadrangulate '{"sides":[2,2]}' 415 unsupported_media_type text/plain
 expect_error "form post" POST /v1/quadrangulate 'sides=2,2' 415 unsupported_media_type application/x-www-form-urlencoded
 # cpp-httplib parses multipart bodies by itself; the routes still answer 415, on every POST route.
-for route in /v1/quadrangulate /v1/alternatives /v1/adjust /v1/transfer /v1/batch; do
+for route in /v1/quadrangulate /v1/alternatives /v1/adjust /v1/transfer /v1/batch /v1/network; do
   expect_error "multipart JSON on $route" POST "$route" '{"sides":[8,6,4,10]}' 415 unsupported_media_type \
     'multipart/form-data; boundary=x'
   out=$(curl -s -o "$tmp/body" -D "$tmp/headers" -w '%{http_code}' -F 'sides=[8,6,4,10]' -F "file=@$tmp/part.json" \

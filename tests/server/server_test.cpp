@@ -218,6 +218,9 @@ TEST_F(Server, every_openapi_route_answers) {
           body = R"({"sides":[8,6,4,10],)" + kChoice + R"(,"from":"p0","to":"p2"})";
         } else if (path == "/v1/batch") {
           body = R"({"requests":[{"sides":[8,6,4,10]},{"sides":[3,5,2,4]}]})";
+        } else if (path == "/v1/network") {
+          body = R"({"vertices":[[0,0],[1,0],[1,1],[0,1]],"patches":[[0,1,2,3]],)"
+                 R"("edge_length":0.25})";
         }
         return s.client().Post(path.c_str(), body, kJson);
       };
@@ -598,6 +601,8 @@ TEST_F(Server, limits_route_states_the_configured_limits) {
   ServerConfig c = config();
   c.api.limits.max_total = 900;
   c.api.max_batch = 12;
+  c.api.max_patches = 40;
+  c.api.max_quads = 9000;
   c.routes.batch_budget = 3;
   c.deadline = std::chrono::milliseconds(2500);
   RunningServer s(c);
@@ -607,6 +612,8 @@ TEST_F(Server, limits_route_states_the_configured_limits) {
   EXPECT_EQ(json::parse(res->body), json({{"max_sides", 16},
                                           {"max_total", 900},
                                           {"max_batch", 12},
+                                          {"max_patches", 40},
+                                          {"max_quads", 9000},
                                           {"batch_budget", 3.0},
                                           {"max_body_bytes", 64 * 1024},
                                           {"deadline_seconds", 2.5}}));

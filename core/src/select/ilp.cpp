@@ -321,6 +321,86 @@ std::optional<std::vector<long long>> solve_integer_program_within(const Integer
   return x;
 }
 
+namespace {
+
+// Hands GLPK the caller's start point once, at its first heuristic call, and keeps the
+// search's last relative gap.
+struct StartPoint {
+  const std::vector<double>* values = nullptr;
+  bool given = false;
+  double gap = 1.0;
+};
+
+void offer_start(glp_tree* tree, void* info) {
+  auto* start = static_cast<StartPoint*>(info);
+  if (glp_mip_status(glp_ios_get_prob(tree)) == GLP_FEAS) start->gap = glp_ios_mip_gap(tree);
+  if (glp_ios_reason(tree) != GLP_IHEUR || start->given || !start->values) return;
+  start->given = true;
+  std::vector<double> x(start->values->size() + 1);
+  std::copy(start->values->begin(), start->values->end(), x.begin() + 1);
+  glp_ios_heur_sol(tree, x.data());
+}
+
+}  // namespace
+
+SparseOutcome solve_sparse_program(const SparseProgram& program, const SolveLimits& limits,
+                                   const std::vector<double>* start) {
+  glpk_state();
+  SparseOutcome out;
+  const int n = static_cast<int>(program.objective.size());
+  Problem lp(glp_create_prob());
+  glp_prob* p = lp.get();
+  glp_set_obj_dir(p, GLP_MIN);
+  if (n > 0) glp_add_cols(p, n);
+  for (int j = 0; j < n; ++j) {
+    const double lo = program.lower[j], hi = program.upper[j];
+    const int type = std::isinf(hi) ? GLP_LO : lo == hi ? GLP_FX : GLP_DB;
+    glp_set_col_bnds(p, j + 1, type, lo, std::isinf(hi) ? 0.0 : hi);
+    glp_set_col_kind(p, j + 1, program.integer[j] ? GLP_IV : GLP_CV);
+    glp_set_obj_coef(p, j + 1, program.objective[j]);
+  }
+  if (!program.rows.empty()) glp_add_rows(p, static_cast<int>(program.rows.size()));
+  std::vector<int> idx;
+  std::vector<double> val;
+  for (size_t r = 0; r < program.rows.size(); ++r) {
+    const auto& row = program.rows[r];
+    idx.assign(1, 0);
+    val.assign(1, 0.0);
+    for (const auto& t : row.terms) {
+      idx.push_back(t.var + 1);
+      val.push_back(t.coeff);
+    }
+    glp_set_mat_row(p, static_cast<int>(r) + 1, static_cast<int>(row.terms.size()), idx.data(),
+                    val.data());
+    const int type = row.relation == LinearConstraint::Relation::kEqual       ? GLP_FX
+                     : row.relation == LinearConstraint::Relation::kLessEqual ? GLP_UP
+                                                                              : GLP_LO;
+    glp_set_row_bnds(p, static_cast<int>(r) + 1, type, row.rhs, row.rhs);
+  }
+  StartPoint offered{start, false};
+  glp_iocp parm;
+  glp_init_iocp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  parm.presolve = GLP_ON;
+  parm.mip_gap = limits.relative_gap;
+  if (limits.time_limit_ms > 0) parm.tm_lim = limits.time_limit_ms;
+  parm.cb_func = offer_start;
+  parm.cb_info = &offered;
+  const int rc = glp_intopt(p, &parm);
+  if (rc != 0 && rc != GLP_ETMLIM && rc != GLP_EMIPGAP && rc != GLP_ENOPFS && rc != GLP_ENODFS) {
+    throw std::runtime_error("GLPK glp_intopt failed with code " + std::to_string(rc));
+  }
+  const int status = glp_mip_status(p);
+  if (status != GLP_OPT && status != GLP_FEAS) return out;
+  out.found = true;
+  out.proven = status == GLP_OPT && rc == 0;
+  out.objective = glp_mip_obj_val(p);
+  out.values.resize(n);
+  for (int j = 0; j < n; ++j) out.values[j] = glp_mip_col_val(p, j + 1);
+  if (!out.proven) out.gap = offered.gap;
+  return out;
+}
+
 std::optional<std::pair<long long, long long>> integer_range(const IntegerProgram& ip, int var) {
   GlpkThreadState& st = glpk_state();
   if (has_empty_box(ip)) return std::nullopt;

@@ -10,6 +10,7 @@
 
 #include "qp/api/worker_pool.h"
 #include "qp/core/deadline.h"
+#include "qp/core/network/network.h"
 #include "qp/core/result.h"
 #include "qp/core/select/selection_cache.h"
 #include "qp/core/types.h"
@@ -32,9 +33,11 @@ std::optional<Format> parse_format(std::string_view name);
 /// Limits of the API layer.
 struct ApiConfig {
   Limits limits;
-  std::size_t max_batch = 1000;  ///< requests in one /v1/batch
-  unsigned batch_threads = 2;    ///< most threads computing one batch (its own + helpers)
-  std::size_t max_depth = 32;    ///< JSON nesting depth
+  std::size_t max_batch = 1000;     ///< requests in one /v1/batch
+  unsigned batch_threads = 2;       ///< most threads computing one batch (its own + helpers)
+  std::size_t max_depth = 32;       ///< JSON nesting depth
+  int max_patches = 20000;          ///< patches in one /v1/network
+  long long max_quads = 2'000'000;  ///< quads one /v1/network may build (estimated up front)
   /// Default selections shared by every copy of this config (bounded LRU, thread-safe);
   /// nullptr, or a capacity of 0, turns caching off. Its stats() feed the server's metrics.
   std::shared_ptr<SelectionCache> selection_cache = std::make_shared<SelectionCache>();
@@ -74,6 +77,17 @@ Response handle_transfer(std::string_view body, const ApiConfig& config,
 /// An entry that runs past the deadline is a deadline_exceeded error in its place.
 Response handle_batch(std::string_view body, const ApiConfig& config,
                       const RequestContext& context = {});
+/// POST /v1/network: {"vertices", "patches", "edge_length", ...} -> one welded quad mesh with
+/// the counts of every curve (docs/network.md); ?format=obj for the mesh alone. The patches
+/// are filled on up to batch_threads threads (the granted cores). Errors: invalid_field,
+/// unsupported_sides, too_large, counts_infeasible, a patch's own errors (field
+/// "patches[i]..."), deadline_exceeded.
+Response handle_network(std::string_view body, const ApiConfig& config,
+                        Format format = Format::kJson, const RequestContext& context = {});
+/// The same for a request already decoded (the command line reads cage files into one).
+Response solve_network_request(NetworkRequest request, const ApiConfig& config, Format format,
+                               const RequestContext& context,
+                               std::optional<long long> deadline_ms = std::nullopt);
 /// GET /v1/patterns: the catalogue summary.
 Response handle_patterns();
 

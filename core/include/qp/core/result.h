@@ -22,6 +22,7 @@ enum class ErrorCode {
   kTransferInfeasible,    ///< a transfer between two variables is not possible
   kNoPattern,             ///< no catalogue pattern fits (cannot happen for valid input; kept typed)
   kDeadlineExceeded,      ///< the request's deadline passed before the work finished
+  kCountsInfeasible,      ///< a network's fixed counts leave a patch without a valid total
   // Failures of the layers above the core (request decoding and transport).
   kMalformedJson,         ///< the body is not JSON
   kPayloadTooLarge,       ///< the body is over the byte limit

@@ -66,6 +66,39 @@ struct SolveLimits {
 std::optional<std::vector<long long>> solve_integer_program_within(const IntegerProgram& ip,
                                                                    const SolveLimits& limits);
 
+/// A sparse mixed-integer program, minimised: for programs with thousands of variables (the
+/// counts of a patch network), where IntegerProgram's dense rows do not fit.
+struct SparseProgram {
+  struct Term {
+    int var = 0;
+    double coeff = 0;
+  };
+  struct Row {
+    std::vector<Term> terms;
+    LinearConstraint::Relation relation = LinearConstraint::Relation::kEqual;
+    double rhs = 0;
+  };
+  std::vector<double> lower;      ///< per variable
+  std::vector<double> upper;      ///< per variable; +infinity for none
+  std::vector<char> integer;      ///< per variable: integer (1) or continuous (0)
+  std::vector<double> objective;  ///< per variable
+  std::vector<Row> rows;
+};
+
+/// What solve_sparse_program found.
+struct SparseOutcome {
+  bool found = false;   ///< a feasible point is in `values`
+  bool proven = false;  ///< and GLPK proved it optimal
+  double objective = 0;
+  double gap = 0;  ///< GLPK's relative gap to its bound when it stopped early
+  std::vector<double> values;
+};
+
+/// glp_intopt on the program within `limits` (lp_first ignored), starting from the feasible
+/// point `start` when given (GLPK's incumbent from the first heuristic call on).
+SparseOutcome solve_sparse_program(const SparseProgram& program, const SolveLimits& limits,
+                                   const std::vector<double>* start = nullptr);
+
 /// The smallest and largest value of variable `var` over the integer points of the program
 /// (its objective is ignored), or nullopt when there are none. Values, not solution vectors,
 /// so they are the same whichever exact method finds them: each end comes from glp_intopt, or
