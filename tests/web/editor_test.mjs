@@ -6,88 +6,19 @@
 // QP_WEB_JITTER_MS=400 delays every API answer by up to that much (races between edits).
 // Prints one line per check and a final "N passed, N failed"; exits 1 on any failure.
 
-import {spawn} from 'node:child_process';
-import {mkdtempSync, mkdirSync, readFileSync, rmSync} from 'node:fs';
-import {tmpdir} from 'node:os';
+import {readFileSync} from 'node:fs';
 import path from 'node:path';
-import {chromium} from 'playwright-core';
 
 import {meetsInputRules, nearestValidSides} from '../../web/js/suggest.js';
+import {WAIT_MS, assert, assertEqual, check, finish, launchBrowser, record, startServer, stopServer, tally, timeGuard, watchPage} from './harness.mjs';
 
 const [serverBinary, webDir, outDir] = process.argv.slice(2);
 if (!serverBinary || !webDir || !outDir) {
   console.error('usage: node editor_test.mjs SERVER_BINARY WEB_DIR SCREENSHOT_DIR');
   process.exit(2);
 }
-const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
-const WAIT_MS = 20000;
 const TOTAL_MS = 240000;  // the whole run stops by itself after this
 const JITTER_MS = Number(process.env.QP_WEB_JITTER_MS || 0);  // see the stress mode below
-
-mkdirSync(outDir, {recursive: true});
-
-let passed = 0, failed = 0;
-const results = [];
-function record(name, ok, detail = '') {
-  if (ok) passed++; else failed++;
-  results.push({name, ok});
-  console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? `: ${detail}` : ''}`);
-}
-async function check(name, fn) {
-  try {
-    const detail = await fn();
-    record(name, true, typeof detail === 'string' ? detail : '');
-  } catch (e) {
-    record(name, false, e && e.message ? e.message.split('\n')[0] : String(e));
-  }
-}
-function assert(cond, message) {
-  if (!cond) throw new Error(message);
-}
-function assertEqual(actual, expected, what) {
-  const a = JSON.stringify(actual), b = JSON.stringify(expected);
-  if (a !== b) throw new Error(`${what}: got ${a}, expected ${b}`);
-}
-
-// ---------- server ----------
-
-function startServer() {
-  return new Promise((resolve, reject) => {
-    const child = spawn(serverBinary, ['--host', '127.0.0.1', '--port', '0', '--static-dir', webDir, '--log-level', 'info'],
-        {stdio: ['ignore', 'pipe', 'pipe']});
-    let log = '';
-    const timer = setTimeout(() => {
-      child.kill('SIGTERM');
-      reject(new Error(`the server did not report its port within 20 s; log:\n${log}`));
-    }, 20000);
-    const onData = (chunk) => {
-      log += chunk.toString();
-      const m = /listening on http:\/\/127\.0\.0\.1:(\d+)/.exec(log);
-      if (m) {
-        clearTimeout(timer);
-        resolve({child, port: Number(m[1]), log: () => log});
-      }
-    };
-    child.stdout.on('data', onData);
-    child.stderr.on('data', onData);
-    child.on('exit', (code) => {
-      clearTimeout(timer);
-      reject(new Error(`the server exited with ${code} before listening; log:\n${log}`));
-    });
-  });
-}
-
-function stopServer(server) {
-  return new Promise((resolve) => {
-    if (server.child.exitCode !== null) return resolve(server.child.exitCode);
-    const timer = setTimeout(() => server.child.kill('SIGKILL'), 5000);
-    server.child.once('exit', (code) => {
-      clearTimeout(timer);
-      resolve(code);
-    });
-    server.child.kill('SIGTERM');
-  });
-}
 
 // ---------- the API, asked directly for the expected answers ----------
 
@@ -403,23 +334,11 @@ function suggestionChecks() {
       !meetsInputRules([1, 1]) && !meetsInputRules([0, 4]) && !meetsInputRules([2.5, 1.5]));
 }
 
-let liveServer = null;  // stopped by the time guard too
-
 async function run() {
-  const server = await startServer();
-  liveServer = server;
-  base = `http://127.0.0.1:${server.port}`;
-  const profile = mkdtempSync(path.join(tmpdir(), 'qp-chromium-'));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: CHROMIUM,
-    headless: true,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-quic',
-      '--no-first-run', '--disable-component-update', '--disable-sync'],
-    viewport: {width: 1280, height: 800},
-    acceptDownloads: true,
-  });
-  const consoleErrors = [];
-  const badResponses = [];
+  const server = await startServer(serverBinary, webDir);
+  base = server.base;
+  const browser = await launchBrowser();
+  const context = browser.context;
   try {
     const page = context.pages()[0] || await context.newPage();
     if (JITTER_MS > 0) {
@@ -430,13 +349,7 @@ async function run() {
         await route.continue();
       });
     }
-    page.on('console', (m) => {
-      if (m.type() === 'error' || m.type() === 'warning') consoleErrors.push(`${m.type()}: ${m.text()}`);
-    });
-    page.on('pageerror', (e) => consoleErrors.push(`pageerror: ${e.message}`));
-    page.on('response', (r) => {
-      if (r.status() >= 400) badResponses.push(`${r.status()} ${r.request().method()} ${r.url()}`);
-    });
+    const {consoleErrors, badResponses} = watchPage(page);
 
     await check('page loads at / and draws the default patch', async () => {
       const response = await page.goto(`${base}/`, {waitUntil: 'load'});
@@ -823,21 +736,14 @@ async function run() {
       return '0 console errors';
     });
   } finally {
-    await context.close();
-    rmSync(profile, {recursive: true, force: true});
+    await browser.close();
     const code = await stopServer(server);
     if (code !== 0) record('the server stops cleanly on SIGTERM', false, `exit ${code}`);
-    if (failed) console.log(`server log (last lines):\n${server.log().split('\n').slice(-25).join('\n')}`);
+    if (tally.failed) console.log(`server log (last lines):\n${server.log().split('\n').slice(-25).join('\n')}`);
   }
 }
 
-const guard = setTimeout(() => {
-  console.log('FAIL the run took over the time limit');
-  if (liveServer && liveServer.child.exitCode === null) liveServer.child.kill('SIGKILL');
-  console.log(`${passed} passed, ${failed + 1} failed`);
-  process.exit(1);
-}, TOTAL_MS);
-
+const guard = timeGuard(TOTAL_MS);
 suggestionChecks();
 try {
   await run();
@@ -845,6 +751,4 @@ try {
   record('setup', false, e && e.stack ? e.stack : String(e));
 }
 clearTimeout(guard);
-console.log(`screenshots in ${outDir}`);
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed === 0 && passed > 0 ? 0 : 1);
+finish(outDir);
