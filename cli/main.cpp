@@ -19,6 +19,7 @@
 #include "qp/api/errors.h"
 #include "qp/api/handlers.h"
 #include "qp/core/network/cage_io.h"
+#include "qp/core/select/ilp.h"
 
 namespace {
 
@@ -42,6 +43,8 @@ options:
                   laplacian (the paper's Eq. 1-2 on the regular N-gon); every form (a JSON
                   body's own "geometry" wins)
   --prefer P      paper (default), fewest_singularities or quality (positional and batch)
+  --ilp M         integer programs: exact (default; an exact solver first, GLPK for every
+                  program it cannot certify) or glpk (GLPK for every one): the same answers
   --edge-length L target edge length of a cage's mesh (network with a cage file)
   --regularity W  weight of the regularity term of a cage's counts (default 0)
 a JSON request may hold "layout" (from a result or an alternative) to rebuild that mesh
@@ -187,7 +190,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if ((a == "--obj" || a == "--svg" || a == "--max-total" || a == "--odd" || a == "--prefer" ||
-         a == "--geometry" || a == "--edge-length" || a == "--regularity") &&
+         a == "--geometry" || a == "--ilp" || a == "--edge-length" || a == "--regularity") &&
         i + 1 < args.size()) {
       const std::string value = args[++i];
       if (a == "--obj") obj_path = value;
@@ -210,6 +213,10 @@ int main(int argc, char** argv) {
           return usage_error(a + " needs a number");
         }
         (a == "--edge-length" ? edge_length : regularity) = v;
+      }
+      if (a == "--ilp") {
+        if (value != "exact" && value != "glpk") return usage_error("--ilp must be exact or glpk");
+        qp::set_ilp_method(value == "glpk" ? qp::IlpMethod::kGlpk : qp::IlpMethod::kExact);
       }
       if (a == "--max-total") {
         try {

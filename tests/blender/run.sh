@@ -3,8 +3,9 @@
 # loopback port: the client's unittest file with the system python3, then one headless Blender
 # that enables the add-on from the tree, fills real holes and checks them, and installs the
 # add-on from a zip of its folder (docs/blender.md).
-# Usage: tests/blender/run.sh BIN_DIR [--docs DIR]   (--docs: also Grid Fill side by side:
-#        the markdown table of docs/blender.md on stdout, one SVG per fill into DIR)
+# Usage: tests/blender/run.sh BIN_DIR [--docs DIR]   (every run prints the table of Grid Fill
+#        and the add-on side by side, hole by hole (compare.py); --docs also writes
+#        one SVG per fill into DIR)
 set -uo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 bin="$(cd "${1:-$root/build/bin}" && pwd)"
@@ -40,9 +41,19 @@ blender_rc=$?
 grep -E '^(FAIL|FIGURE|Traceback|  File|[A-Za-z]+Error|\|)|passed, ' "$tmp/blender.log" || true
 if [ "$blender_rc" -ne 0 ] && ! grep -q ' passed, ' "$tmp/blender.log"; then tail -20 "$tmp/blender.log"; fi
 
+# Registered by a script (import, register()), in a Blender of its own: no add-on entry.
+QUADPATCH_URL="$url" timeout 120 blender -b --factory-startup -noaudio --python-exit-code 1 \
+  --python "$root/tests/blender/register_test.py" -- --addons "$root/clients/blender" \
+  --dead-url "$dead_url" >"$tmp/register.log" 2>&1
+register_rc=$?
+grep -E '^(FAIL|Traceback|  File|[A-Za-z]+Error)|passed, ' "$tmp/register.log" || true
+if [ "$register_rc" -ne 0 ] && ! grep -q ' passed, ' "$tmp/register.log"; then
+  tail -20 "$tmp/register.log"
+fi
+
 passed=0
 failed=0
-for log in "$tmp/client.log" "$tmp/blender.log"; do
+for log in "$tmp/client.log" "$tmp/blender.log" "$tmp/register.log"; do
   line=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' "$log" | tail -1)
   if [ -z "$line" ]; then
     failed=$((failed + 1))
@@ -54,6 +65,7 @@ for log in "$tmp/client.log" "$tmp/blender.log"; do
 done
 [ "$client_rc" -eq 0 ] || [ "$failed" -gt 0 ] || failed=1
 [ "$blender_rc" -eq 0 ] || [ "$failed" -gt 0 ] || failed=1
+[ "$register_rc" -eq 0 ] || [ "$failed" -gt 0 ] || failed=1
 echo "tests/blender wall time: $((($(date +%s%N) - started) / 1000000)) ms after the server started"
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
