@@ -30,3 +30,8 @@ endif()
 add_executable(qp_layout_bench layout_bench.cpp)
 target_link_libraries(qp_layout_bench PRIVATE qp::core qp_flags)
 target_compile_definitions(qp_layout_bench PRIVATE QP_BENCH_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bench_inputs.txt")
+# Patch networks: counts, all-in route, GLPK, Catmull-Clark valences, regularity (a plain
+# program; cage files from bench/network_cages.py on its command line).
+add_executable(qp_network_bench network_bench.cpp)
+target_link_libraries(qp_network_bench PRIVATE qp::api qp_flags)
+target_include_directories(qp_network_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/lib)  # network_cages.h
