@@ -5,6 +5,8 @@
 //   quadpatch quadrangulate|adjust|transfer        JSON request on stdin
 //   quadpatch network [CAGE] [--edge-length L]     a patch network (JSON on stdin, or a cage file)
 // Invalid input: the JSON error on stderr and exit status 2.
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -14,10 +16,12 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "qp/api/errors.h"
 #include "qp/api/handlers.h"
+#include "qp/api/worker_pool.h"
 #include "qp/core/network/cage_io.h"
 #include "qp/core/select/ilp.h"
 
@@ -43,6 +47,8 @@ options:
                   laplacian (the paper's Eq. 1-2 on the regular N-gon); every form (a JSON
                   body's own "geometry" wins)
   --prefer P      paper (default), fewest_singularities or quality (positional and batch)
+  --threads N     threads filling a batch's lines (default: the machine's, at most 8); the
+                  output is the same, in input order
   --ilp M         integer programs: exact (default; an exact solver first, GLPK for every
                   program it cannot certify) or glpk (GLPK for every one): the same answers
   --edge-length L target edge length of a cage's mesh (network with a cage file)
@@ -175,6 +181,51 @@ int run_network(const std::vector<std::string>& positional, const qp::api::ApiCo
       qp::api::solve_network_request(std::move(request), config, qp::api::Format::kJson, {}));
 }
 
+// One JSON line per input line, in input order. Lines are read in blocks (what stdin has ready,
+// at least one line, at most kBlock), each block filled on `threads` threads (this one and
+// helpers of a WorkerPool) and then written out: a line typed at a terminal is answered at once.
+int run_batch(const qp::api::ApiConfig& config, const std::string& odd, const std::string& prefer,
+              const std::string& geometry, unsigned threads) {
+  constexpr size_t kBlock = 512;
+  std::ios::sync_with_stdio(false);  // buffered stdin: in_avail() tells what is ready
+  qp::api::WorkerPool pool(threads > 1 ? threads - 1 : 0);
+  std::vector<std::string> lines, bodies;
+  std::vector<char> failed;
+  int status = 0;
+  bool more = true;
+  while (more) {
+    lines.clear();
+    std::string line;
+    while (lines.size() < kBlock && (more = static_cast<bool>(std::getline(std::cin, line)))) {
+      if (!split_line(line).empty()) lines.push_back(std::move(line));
+      if (!lines.empty() && std::cin.rdbuf()->in_avail() <= 0) break;
+    }
+    bodies.assign(lines.size(), {});
+    failed.assign(lines.size(), 0);
+    std::atomic<size_t> next{0};
+    pool.run(
+        [&] {
+          for (size_t i; (i = next.fetch_add(1)) < lines.size();) {
+            auto sides = parse_side_tokens(split_line(lines[i]));
+            Response r = sides ? qp::api::handle_quadrangulate(
+                                     request_body(*sides, odd, prefer, geometry), config)
+                               : qp::api::error_response(
+                                     qp::ErrorCode::kInvalidField,
+                                     "a line must hold integers (the side counts)", "sides");
+            failed[i] = r.status >= 400;
+            bodies[i] = std::move(r.body);
+          }
+        },
+        pool.capacity());
+    for (size_t i = 0; i < lines.size(); ++i) {
+      if (failed[i]) status = 2;
+      std::cout << bodies[i] << '\n';
+    }
+  }
+  std::cout.flush();
+  return status;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -182,6 +233,7 @@ int main(int argc, char** argv) {
   qp::api::ApiConfig config;
   std::string obj_path, svg_path, odd, prefer, geometry;
   std::optional<double> edge_length, regularity;
+  unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
   std::vector<std::string> positional;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -190,7 +242,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if ((a == "--obj" || a == "--svg" || a == "--max-total" || a == "--odd" || a == "--prefer" ||
-         a == "--geometry" || a == "--ilp" || a == "--edge-length" || a == "--regularity") &&
+         a == "--geometry" || a == "--ilp" || a == "--edge-length" || a == "--regularity" ||
+         a == "--threads") &&
         i + 1 < args.size()) {
       const std::string value = args[++i];
       if (a == "--obj") obj_path = value;
@@ -217,6 +270,13 @@ int main(int argc, char** argv) {
       if (a == "--ilp") {
         if (value != "exact" && value != "glpk") return usage_error("--ilp must be exact or glpk");
         qp::set_ilp_method(value == "glpk" ? qp::IlpMethod::kGlpk : qp::IlpMethod::kExact);
+      }
+      if (a == "--threads") {
+        char* end = nullptr;
+        const long n = std::strtol(value.c_str(), &end, 10);
+        if (end == value.c_str() || *end != '\0' || n < 1 || n > 64)
+          return usage_error("--threads needs an integer from 1 to 64");
+        threads = static_cast<unsigned>(n);
       }
       if (a == "--max-total") {
         try {
@@ -252,22 +312,7 @@ int main(int argc, char** argv) {
     return emit(qp::api::handle_adjust(with_geometry(read_stdin(), geometry), config));
   if (command == "transfer")
     return emit(qp::api::handle_transfer(with_geometry(read_stdin(), geometry), config));
-  if (command == "batch") {
-    std::string line;
-    int status = 0;
-    while (std::getline(std::cin, line)) {
-      const auto tokens = split_line(line);
-      if (tokens.empty()) continue;
-      auto sides = parse_side_tokens(tokens);
-      Response r =
-          sides ? qp::api::handle_quadrangulate(request_body(*sides, odd, prefer, geometry), config)
-                : qp::api::error_response(qp::ErrorCode::kInvalidField,
-                                          "a line must hold integers (the side counts)", "sides");
-      if (r.status >= 400) status = 2;
-      std::cout << r.body << "\n";
-    }
-    return status;
-  }
+  if (command == "batch") return run_batch(config, odd, prefer, geometry, threads);
   if (command == "alternatives") {
     auto sides = parse_side_tokens({positional.begin() + 1, positional.end()});
     if (!sides) return usage_error("side counts must be integers");

@@ -137,6 +137,13 @@ done; done; done >"$tmp/ilp_inputs.txt"
 "$bin" batch --ilp glpk <"$tmp/ilp_inputs.txt" >"$tmp/ilp_glpk.json" 2>/dev/null
 check "--ilp glpk: every batch answer as by default" cmp -s "$tmp/ilp_exact.json" "$tmp/ilp_glpk.json"
 check "--ilp glpk: the batch answered every line" test "$(grep -c '"mesh"' "$tmp/ilp_glpk.json")" = "48"
+# --threads: a batch filled on one thread or several gives the same lines in input order.
+"$bin" batch --threads 1 <"$tmp/ilp_inputs.txt" >"$tmp/batch_t1.json" 2>/dev/null
+"$bin" batch --threads 3 <"$tmp/ilp_inputs.txt" >"$tmp/batch_t3.json" 2>/dev/null
+check "--threads 3: the batch's lines as with one thread" cmp -s "$tmp/batch_t1.json" "$tmp/batch_t3.json"
+check "--threads 1: the batch's lines as by default" cmp -s "$tmp/batch_t1.json" "$tmp/ilp_exact.json"
+"$bin" batch --threads 0 </dev/null >/dev/null 2>"$tmp/err"
+check "--threads 0 is refused" test "$(jq -r .error.code "$tmp/err")" = "invalid_field"
 "$bin" 8 6 4 10 --ilp cplex >/dev/null 2>"$tmp/err"
 check "--ilp with another value is refused" test "$(jq -r .error.code "$tmp/err")" = "invalid_field"
 
