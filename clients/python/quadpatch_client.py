@@ -45,6 +45,7 @@ __all__ = [
     "adjust",
     "transfer",
     "batch",
+    "network",
     "patterns",
     "limits",
     "health",
@@ -237,6 +238,21 @@ class Client:
         failed is ``{"error": {...}}`` (see :meth:`QuadpatchError.from_entry`)."""
         return self._call("POST", "/v1/batch", {"requests": list(requests)})["results"]
 
+    def network(self, vertices, patches, edge_length, format="json", **fields):
+        """POST /v1/network: one welded quad mesh for a patch network. ``vertices``:
+        ``[[x, y, z], ...]``; ``patches``: per patch its corners (vertex indices) in order;
+        ``edge_length``: the target length of one mesh edge. Other keyword arguments
+        (``fixed``, ``previous``, ``regularity``, ``curves``, ...) are sent as request fields;
+        ``format="obj"`` returns the mesh as OBJ text."""
+        body = {"vertices": [list(v) for v in vertices], "patches": [list(p) for p in patches],
+                "edge_length": edge_length, **fields}
+        if format in (None, "json"):
+            return self._call("POST", "/v1/network", body)
+        if format != "obj":
+            raise ValueError("format must be 'json' or 'obj'")
+        return self._call("POST", "/v1/network", body, query={"format": format},
+                          expect_json=False)
+
     def patterns(self):
         """GET /v1/patterns: the catalogue, ``{"patterns": [...]}``."""
         return self._call("GET", "/v1/patterns")
@@ -283,6 +299,11 @@ def transfer(sides, pattern, source, target, boundary=None, alternatives=False, 
 def batch(requests, url=None, timeout=None):
     """POST /v1/batch (see :meth:`Client.batch`)."""
     return _client(url, timeout).batch(requests)
+
+
+def network(vertices, patches, edge_length, format="json", url=None, timeout=None, **fields):
+    """POST /v1/network (see :meth:`Client.network`)."""
+    return _client(url, timeout).network(vertices, patches, edge_length, format, **fields)
 
 
 def patterns(url=None, timeout=None):

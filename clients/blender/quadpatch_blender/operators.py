@@ -1,6 +1,8 @@
-"""Operators: mesh.quadpatch_fill (fill the selected hole or N-gon through the server) and
-quadpatch.check_server."""
+"""Operators: mesh.quadpatch_fill (fill the selected hole or N-gon through the server),
+mesh.quadpatch_remesh (the selected faces as a patch network, replaced by one welded quad mesh)
+and quadpatch.check_server."""
 
+import threading
 import time
 
 import bmesh
@@ -9,6 +11,7 @@ import bpy
 from . import fill
 from . import geometry as geo
 from . import quadpatch_client as qpc
+from . import remesh
 
 DEFAULT_TIMEOUT = 10.0  # seconds; the preferences' default
 
@@ -348,6 +351,139 @@ class MESH_OT_quadpatch_fill(bpy.types.Operator):
         return {'FINISHED'}
 
 
+def call_with_progress(context, call, share=0.6):
+    """Runs `call()` on a thread while Blender's progress indicator (the cursor's counter in
+    the UI) ticks towards `share` of the whole; returns its result or raises its exception."""
+    out = {}
+
+    def work():
+        try:
+            out["result"] = call()
+        except BaseException as e:  # handed to the caller's thread
+            out["error"] = e
+
+    wm = context.window_manager
+    thread = threading.Thread(target=work, daemon=True)
+    thread.start()
+    waited = 0.0
+    while thread.is_alive():
+        thread.join(0.05)
+        waited += 0.05
+        # approaches `share` without reaching it: half of it after one second
+        wm.progress_update(100.0 * share * waited / (waited + 1.0))
+    if "error" in out:
+        raise out["error"]
+    return out["result"]
+
+
+def record_remesh(context, net, answer, new_faces, edge_length, seconds):
+    last = context.window_manager.quadpatch_last_remesh
+    quality = answer.get("quality") or {}
+    last.valid = True
+    last.patches = len(net.faces)
+    last.faces = len(new_faces)
+    last.curves = len(answer.get("counts", []))
+    last.border = len(net.border)
+    last.edge_length = edge_length
+    last.deviation = float(answer.get("deviation", 0.0) or 0.0)
+    last.optimal = bool(answer.get("optimal", False))
+    last.irregular = int(quality.get("irregular_vertices", 0) or 0)
+    last.max_valence = int(quality.get("max_valence", 0) or 0)
+    last.min_scaled_jacobian = float(quality.get("min_scaled_jacobian", 0.0) or 0.0)
+    last.mean_scaled_jacobian = float(quality.get("mean_scaled_jacobian", 0.0) or 0.0)
+    last.inverted_quads = int(quality.get("inverted_quads", 0) or 0)
+    last.milliseconds = seconds * 1000.0
+
+
+class MESH_OT_quadpatch_remesh(bpy.types.Operator):
+    """Replace the selected faces by one welded quad mesh from a quadpatch server: every face is
+    a patch, its vertices the corners, its edges the curves whose edge counts the server
+    chooses"""
+
+    bl_idname = "mesh.quadpatch_remesh"
+    bl_label = "quadpatch Remesh Faces"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    edge_length: bpy.props.FloatProperty(
+        name="Edge Length", default=0.0, min=0.0, soft_max=10.0, unit='LENGTH',
+        description="Target length of one new edge (each edge of the selection gets about "
+        "its length / this many edges); 0 = automatic: the selected faces' mean edge length "
+        f"/ {remesh.AUTO_DIVISIONS}")
+    use_regularity: bpy.props.BoolProperty(
+        name="Set Regularity", default=False,
+        description="Send the Regularity weight (off: the server's default)")
+    regularity: bpy.props.FloatProperty(
+        name="Regularity", default=1.0, min=0.0, max=1000.0, soft_max=10.0,
+        description="Weight of regular patches (opposite sides of a quad patch equal, so it "
+        "has no singularity) against one edge of deviation from the edge length")
+    border: bpy.props.EnumProperty(
+        name="Border", default='KEEP',
+        items=[('KEEP', "Keep", "Edges between a selected and an unselected face stay one "
+                "edge each: the faces outside are not changed"),
+               ('SUBDIVIDE', "Subdivide", "Edges between a selected and an unselected face "
+                "follow the edge length too; the faces outside gain the new vertices on them "
+                "(a quad there may become an N-gon)")],
+        description="What the border of a partial selection does")
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == 'MESH' and context.mode == 'EDIT_MESH'
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(self, "edge_length")
+        row = layout.row(heading="Regularity")
+        row.prop(self, "use_regularity", text="")
+        sub = row.row()
+        sub.active = self.use_regularity
+        sub.prop(self, "regularity", text="")
+        layout.prop(self, "border")
+        last = context.window_manager.quadpatch_last_remesh
+        if last.valid:
+            layout.label(text=f"{last.faces} quads from {last.patches} faces, "
+                         f"{last.irregular} irregular")
+
+    def execute(self, context):
+        started = time.perf_counter()
+        obj = context.edit_object
+        bm = bmesh.from_edit_mesh(obj.data)
+        client = client_for(context)
+        wm = context.window_manager
+        net = None
+        wm.progress_begin(0.0, 100.0)
+        try:
+            net = remesh.Network(bm)
+            edge_length = self.edge_length or net.mean_edge_length() / remesh.AUTO_DIVISIONS
+            body = net.request(edge_length, self.border)
+            if self.use_regularity:
+                body["regularity"] = self.regularity
+            answer = call_with_progress(context, lambda: client.network(**body))
+            wm.progress_update(60.0)
+            new_faces = remesh.apply(bm, net, answer, self.border,
+                                     lambda f: wm.progress_update(60.0 + 40.0 * f))
+        except fill.FillError as e:
+            self.report({'ERROR'}, str(e))
+            return {'CANCELLED'}
+        except qpc.QuadpatchError as e:
+            where = net.face_name(e.field) if net is not None else None
+            message = server_message(e, client)
+            if where:
+                message += f" ({where} of the selection)"
+            self.report({'ERROR'}, message)
+            return {'CANCELLED'}
+        finally:
+            wm.progress_end()
+        bmesh.update_edit_mesh(obj.data, loop_triangles=True, destructive=True)
+        seconds = time.perf_counter() - started
+        record_remesh(context, net, answer, new_faces, edge_length, seconds)
+        last = wm.quadpatch_last_remesh
+        self.report({'INFO'}, f"quadpatch Remesh: {len(new_faces)} quads from {len(net.faces)} "
+                    f"faces, {last.irregular} irregular vertices, {seconds * 1000:.0f} ms")
+        return {'FINISHED'}
+
+
 class QUADPATCH_OT_check_server(bpy.types.Operator):
     """Ask the quadpatch server whether it is up"""
 
@@ -365,4 +501,4 @@ class QUADPATCH_OT_check_server(bpy.types.Operator):
         return {'FINISHED'}
 
 
-classes = (MESH_OT_quadpatch_fill, QUADPATCH_OT_check_server)
+classes = (MESH_OT_quadpatch_fill, MESH_OT_quadpatch_remesh, QUADPATCH_OT_check_server)

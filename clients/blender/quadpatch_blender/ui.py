@@ -49,6 +49,25 @@ class QuadpatchLastFill(bpy.types.PropertyGroup):
     calls: bpy.props.IntProperty()
 
 
+class QuadpatchLastRemesh(bpy.types.PropertyGroup):
+    """What the sidebar shows about the last Remesh Faces (not saved with the file)."""
+
+    valid: bpy.props.BoolProperty(default=False)
+    patches: bpy.props.IntProperty()
+    faces: bpy.props.IntProperty()
+    curves: bpy.props.IntProperty()
+    border: bpy.props.IntProperty()
+    edge_length: bpy.props.FloatProperty()
+    deviation: bpy.props.FloatProperty()
+    optimal: bpy.props.BoolProperty()
+    irregular: bpy.props.IntProperty()
+    max_valence: bpy.props.IntProperty()
+    min_scaled_jacobian: bpy.props.FloatProperty()
+    mean_scaled_jacobian: bpy.props.FloatProperty()
+    inverted_quads: bpy.props.IntProperty()
+    milliseconds: bpy.props.FloatProperty()
+
+
 class VIEW3D_PT_quadpatch(bpy.types.Panel):
     bl_label = "quadpatch"
     bl_space_type = 'VIEW_3D'
@@ -65,6 +84,8 @@ class VIEW3D_PT_quadpatch(bpy.types.Panel):
         row = layout.row(align=True)
         row.operator("mesh.quadpatch_fill", icon='MOD_REMESH')
         row.operator("quadpatch.check_server", text="", icon='URL')
+        layout.operator("mesh.quadpatch_remesh", icon='MOD_REMESH')
+        draw_last_remesh(layout, context.window_manager.quadpatch_last_remesh)
         last = context.window_manager.quadpatch_last
         if not last.valid:
             layout.label(text="No fill yet")
@@ -88,18 +109,36 @@ class VIEW3D_PT_quadpatch(bpy.types.Panel):
                   + ("s)" if last.calls != 1 else ")"))
 
 
+def draw_last_remesh(layout, last):
+    if not last.valid:
+        return
+    box = layout.box()
+    box.label(text=f"Remesh: {last.faces} quads from {last.patches} faces")
+    box.label(text=f"Curves: {last.curves} ({last.border} on the border), edge length "
+              f"{last.edge_length:.3g}")
+    box.label(text=f"Deviation: {last.deviation:.1f}" + (" (optimal)" if last.optimal else ""))
+    box.label(text=f"Irregular vertices: {last.irregular}, max valence {last.max_valence}")
+    box.label(text=f"Scaled Jacobian: min {last.min_scaled_jacobian:.2f}, "
+              f"mean {last.mean_scaled_jacobian:.2f}; folded: {last.inverted_quads}")
+    box.label(text=f"Round trip: {last.milliseconds:.0f} ms")
+
+
 def menu_entry(self, context):
     self.layout.operator("mesh.quadpatch_fill")
+    self.layout.operator("mesh.quadpatch_remesh")
 
 
-classes = (QuadpatchPreferences, QuadpatchLastFill, VIEW3D_PT_quadpatch)
+classes = (QuadpatchPreferences, QuadpatchLastFill, QuadpatchLastRemesh, VIEW3D_PT_quadpatch)
 
 
 def register_extras():
     bpy.types.WindowManager.quadpatch_last = bpy.props.PointerProperty(type=QuadpatchLastFill)
+    bpy.types.WindowManager.quadpatch_last_remesh = bpy.props.PointerProperty(
+        type=QuadpatchLastRemesh)
     bpy.types.VIEW3D_MT_edit_mesh_faces.append(menu_entry)
 
 
 def unregister_extras():
     bpy.types.VIEW3D_MT_edit_mesh_faces.remove(menu_entry)
+    del bpy.types.WindowManager.quadpatch_last_remesh
     del bpy.types.WindowManager.quadpatch_last
