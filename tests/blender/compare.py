@@ -6,8 +6,9 @@ docs/blender.md's own objects is filled once by Grid Fill (`bpy.ops.mesh.fill_gr
 once by the add-on, and both fills are measured by the same rule:
 
 - irregular: new interior vertices of valence other than 4, plus loop vertices whose new faces
-  split the hole's angle there badly: no face, or |angle / faces - 90 degrees| > 45 degrees,
-  the angle measured in the loop's best-fit plane (Newell's normal);
+  split the hole's angle there badly: no face, or |angle / faces - 90 degrees| > 45 degrees
+  (with ANGLE_SLACK for single-precision coordinates), the angle measured in the loop's
+  best-fit plane (Newell's normal);
 - min SJ: the smallest scaled Jacobian over all quad corners, (e1 x e2) . n / (|e1| |e2|)
   against the quad's own Newell normal n, as the service's quality block; mean SJ: the mean
   over the quads of their smallest corner.
@@ -15,7 +16,9 @@ once by the add-on, and both fills are measured by the same rule:
 It prints the markdown table of docs/blender.md (stdout, lines starting with "|"); with `docs`
 it also writes one SVG top view per fill there. With `hold`, each hole checks that the add-on's
 fill is at least as good as Grid Fill's (irregular no more, min SJ at least Grid Fill's - 0.05;
-a hole Grid Fill refuses counts as won when the add-on fills it) and that it is better on most.
+a hole Grid Fill refuses counts as won when the add-on fills it), that it is better on most of
+the holes where the two fills differ at all (where both give the same grid, as on a circle,
+neither can be better), and the corner choices of hold_shapes.
 """
 
 import math
@@ -31,6 +34,9 @@ from mathutils import Vector
 import holes
 
 SJ_SLACK = 0.05
+# Slack on the 45-degree bound of a split angle: Blender keeps coordinates in single precision,
+# so a regular octagon's 135-degree corner on one face must not turn bad by rounding.
+ANGLE_SLACK = 1e-4  # radians
 
 
 # -- the scene -----------------------------------------------------------------------------
@@ -183,7 +189,7 @@ def measure(bm, loop, new):
     irregular = []  # (vertex, what: "3", "5", ... for inner vertices, "angle" on the loop)
     for v, angle in zip(verts, angles):
         k = faces_at.get(v, 0)
-        if k == 0 or abs(angle / k - math.pi / 2) > math.pi / 4:
+        if k == 0 or abs(angle / k - math.pi / 2) > math.pi / 4 + ANGLE_SLACK:
             irregular.append((v, "loop"))
     on_loop = set(verts)
     inner = {v for f in new for v in f.verts if v not in on_loop}
@@ -198,6 +204,7 @@ def measure(bm, loop, new):
             mins.append(min(sj))
     return {
         "faces": len(new),
+        "inner_irregular": sum(what != "loop" for _, what in irregular),
         "quads": sum(len(f.verts) == 4 for f in new),
         "triangles": sum(len(f.verts) == 3 for f in new),
         "irregular": irregular,
@@ -360,6 +367,32 @@ def verdict(grid, qp):
     return "as good"
 
 
+def differs(grid, qp):
+    if grid["m"] is None or qp["m"] is None:
+        return True
+    g, q = grid["m"], qp["m"]
+    return (len(g["irregular"]) != len(q["irregular"])
+            or abs((g["min_sj"] or -1.0) - (q["min_sj"] or -1.0)) > SJ_SLACK)
+
+
+def hold_shapes(rows, check):
+    """The corner choices the issue names: the octagon gets four corners and no interior
+    singularity, a circle a four-sided grid, the rounded triangle three corners."""
+    by_name = {r[0]: r[5] for r in rows}
+    for name in ("octagon4", "octagon"):
+        qp = by_name[name]
+        check(f"compare {name}: four corners, no interior singularity",
+              qp["m"] is not None and qp["sides"] == 4 and qp["m"]["inner_irregular"] == 0,
+              f"N {qp['sides']}, {qp['m'] and qp['m']['inner_irregular']} inside")
+    for name in ("circle12", "circle24", "circle32"):
+        qp = by_name[name]
+        check(f"compare {name}: a four-sided grid",
+              qp["m"] is not None and qp["sides"] == 4 and qp["m"]["inner_irregular"] == 0,
+              f"N {qp['sides']}, {qp['m'] and qp['m']['inner_irregular']} inside")
+    qp = by_name["rounded-triangle"]
+    check("compare rounded-triangle: three corners", qp["sides"] == 3, str(qp["sides"]))
+
+
 def cell(r):
     m = r["m"]
     if m is None:
@@ -395,9 +428,12 @@ def run(check, figure, docs=None, hold=False):
                   "(irregular no more, min SJ at least Grid Fill's - 0.05)", v != "worse",
                   f"Grid Fill {cell(out['grid'])}, quadpatch {cell(out['quadpatch'])}")
     better = sum(r[6] == "better" for r in rows)
+    differ = [r for r in rows if differs(r[4], r[5])]
     if hold:
-        check("compare: the add-on's fill better than Grid Fill's on most holes",
-              better > len(rows) / 2, f"{better} of {len(rows)}")
+        check("compare: the add-on's fill better than Grid Fill's on most holes where the two "
+              "differ (in irregular count or by more than 0.05 in min SJ)",
+              2 * better > len(differ), f"better on {better} of {len(differ)}")
+        hold_shapes(rows, check)
     lines = ["| hole | kind | edges | Grid Fill quads / irregular / min SJ | "
              "quadpatch quads / irregular / min SJ | N | verdict | views |",
              "|---|---|---|---|---|---|---|---|"]

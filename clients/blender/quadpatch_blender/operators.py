@@ -15,9 +15,52 @@ from . import remesh
 
 DEFAULT_TIMEOUT = 10.0  # seconds; the preferences' default
 
-# Variable names of the last layout, for the redo panel's search (the panel cannot ask the
-# server while it draws).
+# Variable names of the last layout, for the redo panel's search, and the corner sets the
+# server offered for the last loop, for the redo panel's list (the panel cannot ask the server
+# while it draws).
 _last_variables = []
+_last_corner_sets = []
+# How many corner sets the redo panel lists.
+LISTED_CORNER_SETS = 6
+
+
+def score_text(score):
+    """'irregular 0, min SJ 0.71' for a corner set's score."""
+    if not isinstance(score, dict):
+        return "no score"
+    text = f"irregular {score.get('irregular', '?')}"
+    if isinstance(score.get("min_scaled_jacobian"), (int, float)):
+        text += f", min SJ {score['min_scaled_jacobian']:.2f}"
+    if isinstance(score.get("mean_scaled_jacobian"), (int, float)):
+        text += f", mean {score['mean_scaled_jacobian']:.2f}"
+    return text
+
+
+def _corner_set_lines(current):
+    """The redo panel's lines about the corner sets of the last loop."""
+    if not _last_corner_sets:
+        return []
+    total = len(_last_corner_sets)
+    lines = [f"Corners {min(current, total)} of {total}"]
+    for k, entry in enumerate(_last_corner_sets[:LISTED_CORNER_SETS], start=1):
+        mark = ">" if k == current else " "
+        lines.append(f"{mark} {k}: {len(entry.get('corners', []))} sides, "
+                     f"{score_text(entry.get('score'))}")
+    if total > LISTED_CORNER_SETS:
+        lines.append(f"  ... {total - LISTED_CORNER_SETS} more")
+    return lines
+
+
+def _no_loop_route(error):
+    """True for the answer of a server that does not take boundary.loop (it asks for sides, or
+    calls the loop an unknown field)."""
+    if error.code not in ("invalid_field", "missing_field", "malformed_json") and not (
+            error.status in (400, 422)):
+        return False
+    field = error.field or ""
+    unknown = "unknown" in error.message
+    return (field == "sides" or (field in ("num_sides", "corners") and unknown)
+            or (field.startswith("boundary") and unknown))
 
 
 class DefaultPreferences:
@@ -170,9 +213,9 @@ def _irregular_count(result):
     return len(result.get("singularities", []))
 
 
-def record(context, loop, corners, sides, result, request, seconds, ring, flat):
+def record(context, loop, corners, sides, result, request, seconds, ring, flat, choice=None):
     """Keeps what the sidebar shows about the last fill."""
-    global _last_variables
+    global _last_variables, _last_corner_sets
     last = context.window_manager.quadpatch_last
     pattern = result.get("pattern", {})
     key = pattern.get("key", "")
@@ -199,6 +242,13 @@ def record(context, loop, corners, sides, result, request, seconds, ring, flat):
                  f"sent ({flat} of {len(loop.verts)} flat)" if flat else "sent")
     last.milliseconds = seconds * 1000.0
     last.calls = request.calls
+    sets = choice["sets"] if choice else []
+    _last_corner_sets = sets
+    last.corner_source = ("vertex group" if choice is None else
+                          "server" if sets else "add-on (the server does not choose)")
+    last.corner_sets = len(sets)
+    last.corner_set = choice["index"] if choice else 0
+    last.corner_score = score_text(sets[choice["index"] - 1].get("score")) if sets else ""
     controls = (result.get("controls") or {}).get("variables", {})
     _last_variables = list(controls)
     last.controls = ", ".join(
@@ -220,9 +270,13 @@ class MESH_OT_quadpatch_fill(bpy.types.Operator):
 
     num_sides: bpy.props.IntProperty(
         name="Sides", default=0, min=0, max=geo.MAX_SIDES,
-        description="Corners of the patch: 0 = the loop's turns that stand out (2..16; a "
-        "smooth loop gets 4), N = the N sharpest turns. The vertex group "
+        description="Corners of the patch: 0 = the server chooses them and their number, "
+        "N = the server chooses N of the loop's vertices. The vertex group "
         "'quadpatch_corners', when the object has it, gives the corners instead")
+    corner_set: bpy.props.IntProperty(
+        name="Corners", default=1, min=1,
+        description="Which corner set: 1 = the server's choice, k = the k-th set it offers, "
+        "best first (their scores are listed below)")
     corner_offset: bpy.props.IntProperty(
         name="Corner Offset", default=0,
         description="Rotates which corner is corner 0")
@@ -265,10 +319,47 @@ class MESH_OT_quadpatch_fill(bpy.types.Operator):
         obj = context.active_object
         return obj is not None and obj.type == 'MESH' and context.mode == 'EDIT_MESH'
 
+    def _server_corners(self, client, loop, ring, extra):
+        """Asks the server to choose the loop's corners (boundary.loop; Sides = N restricts N).
+        Returns (choice, answer): choice["corners"] the loop indices of the corner set picked
+        by Corners (1 = the server's choice), choice["sets"] all the sets offered; answer the
+        server's fill of its own choice (None for another set, which is filled again)."""
+        boundary = {"loop": [list(p) for p in loop.points]}
+        if ring is not None:
+            boundary["ring"] = [list(p) for p in ring]
+        fields = dict(extra)
+        if self.num_sides:
+            fields["num_sides"] = self.num_sides
+        try:
+            answer = client.quadrangulate(None, boundary=boundary, controls=True, **fields)
+        except qpc.QuadpatchError as e:
+            if not _no_loop_route(e):
+                raise
+            corners = geo.pick_corners(loop.points, loop.normal, self.num_sides)
+            return {"corners": corners, "calls": 1, "sets": [], "index": 0,
+                    "warning": "this quadpatch server does not choose corners (boundary.loop): "
+                    "the add-on picked them by the loop's turns"}, None
+        info = answer.get("loop")
+        if not isinstance(info, dict) or not isinstance(info.get("corners"), list):
+            raise fill.FillError("the server's answer to boundary.loop has no loop.corners")
+        sets = [info] + [a for a in info.get("alternatives", []) if isinstance(a, dict)]
+        k = self.corner_set
+        if k > len(sets):
+            raise fill.FillError(f"Corners {k}: the server offers {len(sets)} corner sets for "
+                                 f"this loop; pick 1..{len(sets)}")
+        chosen = sets[k - 1]
+        choice = {"corners": [int(c) for c in chosen["corners"]], "calls": 1, "sets": sets,
+                  "index": k}
+        return choice, (answer if k == 1 else None)
+
     def draw(self, context):
         layout = self.layout
         layout.use_property_split = True
-        for name in ("num_sides", "corner_offset", "alternative", "prefer", "odd"):
+        layout.prop(self, "num_sides")
+        layout.prop(self, "corner_set")
+        for line in _corner_set_lines(self.corner_set):
+            layout.label(text=line)
+        for name in ("corner_offset", "alternative", "prefer", "odd"):
             layout.prop(self, name)
         row = layout.row(align=True)
         row.prop(self, "adjust_variable")
@@ -285,63 +376,84 @@ class MESH_OT_quadpatch_fill(bpy.types.Operator):
         obj = context.edit_object
         bm = bmesh.from_edit_mesh(obj.data)
         client = client_for(context)
+        sides = None
         try:
             loop = fill.find_loop(bm)
             group = fill.corner_group_indices(obj, bm, loop)
-            if group is not None:
+            extra = {}
+            if self.prefer != 'SERVER':
+                extra["prefer"] = self.prefer.lower()
+            if self.odd == 'TRIANGLE':
+                extra["odd"] = "triangle"
+            ring, flat = (fill.ring_points(loop, self.crease_angle) if self.use_ring
+                          else (None, 0))
+            choice = None
+            first = None
+            if group is None:
+                if len(loop.verts) % 2 and self.odd == 'ERROR':
+                    corners = geo.pick_corners(loop.points, loop.normal, self.num_sides)
+                    raise fill.FillError(odd_message(
+                        loop.rotated(corners[0]), geo.sides_from_corners(
+                            len(loop.verts), [c - corners[0] for c in corners])))
+                choice, first = self._server_corners(client, loop, ring, extra)
+                corners = choice["corners"]
+            else:
                 if len(group) < 2:
                     raise geo.CornerError(
                         f"fewer than two corners: the vertex group '{fill.CORNER_GROUP}' holds "
                         f"{len(group)} of the loop's vertices; add at least two, or remove the "
-                        "group to let the add-on pick corners")
+                        "group to let the server choose the corners")
                 corners = group
-            else:
-                corners = geo.pick_corners(loop.points, loop.normal, self.num_sides)
             corners = geo.rotate(corners, self.corner_offset)
-            loop = loop.rotated(corners[0])
-            corners = [(c - corners[0]) % len(loop.verts) for c in corners]
+            start = corners[0]
+            loop = loop.rotated(start)
+            if ring is not None:
+                ring = geo.rotate(ring, start)
+            corners = [(c - start) % len(loop.verts) for c in corners]
             sides = geo.sides_from_corners(len(loop.verts), corners)
-            extra = {}
-            if sum(sides) % 2:
-                if self.odd == 'ERROR':
-                    raise fill.FillError(odd_message(loop, sides))
-                extra["odd"] = "triangle"
-            if self.prefer != 'SERVER':
-                extra["prefer"] = self.prefer.lower()
+            if sum(sides) % 2 and self.odd == 'ERROR':
+                raise fill.FillError(odd_message(loop, sides))
             boundary = {"points": [list(p) for p in loop.points]}
-            ring, flat = (fill.ring_points(loop, self.crease_angle) if self.use_ring
-                          else (None, 0))
             if ring is not None:
                 boundary["ring"] = [list(p) for p in ring]
             request = Request(client, sides, boundary, extra)
-            try:
-                result = request.run(self.alternative, self.adjust_variable.strip(),
-                                     self.adjust_steps)
-            except qpc.QuadpatchError as e:
-                if ring is None or e.field != "boundary.ring" or "unknown" not in e.message:
-                    raise
-                # A server from before boundary.ring: fill without it, and say so.
-                del boundary["ring"]
-                ring, flat = None, 0
-                request = Request(client, sides, boundary, extra)
-                result = request.run(self.alternative, self.adjust_variable.strip(),
-                                     self.adjust_steps)
-                request.warning = request.warning or (
-                    "this quadpatch server does not take boundary.ring: filled without "
-                    "continuing the surface")
+            if first is not None and self.corner_offset % len(corners) == 0 and not (
+                    self.alternative or self.adjust_steps):
+                result = first  # the search's own fill of the chosen corners
+                request.calls = choice["calls"]
+            else:
+                try:
+                    result = request.run(self.alternative, self.adjust_variable.strip(),
+                                         self.adjust_steps)
+                except qpc.QuadpatchError as e:
+                    if ring is None or e.field != "boundary.ring" or "unknown" not in e.message:
+                        raise
+                    # A server from before boundary.ring: fill without it, and say so.
+                    del boundary["ring"]
+                    ring, flat = None, 0
+                    request = Request(client, sides, boundary, extra)
+                    result = request.run(self.alternative, self.adjust_variable.strip(),
+                                         self.adjust_steps)
+                    request.warning = request.warning or (
+                        "this quadpatch server does not take boundary.ring: filled without "
+                        "continuing the surface")
+                if choice is not None:
+                    request.calls += choice["calls"]
+            if choice is not None and choice.get("warning"):
+                request.warning = request.warning or choice["warning"]
             fill.apply(bm, loop, result)
         except (fill.FillError, geo.CornerError) as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
         except qpc.QuadpatchError as e:
-            if e.code == "odd_total":
+            if e.code == "odd_total" and sides is not None:
                 self.report({'ERROR'}, odd_message(loop, sides))
             else:
                 self.report({'ERROR'}, server_message(e, client))
             return {'CANCELLED'}
         bmesh.update_edit_mesh(obj.data, loop_triangles=True, destructive=True)
         seconds = time.perf_counter() - started
-        record(context, loop, corners, sides, result, request, seconds, ring, flat)
+        record(context, loop, corners, sides, result, request, seconds, ring, flat, choice)
         if request.warning:
             self.report({'WARNING'}, request.warning)
         else:

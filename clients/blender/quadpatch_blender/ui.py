@@ -34,6 +34,10 @@ class QuadpatchLastFill(bpy.types.PropertyGroup):
     controls: bpy.props.StringProperty()  # "p0:+-, x:+": which way each variable can step
     sides: bpy.props.StringProperty()
     corners: bpy.props.StringProperty()  # vertex indices, corner 0 first
+    corner_source: bpy.props.StringProperty()  # "server", "vertex group", ...
+    corner_sets: bpy.props.IntProperty()  # how many corner sets the server offered
+    corner_set: bpy.props.IntProperty()  # which of them (1 = the server's choice)
+    corner_score: bpy.props.StringProperty()  # the score of that set, as the server gave it
     loop: bpy.props.StringProperty()  # the loop's vertex indices in order from corner 0
     faces: bpy.props.IntProperty()
     irregular: bpy.props.IntProperty()
@@ -96,7 +100,12 @@ class VIEW3D_PT_quadpatch(bpy.types.Panel):
             box.label(text=f"Variables: {last.variables}")
         if last.controls:
             box.label(text=f"Can step: {last.controls}")
-        box.label(text=f"Sides: {last.sides}")
+        box.label(text=f"N = {len(last.sides.split(','))} sides: {last.sides}")
+        if last.corner_sets:
+            box.label(text=f"Corners {last.corner_set} of {last.corner_sets} (server): "
+                      f"{last.corner_score}")
+        else:
+            box.label(text=f"Corners from the {last.corner_source}")
         box.label(text=f"Irregular vertices: {last.irregular}")
         box.label(text=f"Faces: {last.faces}"
                   + (f" ({last.triangles} triangle)" if last.triangles else ""))
