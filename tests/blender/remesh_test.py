@@ -161,6 +161,9 @@ def validate(name, obj, state, border_mode, check):
     worst = max((len(v.link_edges) + (1 if v.is_boundary else 0) for v in new_verts), default=4)
     check(f"{name}: no new vertex of valence above 5 (a boundary one counted + 1)", worst <= 5,
           str(worst))
+    doublets = sum(len(v.link_edges) + (1 if v.is_boundary else 0) < 3 for v in new_verts)
+    check(f"{name}: no new vertex of valence 2 (two quads sharing two edges)", doublets == 0,
+          f"{doublets} of {len(new_verts)}")
     last = bpy.context.window_manager.quadpatch_last_remesh
     check(f"{name}: the sidebar's face count equals the mesh's", last.faces == len(new),
           f"{last.faces} vs {len(new)}")
@@ -177,10 +180,16 @@ def validate(name, obj, state, border_mode, check):
     return bm, new
 
 
-def case(name, build, select, check, figure, border='KEEP', expect_sides=None, **props):
+DOCS = None  # a folder for the views (run(..., docs=DIR)), or None
+
+
+def case(name, build, select, check, figure, border='KEEP', expect_sides=None, view=None,
+         **props):
     obj = make_object(name, build())
     select(obj)
     state = State(obj)
+    if DOCS and view:
+        svg_view(f"{DOCS}/{view}-cage.svg", f"{name}: the cage (selected faces blue)", obj)
     if expect_sides:
         check(f"{name}: the selection has faces of {expect_sides[0]}..{expect_sides[1]} sides",
               state.selected_sides[0] == expect_sides[0]
@@ -191,12 +200,52 @@ def case(name, build, select, check, figure, border='KEEP', expect_sides=None, *
         return None
     bm, new = validate(name, obj, state, border, check)
     last = bpy.context.window_manager.quadpatch_last_remesh
+    if DOCS and view:
+        svg_view(f"{DOCS}/{view}-remesh.svg", f"{name}: quadpatch Remesh Faces, border "
+                 f"{border.lower()} ({last.faces} quads)", obj)
     figure(f"remesh {name}", f"{last.patches} faces -> {last.faces} quads, {last.curves} curves "
            f"({last.border} on the border), irregular {last.irregular}, max valence "
            f"{last.max_valence}, min SJ {last.min_scaled_jacobian:.2f}, mean "
            f"{last.mean_scaled_jacobian:.2f}, deviation {last.deviation:.1f}, "
            f"{last.milliseconds:.0f} ms")
     return obj, state
+
+
+def svg_view(path, title, obj, direction=(0.45, -1.0, 0.6)):
+    """An orthographic view of the mesh along -`direction` (from that side): faces facing the
+    viewer, far ones first, shaded by their angle to the view; selected faces blue, the others
+    grey."""
+    from mathutils import Vector
+    bm = edit_bm(obj)
+    d = Vector(direction).normalized()
+    u = Vector((0, 0, 1)).cross(d).normalized()
+    v = d.cross(u)
+    pts = [(p.co.dot(u), p.co.dot(v)) for p in bm.verts]
+    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+    span = max(max(xs) - min(xs), max(ys) - min(ys)) or 1.0
+    size, margin = 420, 12
+    cx, cy = (max(xs) + min(xs)) / 2, (max(ys) + min(ys)) / 2
+
+    def px(co):
+        return (size / 2 + (co.dot(u) - cx) / span * (size - 2 * margin),
+                size / 2 - (co.dot(v) - cy) / span * (size - 2 * margin))
+
+    faces = [f for f in bm.faces if f.normal.dot(d) > 0]
+    faces.sort(key=lambda f: f.calc_center_median().dot(d))
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{size}" height="{size + 24}" '
+           f'viewBox="0 0 {size} {size + 24}">', '<rect width="100%" height="100%" fill="#fff"/>',
+           f'<text x="{margin}" y="{size + 16}" font-family="sans-serif" font-size="11" '
+           f'fill="#222">{title}</text>']
+    for f in faces:
+        shade = 0.55 + 0.45 * f.normal.dot(d)
+        base = (0.62, 0.74, 0.92) if f.select else (0.85, 0.85, 0.85)
+        r, g, b = (int(255 * c * shade) for c in base)
+        points = " ".join(f"{x:.1f},{y:.1f}" for x, y in (px(p.co) for p in f.verts))
+        out.append(f'<polygon points="{points}" fill="rgb({r},{g},{b})" stroke="#2b3a55" '
+                   'stroke-width="0.5" stroke-linejoin="round"/>')
+    out.append("</svg>")
+    with open(path, "w") as fh:
+        fh.write("\n".join(out) + "\n")
 
 
 def everything(obj):
@@ -208,16 +257,18 @@ def upper_half(obj):
 
 
 def test_cages(check, figure):
-    case("decimated Suzanne", decimated_suzanne, everything, check, figure, expect_sides=(3, 14))
-    case("UV sphere", uv_sphere, everything, check, figure, expect_sides=(3, 4))
-    case("bevelled cube", bevelled_cube, everything, check, figure)
+    case("decimated Suzanne", decimated_suzanne, everything, check, figure, expect_sides=(3, 14),
+         view="suzanne")
+    case("UV sphere", uv_sphere, everything, check, figure, expect_sides=(3, 4), view="sphere")
+    case("bevelled cube", bevelled_cube, everything, check, figure, view="cube")
     for border in ('KEEP', 'SUBDIVIDE'):
+        low = border.lower()
         case(f"UV sphere, upper half, border {border}", uv_sphere, upper_half, check, figure,
-             border=border)
+             border=border, view=f"sphere-half-{low}")
         case(f"bevelled cube, upper half, border {border}", bevelled_cube, upper_half, check,
-             figure, border=border)
+             figure, border=border, view=f"cube-half-{low}")
         case(f"decimated Suzanne, upper half, border {border}", decimated_suzanne, upper_half,
-             check, figure, border=border)
+             check, figure, border=border, view=f"suzanne-half-{low}")
 
 
 def test_edge_length(check, figure):
@@ -286,7 +337,9 @@ def test_errors(check, dead_url):
     check("remesh, too small an edge length: mesh unchanged", snapshot(obj) == snap)
 
 
-def run(check, figure, dead_url):
+def run(check, figure, dead_url, docs=None):
+    global DOCS
+    DOCS = docs
     for test in (lambda: test_cages(check, figure), lambda: test_edge_length(check, figure),
                  lambda: test_undo(check), lambda: test_errors(check, dead_url)):
         try:

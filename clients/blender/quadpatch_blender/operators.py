@@ -519,7 +519,8 @@ class MESH_OT_quadpatch_remesh(bpy.types.Operator):
     edge_length: bpy.props.FloatProperty(
         name="Edge Length", default=0.0, min=0.0, soft_max=10.0, unit='LENGTH',
         description="Target length of one new edge (each edge of the selection gets about "
-        "its length / this many edges); 0 = automatic: the selected faces' mean edge length "
+        "its length / this many edges); 0 = automatic: with Border Keep and faces around the "
+        "selection, the border edges' mean length; else the selected faces' mean edge length "
         f"/ {remesh.AUTO_DIVISIONS}")
     use_regularity: bpy.props.BoolProperty(
         name="Set Regularity", default=False,
@@ -567,7 +568,7 @@ class MESH_OT_quadpatch_remesh(bpy.types.Operator):
         wm.progress_begin(0.0, 100.0)
         try:
             net = remesh.Network(bm)
-            edge_length = self.edge_length or net.mean_edge_length() / remesh.AUTO_DIVISIONS
+            edge_length = self.edge_length or net.automatic_edge_length(self.border)
             body = net.request(edge_length, self.border)
             if self.use_regularity:
                 body["regularity"] = self.regularity

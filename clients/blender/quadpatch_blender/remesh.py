@@ -17,7 +17,8 @@ import bmesh
 
 from .fill import FillError
 
-# An automatic edge length divides the selection's mean edge length by this.
+# An automatic edge length divides the selection's mean edge length by this (with no border
+# kept; see Network.automatic_edge_length).
 AUTO_DIVISIONS = 3
 MAX_SIDES = 16
 # The answer's network vertices must sit where the mesh has them (relative to the selection's
@@ -76,6 +77,14 @@ class Network:
     def mean_edge_length(self):
         lengths = [e.calc_length() for e in self.edges.values()]
         return sum(lengths) / len(lengths)
+
+    def automatic_edge_length(self, border_mode):
+        """Edge Length 0: with the border kept, the border edges' mean length (the new mesh as
+        dense as the faces around it); else the selection's mean edge length / AUTO_DIVISIONS."""
+        if border_mode == 'KEEP' and self.border:
+            lengths = [self.edges[pair].calc_length() for pair in self.border]
+            return sum(lengths) / len(lengths)
+        return self.mean_edge_length() / AUTO_DIVISIONS
 
     def request(self, edge_length, border_mode):
         """The body of POST /v1/network (without the options the operator adds)."""
