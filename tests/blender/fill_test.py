@@ -7,8 +7,9 @@ Run by tests/blender/run.sh:
 Enables the add-on from the tree (DIR holds quadpatch_blender/), fills real holes and checks
 each result; prints one line per check and "N passed, N failed". --zip also installs the
 add-on from that zip into the user scripts folder and fills with it. Then compare.py fills
-every hole of holes.py once with Grid Fill and once with the add-on and prints the table;
---docs DIR also writes one SVG top view per fill into DIR.
+every hole of holes.py once with Grid Fill and once with the add-on and prints the table, and
+remesh_test.py runs Remesh Faces on its cages; --docs DIR also writes one SVG view per fill and
+per remesh into DIR.
 """
 
 import argparse
@@ -699,6 +700,8 @@ def main():
         import traceback
         traceback.print_exc()
         check("compare ran", False, repr(e))
+    import remesh_test
+    remesh_test.run(check, figure, args.dead_url, docs=args.docs)
     if args.zip:
         try:
             test_zip_install()

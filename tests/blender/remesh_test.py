@@ -189,7 +189,7 @@ def case(name, build, select, check, figure, border='KEEP', expect_sides=None, v
     select(obj)
     state = State(obj)
     if DOCS and view:
-        svg_view(f"{DOCS}/{view}-cage.svg", f"{name}: the cage (selected faces blue)", obj)
+        svg_view(f"{DOCS}/remesh-{view}-cage.svg", f"{name}: the cage (selected faces blue)", obj)
     if expect_sides:
         check(f"{name}: the selection has faces of {expect_sides[0]}..{expect_sides[1]} sides",
               state.selected_sides[0] == expect_sides[0]
@@ -201,7 +201,7 @@ def case(name, build, select, check, figure, border='KEEP', expect_sides=None, v
     bm, new = validate(name, obj, state, border, check)
     last = bpy.context.window_manager.quadpatch_last_remesh
     if DOCS and view:
-        svg_view(f"{DOCS}/{view}-remesh.svg", f"{name}: quadpatch Remesh Faces, border "
+        svg_view(f"{DOCS}/remesh-{view}.svg", f"{name}: quadpatch Remesh Faces, border "
                  f"{border.lower()} ({last.faces} quads)", obj)
     figure(f"remesh {name}", f"{last.patches} faces -> {last.faces} quads, {last.curves} curves "
            f"({last.border} on the border), irregular {last.irregular}, max valence "
