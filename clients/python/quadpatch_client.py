@@ -208,8 +208,9 @@ class Client:
         ``{"corners": [...]}`` or ``{"points": [...]}`` (plus ``"ring"`` where the server has
         it), or with ``sides`` None ``{"loop": [...]}``: the server chooses the corners (then
         ``corners=`` pins loop indices and ``num_sides=`` restricts N; the answer's ``loop``
-        holds the chosen corners, sides, score and the other corner sets); ``alternatives`` / ``controls``: add those lists; ``format``: "json" (a dict),
-        "obj" or "svg" (text). Other keyword arguments are sent as request fields.
+        holds the chosen corners, sides, score and the other corner sets); ``alternatives`` /
+        ``controls``: add those lists; ``format``: "json" (a dict), "obj" or "svg" (text).
+        Other keyword arguments are sent as request fields.
         """
         body = {**({} if sides is None else {"sides": list(sides)}), **fields}
         _add_choice(body, pattern, boundary, alternatives, controls)
