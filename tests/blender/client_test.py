@@ -81,6 +81,25 @@ class Routes(unittest.TestCase):
         err = qp.QuadpatchError.from_entry(results[1])
         self.assertEqual((err.code, err.field), ("odd_total", "sides"))
 
+    def test_network(self):
+        # two unit squares side by side: 6 vertices, 7 curves, the middle one shared
+        vertices = [[0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0], [1, 1, 0], [2, 1, 0]]
+        patches = [[0, 1, 4, 3], [1, 2, 5, 4]]
+        r = qp.network(vertices, patches, 0.25)
+        self.assertEqual(len(r["counts"]), 7)
+        self.assertTrue(all(c["count"] == 4 for c in r["counts"]))
+        self.assertEqual(len(r["mesh"]["faces"]), 32)
+        self.assertEqual(r["mesh"]["vertices"][:6], vertices)  # network vertices first
+        fixed = qp.network(vertices, patches, 0.25, fixed=[{"ends": [1, 4], "count": 2}])
+        middle = [c for c in fixed["counts"] if sorted(c["ends"]) == [1, 4]]
+        self.assertEqual(middle[0]["count"], 2)
+        obj = qp.Client().network(vertices, patches, 0.5, format="obj")
+        self.assertIn("\nf ", obj)
+        with self.assertRaises(qp.QuadpatchError) as e:
+            qp.network(vertices, [[0, 1, 4, 3], [1, 2, 5, 99]], 0.25)
+        self.assertEqual((e.exception.code, e.exception.status), ("invalid_field", 400))
+        self.assertTrue(e.exception.field.startswith("patches[1]"), e.exception.field)
+
     def test_patterns(self):
         keys = {p["key"] for p in qp.patterns()["patterns"]}
         self.assertIn("4_1", keys)
