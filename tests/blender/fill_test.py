@@ -322,17 +322,37 @@ def test_suzanne():
               max(heights) - min(heights) > 0.05 and notches > 0)
 
 
+def server_chooses_corners():
+    """True when the server answers boundary.loop with its chosen corners."""
+    from quadpatch_blender import quadpatch_client as qpc
+    square = [[0, 0, 0], [1, 0, 0], [2, 0, 0], [2, 1, 0], [2, 2, 0], [1, 2, 0], [0, 2, 0],
+              [0, 1, 0]]
+    try:
+        answer = qpc.Client(args.url).quadrangulate(None, boundary={"loop": square})
+    except qpc.QuadpatchError:
+        return False
+    return isinstance(answer.get("loop"), dict)
+
+
+CHOOSES = False  # set by main: server_chooses_corners()
+
+
 def test_polygons():
     """Regular polygons in a grid: the server chooses four of the hexagon's and the octagon's
-    corners (a grid without an interior singularity); Sides = N makes it take N of them."""
+    corners (a grid without an interior singularity); Sides = N makes it take N of them. A
+    server that does not choose corners gets the add-on's: every turn of the polygon."""
     for corners, cells, sides in ((6, 6, None), (8, 6, None), (11, 8, [3] * 10 + [2])):
         name = f"grid with a {corners}-sided hole"
         out = case_fill(name, lambda: polygon_hole(corners, cells, sides=sides), select_boundary)
         if out:
             last = bpy.context.window_manager.quadpatch_last
-            check(f"{name}: the server chose the corners", last.corner_sets >= 1
-                  and last.corner_set == 1, f"{last.corner_source}, {last.corner_sets} sets")
-            if corners in (6, 8):
+            if not CHOOSES:
+                check(f"{name}: the add-on's {corners} corners (the server does not choose)",
+                      len(last.sides.split(",")) == corners, last.sides)
+            else:
+                check(f"{name}: the server chose the corners", last.corner_sets >= 1
+                      and last.corner_set == 1, f"{last.corner_source}, {last.corner_sets} sets")
+            if CHOOSES and corners in (6, 8):
                 check(f"{name}: four corners, no interior singularity",
                       len(last.sides.split(",")) == 4 and last.irregular == 0,
                       f"sides {last.sides}, {last.irregular} irregular")
@@ -351,6 +371,9 @@ def test_corner_sets():
     a k beyond the sets offered is an error that changes nothing."""
     def octagon():
         return polygon_hole(8, 6)
+
+    if not CHOOSES:
+        return
 
     obj = make_object("corner sets", octagon())
     select_boundary(obj)
@@ -680,7 +703,12 @@ def test_zip_install():
 
 
 def main():
+    global CHOOSES
     prefs().server_url = args.url
+    CHOOSES = server_chooses_corners()
+    if not CHOOSES:
+        figure("corner search", "this server does not choose corners (boundary.loop): the add-on "
+               "picks them; the corner-set tests and the comparison's hold are not run")
     started = time.perf_counter()
     for test in (test_sphere, test_suzanne, test_polygons, test_corner_sets, test_cylinder,
                  test_ngon,
@@ -695,7 +723,7 @@ def main():
             check(f"{test.__name__} ran", False, repr(e))
     import compare
     try:
-        compare.run(check, figure, docs=args.docs, hold=True)
+        compare.run(check, figure, docs=args.docs, hold=CHOOSES)
     except Exception as e:
         import traceback
         traceback.print_exc()
