@@ -7,11 +7,15 @@
 //   POST /v1/adjust          + / - on a variable (also sub-patch variables and chord counts)
 //   POST /v1/transfer        move a singularity between variables
 //   POST /v1/quadrangulate?format=obj|svg   downloads
+// In free-loop mode the patch is a closed polyline (boundary.loop) whose corners the server
+// chooses; its answer carries the chosen corners and the other corner sets it compared, which
+// the alternatives panel lists (each sent back as `corners`).
 //
 // The current choice is always a `layout` (the result's own, which rebuilds exactly that mesh,
 // decompositions included), never the result's `pattern` echo (its id is null above six sides).
 
 import {fetchFormat, getJson, postJson, quadrangulate, quadrangulateBatch} from './api.js';
+import {PRESETS, counterClockwise, drawLoop, drawStroke, loopPoints, resampleClosed} from './loop.js';
 import {bounds, drawMesh, drawThumbnail, frameAround, frameContains, placeCorner, pointerToWorld} from './mesh_svg.js';
 import {poorFaceKinds} from './quality.js';
 import {meetsInputRules, nearestValidSides} from './suggest.js';
@@ -53,6 +57,13 @@ const state = {
   alternatives: [],
   dragging: null,     // {index, pointerId}
   busy: false,        // an adjust/transfer is running
+  mode: 'sides',      // 'sides' | 'loop'
+  loop: null,         // free loop: {kind: 'polygon' | 'smooth', control: [[x, y], ...], edges}
+  loopPins: new Set(),  // loop indices the user fixed as corners
+  loopN: null,        // the number of corners the server may choose; null = any
+  loopChoice: null,   // {corners, sides, score, alternatives} of the last loop answer
+  loopPicked: null,   // the corners of the alternative picked (loop indices); null = none
+  stroke: null,       // a loop being drawn: {points, freehand, down, pointer}
 };
 
 let editTimer = 0;
@@ -72,6 +83,7 @@ function optionsFor(route) {
 }
 
 function baseRequest() {
+  if (state.mode === 'loop') return loopRequest();
   const body = {sides: state.sides.slice(), ...optionsFor('quadrangulate')};
   if (state.layout) body.layout = state.layout;
   if (state.corners) body.boundary = {corners: state.corners};
@@ -95,6 +107,13 @@ async function update() {
   clearTimeout(editTimer);
   editController?.abort();
   const seq = ++editSeq;
+  if (state.mode === 'loop') {
+    if (!state.loop) {
+      setStatus('');
+      return;
+    }
+    writeHash();
+  }
   const local = checkLocally();
   if (local) {
     setStatus('');
@@ -103,18 +122,21 @@ async function update() {
   }
   editController = new AbortController();
   setStatus('computing…');
-  const answer = await quadrangulate({...baseRequest(), controls: true}, {signal: editController.signal});
+  const body = baseRequest();
+  const answer = await quadrangulate({...body, controls: true}, {signal: editController.signal});
   if (answer.aborted || seq !== editSeq) return;
   setStatus('');
   if (!answer.ok) {
-    showError(answer.error, true);
+    showError(answer.error, state.mode === 'sides');
+    if (state.mode === 'loop') drawLoopOnly();
     return;
   }
-  accept(answer.body);
+  accept(answer.body, body);
 }
 
 /** Problems the inputs have before anything can be sent (an empty or non-integer box). */
 function checkLocally() {
+  if (state.mode === 'loop') return null;
   for (let i = 0; i < state.sides.length; ++i) {
     if (!Number.isInteger(state.sides[i])) {
       return {code: 'invalid_field', message: `enter a whole number of edges for side ${i}`, field: 'sides'};
@@ -123,15 +145,18 @@ function checkLocally() {
   return null;
 }
 
-/** Shows a result from any route: mesh, info, quality, controls, alternatives. */
-function accept(result) {
+/** Shows a result from any route (`body`: the quadrangulate request it answers, if one). */
+function accept(result, body = null) {
   state.result = result;
+  const loopMode = state.mode === 'loop';
+  if (loopMode && body && body.boundary && body.boundary.loop) state.loopChoice = readLoopChoice(result);
   state.layout = result.layout || null;
   state.marks = poorFaceKinds(result);
   clearError();
   const b = bounds(result.mesh.vertices);
   if (!state.frame || (!state.dragging && !frameContains(state.frame, b))) state.frame = frameAround(b);
-  drawMesh($('mesh'), result, state.frame, state.marks);
+  drawMesh($('mesh'), result, state.frame, state.marks, {corners: !loopMode});
+  if (loopMode) drawLoopOver(false);
   $('mesh').classList.remove('stale');
   $('alternatives').classList.remove('stale');
   renderInfo(result);
@@ -139,10 +164,16 @@ function accept(result) {
   renderControls(result);
   $('download-obj').disabled = false;
   $('download-svg').disabled = false;
-  $('reset-corners').disabled = !state.corners;
+  $('reset-corners').disabled = !state.corners || loopMode;
+  renderLoopInfo();
   // While a corner is dragged the thumbnails wait for the drop (they follow the corners).
-  const key = alternativesKey(result);
-  if (key !== state.alternativesFor && !state.dragging) loadAlternatives(result, key);
+  if (loopMode) {
+    const key = loopAlternativesKey();
+    if (key !== state.alternativesFor && !state.dragging) loadLoopAlternatives(key);
+  } else {
+    const key = alternativesKey(result);
+    if (key !== state.alternativesFor && !state.dragging) loadAlternatives(result, key);
+  }
   markCurrentAlternative();
   writeHash();
 }
@@ -154,8 +185,7 @@ async function runAction(route, extra) {
   editController?.abort();
   const seq = ++editSeq;
   setStatus('computing…');
-  const body = {sides: state.result.sides, layout: state.result.layout, controls: true, ...optionsFor(route), ...extra};
-  if (state.corners) body.boundary = {corners: state.corners};
+  const body = {...shownPatch(), controls: true, ...optionsFor(route), ...extra};
   const answer = await postJson(`/v1/${route}`, body);
   state.busy = false;
   if (seq !== editSeq) return;  // the user edited the sides meanwhile
@@ -298,6 +328,10 @@ function alternativeItem(alt, index) {
 }
 
 function markCurrentAlternative() {
+  if (state.mode === 'loop') {
+    markCurrentLoopAlternative();
+    return;
+  }
   const current = state.result && state.result.layout && alternativesKey(state.result) === state.alternativesFor ?
     canonical(state.result.layout) : null;
   document.querySelectorAll('#alternatives .alternative').forEach((button) => {
@@ -644,13 +678,14 @@ function setupCornerDragging() {
     svg.setPointerCapture(event.pointerId);
     svg.classList.add('dragging');
   });
+  // A loop point's drag (free-loop mode) has its own handlers.
   svg.addEventListener('pointermove', (event) => {
-    if (!state.dragging || event.pointerId !== state.dragging.pointerId) return;
+    if (state.mode !== 'sides' || !state.dragging || event.pointerId !== state.dragging.pointerId) return;
     const world = pointerToWorld(svg, event);
     if (world) moveCorner(state.dragging.index, world);
   });
   const end = (event) => {
-    if (!state.dragging || event.pointerId !== state.dragging.pointerId) return;
+    if (state.mode !== 'sides' || !state.dragging || event.pointerId !== state.dragging.pointerId) return;
     state.dragging = null;
     svg.classList.remove('dragging');
     if (svg.hasPointerCapture(event.pointerId)) svg.releasePointerCapture(event.pointerId);
@@ -687,13 +722,506 @@ document.addEventListener('focusin', (event) => {
   if (!event.target.closest || !event.target.closest('#mesh .corner')) refocusIndex = -1;
 });
 
+// ---------- free loop ----------
+
+/**
+ * The request fields of the loop as it stands: boundary.loop (its points), the corners the
+ * user fixed (or an alternative's: `corners`, loop indices) and the number of corners allowed.
+ */
+function loopRequest(corners = null) {
+  const {points} = loopPoints(state.loop);
+  const boundary = {loop: points.map((p) => [p[0], p[1], 0])};
+  const body = {boundary, ...optionsFor('quadrangulate')};
+  const exact = corners || state.loopPicked;
+  if (exact) {
+    // A listed corner set: exactly these corners.
+    body.corners = exact.slice();
+    return body;
+  }
+  // Corners the user fixed: the server adds others up to an allowed N (every N it takes when
+  // "any"; corners alone, without num_sides, would mean exactly those).
+  const pins = pinnedLoopIndices();
+  if (pins.length) {
+    body.corners = pins;
+    const most = Math.min(state.maxSides, points.length);
+    body.num_sides = state.loopN ? state.loopN : Array.from({length: Math.max(0, most - Math.max(2, pins.length) + 1)}, (_, k) => Math.max(2, pins.length) + k);
+  } else if (state.loopN) {
+    body.num_sides = state.loopN;
+  }
+  return body;
+}
+
+/** The loop indices the user fixed as corners, in loop order. */
+function pinnedLoopIndices() {
+  if (!state.loop) return [];
+  const {handles} = loopPoints(state.loop);
+  return [...state.loopPins].filter((k) => k < handles.length).map((k) => handles[k]).sort((a, b) => a - b);
+}
+
+/**
+ * What a loop answer says about its corners: {corners (loop indices), sides, score,
+ * alternatives: [{corners, sides, score}]} (the other corner sets the server compared).
+ */
+function readLoopChoice(result) {
+  const loop = result.loop || {};
+  const alternatives = Array.isArray(loop.alternatives) ? loop.alternatives : [];
+  return {
+    corners: Array.isArray(loop.corners) ? loop.corners : [],
+    sides: Array.isArray(loop.sides) ? loop.sides : result.sides,
+    score: loop.score || null,
+    alternatives,
+  };
+}
+
+/**
+ * The shown patch as a request rebuilds it: its sides (or its loop with the corners the answer
+ * chose, which a layout of a loop needs), its layout and its boundary.
+ */
+function shownPatch() {
+  if (state.mode === 'loop') {
+    const {points} = loopPoints(state.loop);
+    return {boundary: {loop: points.map((p) => [p[0], p[1], 0])}, corners: state.loopChoice.corners.slice(), layout: state.result.layout};
+  }
+  const body = {sides: state.result.sides, layout: state.result.layout};
+  if (state.corners) body.boundary = {corners: state.corners};
+  return body;
+}
+
+/**
+ * A corner set's score as the panels show it, in the order the server compares: "3 irregular
+ * (1 inside, 2 on the loop) · min SJ 0.71 · mean SJ 0.90".
+ */
+function scoreText(score) {
+  if (!score || typeof score !== 'object') return '';
+  const parts = [];
+  if (typeof score.irregular === 'number') {
+    const split = typeof score.interior_irregular === 'number' && typeof score.loop_irregular === 'number' ?
+      ` (${score.interior_irregular} inside, ${score.loop_irregular} on the loop)` : '';
+    parts.push(`${score.irregular} irregular${split}`);
+  }
+  const sj = (v) => (Math.abs(v) < 5e-3 ? 0 : v).toFixed(2);
+  if (typeof score.min_scaled_jacobian === 'number') parts.push(`min SJ ${sj(score.min_scaled_jacobian)}`);
+  if (typeof score.mean_scaled_jacobian === 'number') parts.push(`mean SJ ${sj(score.mean_scaled_jacobian)}`);
+  return parts.join(' · ');
+}
+
+function renderLoopInfo() {
+  const row = $('info-loop-row');
+  row.hidden = state.mode !== 'loop' || !state.loopChoice;
+  if (row.hidden) return;
+  const c = state.loopChoice;
+  const score = scoreText(c.score);
+  $('info-loop').textContent = `N = ${c.corners.length} at loop points ${c.corners.join(', ')}; sides ${c.sides.join(', ')}${score ? `; ${score}` : ''}`;
+  $('info-loop').dataset.corners = c.corners.join(',');
+}
+
+/** Draws the loop (handles, fixed and chosen corners) over what the SVG shows. */
+function drawLoopOver(outline) {
+  if (!state.loop) return;
+  const {points, handles} = loopPoints(state.loop);
+  const chosen = state.loopChoice && !outline ? state.loopChoice.corners : [];
+  drawLoop($('mesh'), {points, handles, pins: new Set(pinnedLoopIndices()), chosen, frame: state.frame, outline});
+}
+
+/** The loop alone (no mesh yet, or the server refused it). */
+function drawLoopOnly() {
+  const svg = $('mesh');
+  if (!state.frame) state.frame = frameAround(bounds(loopPoints(state.loop).points));
+  if (!state.result) {
+    svg.setAttribute('viewBox', `${state.frame.x} ${state.frame.y} ${state.frame.size} ${state.frame.size}`);
+    svg.replaceChildren();
+  }
+  drawLoopOver(!state.result);
+}
+
+/** Starts from a new loop (a preset, a drawn one or the URL's): the server chooses again. */
+function setLoop(loop, {frame = true} = {}) {
+  state.loop = {...loop, control: counterClockwise(loop.control)};
+  if (state.loop.kind === 'smooth') state.loop.control = resampleClosed(state.loop.control, state.loop.edges);
+  state.loopPins = new Set();
+  state.loopPicked = null;
+  state.loopChoice = null;
+  state.result = null;
+  state.layout = null;
+  state.alternativesFor = '';
+  if (frame) state.frame = frameAround(bounds(loopPoints(state.loop).points));
+  $('loop-edges').value = String(state.loop.edges);
+  $('loop-close').disabled = true;
+  drawLoopOnly();
+  update();
+}
+
+/** Edges wanted on the loop: a polygon keeps its vertices, a smooth loop is resampled. */
+function setLoopEdges(n) {
+  if (!state.loop || !Number.isInteger(n) || n < 3 || n === state.loop.edges) return;
+  if (state.loop.kind === 'smooth') {
+    const old = state.loop.edges;
+    state.loop.control = resampleClosed(state.loop.control, n);
+    state.loopPins = new Set([...state.loopPins].map((i) => Math.round((i * n) / old) % n));
+  } else if (n < state.loop.control.length) {
+    return;
+  }
+  state.loop.edges = n;
+  state.loopPicked = null;
+  scheduleUpdate();
+}
+
+function setMode(mode) {
+  if (mode === state.mode) return;
+  state.mode = mode;
+  showMode();
+  state.result = null;
+  state.layout = null;
+  state.frame = null;
+  state.alternativesFor = '';
+  state.alternatives = [];
+  $('alternatives').replaceChildren();
+  $('alternatives-count').textContent = '';
+  $('info-loop-row').hidden = true;
+  clearError();
+  cancelStroke();
+  if (mode === 'loop' && !state.loop) {
+    setLoop(PRESETS.octagon.make());
+    return;
+  }
+  if (mode === 'loop') {
+    state.frame = frameAround(bounds(loopPoints(state.loop).points));
+    drawLoopOnly();
+  }
+  writeHash();
+  update();
+}
+
+/** The panels of the mode: the side inputs or the loop controls. */
+function showMode() {
+  const mode = state.mode;
+  document.body.classList.toggle('loop', mode === 'loop');
+  $('mode-sides').checked = mode === 'sides';
+  $('mode-loop').checked = mode === 'loop';
+  $('sides-mode').hidden = mode !== 'sides';
+  $('loop-mode').hidden = mode !== 'loop';
+  $('alternatives-loop-hint').hidden = mode !== 'loop';
+  $('alternatives-sides-hint').hidden = mode !== 'sides';
+  $('mesh').setAttribute('aria-label', mode === 'loop' ?
+    'quad mesh of the free loop; its points can be moved, fixed as corners, or a new loop drawn' :
+    'quad mesh of the patch; its corners can be moved');
+}
+
+// The alternatives panel of a loop: the chosen corner set, then the others the server compared,
+// as the answer to the loop without an alternative picked lists them.
+
+function loopAlternativesKey() {
+  const body = loopRequest(pinnedLoopIndices());
+  delete body.prefer;
+  return canonical(body);
+}
+
+async function loadLoopAlternatives(key) {
+  altController?.abort();
+  altController = new AbortController();
+  const signal = altController.signal;
+  state.alternativesFor = key;
+  const list = $('alternatives');
+  list.setAttribute('aria-busy', 'true');
+  // The shown answer lists them unless an alternative was picked (then the corners are fixed).
+  let choice = state.loopPicked === null && state.loopChoice ? state.loopChoice : null;
+  if (!choice) {
+    const answer = await quadrangulate(loopRequest(pinnedLoopIndices()), {signal});
+    if (answer.aborted || state.alternativesFor !== key) return;
+    if (!answer.ok) {
+      list.removeAttribute('aria-busy');
+      list.replaceChildren(message('li', `corner choices unavailable: ${answer.error.message}`));
+      state.alternativesFor = '';
+      return;
+    }
+    choice = readLoopChoice(answer.body);
+  }
+  list.removeAttribute('aria-busy');
+  const sets = [{corners: choice.corners, sides: choice.sides, score: choice.score}, ...choice.alternatives];
+  state.alternatives = sets;
+  $('alternatives-count').textContent = `(${sets.length})`;
+  const items = sets.map((set, i) => loopAlternativeItem(set, i, sets.length));
+  list.replaceChildren(...items);
+  markCurrentAlternative();
+  const size = thumbnailBatchSize(loopPoints(state.loop).points.length + 1);
+  for (let start = 0; start < sets.length; start += size) {
+    const chunk = sets.slice(start, start + size);
+    const thumbs = await quadrangulateBatch(chunk.map((set) => loopRequest(set.corners)), {signal});
+    if (thumbs.aborted || state.alternativesFor !== key || !thumbs.ok) return;
+    thumbs.entries.forEach((entry, k) => {
+      if (entry.ok) drawThumbnail(items[start + k].querySelector('svg'), entry.body);
+    });
+  }
+}
+
+function loopAlternativeItem(set, index, count) {
+  const li = document.createElement('li');
+  const button = document.createElement('button');
+  button.type = 'button';
+  button.className = 'alternative loop-alternative';
+  button.dataset.index = String(index);
+  button.dataset.corners = set.corners.join(',');
+  const title = `corners ${index + 1} of ${count} · N = ${set.corners.length}`;
+  const sides = `sides ${(set.sides || []).join(', ')}`;
+  const score = scoreText(set.score);
+  button.setAttribute('aria-label', `${title}, ${sides}${score ? `, ${score}` : ''}`);
+  const svg = document.createElementNS('http://www.w3.org/2000/svg', 'svg');
+  svg.setAttribute('class', 'thumb');
+  svg.setAttribute('aria-hidden', 'true');
+  const text = document.createElement('span');
+  text.className = 'alt-text';
+  const strong = document.createElement('strong');
+  const rank = document.createElement('span');
+  rank.className = 'rank';
+  rank.textContent = `${index + 1}`;
+  strong.append(rank, document.createTextNode(`N = ${set.corners.length}`));
+  const sidesLine = document.createElement('span');
+  sidesLine.className = 'alt-ranking';
+  sidesLine.textContent = sides;
+  text.append(strong, sidesLine);
+  if (score) {
+    const q = document.createElement('span');
+    q.className = 'alt-quality alt-score';
+    q.textContent = score;
+    text.append(q);
+  }
+  const small = document.createElement('small');
+  small.textContent = `at loop points ${set.corners.join(', ')}`;
+  text.append(small);
+  button.append(svg, text);
+  button.addEventListener('click', () => pickLoopAlternative(index));
+  li.appendChild(button);
+  return li;
+}
+
+function markCurrentLoopAlternative() {
+  const current = state.loopChoice ? state.loopChoice.corners.join(',') : null;
+  document.querySelectorAll('#alternatives .loop-alternative').forEach((button) => {
+    button.setAttribute('aria-pressed', String(current !== null && button.dataset.corners === current));
+  });
+}
+
+/** Fixes the corners of a listed set: the request carries them as `corners`. */
+async function pickLoopAlternative(index) {
+  const set = state.alternatives[index];
+  if (!set || !state.loop) return;
+  state.loopPicked = set.corners.slice();
+  clearTimeout(editTimer);
+  editController?.abort();
+  const seq = ++editSeq;
+  setStatus('computing…');
+  const body = loopRequest(state.loopPicked);
+  const answer = await quadrangulate({...body, controls: true});
+  if (seq !== editSeq) return;
+  setStatus('');
+  if (!answer.ok) {
+    showError(answer.error, false);
+    return;
+  }
+  accept(answer.body, body);
+}
+
+// Drawing a loop on the canvas: clicks place vertices (a polygon; a click on the first one or
+// Enter closes it), a drag draws a freehand stroke (closed when the pointer is let go).
+
+const FREEHAND_PIXELS = 6;   // a pointer that moves this far while down draws freehand
+const CLOSE_PIXELS = 12;     // a click this close to the first vertex closes the polygon
+
+function startStroke() {
+  cancelStroke();
+  state.stroke = {points: [], freehand: false, down: null, pointer: null};
+  if (!state.frame) state.frame = frameAround({minX: -1.4, minY: -1.4, maxX: 1.4, maxY: 1.4});
+  const svg = $('mesh');
+  svg.setAttribute('viewBox', `${state.frame.x} ${state.frame.y} ${state.frame.size} ${state.frame.size}`);
+  svg.replaceChildren();
+  svg.classList.add('drawing');
+  svg.classList.remove('stale');
+  clearError();
+  $('loop-hint').textContent = 'Click to place points, click the first one (or press Enter) to close; or drag to draw freehand. Escape cancels.';
+  $('loop-close').disabled = true;
+  drawStroke(svg, {points: [], frame: state.frame});
+  svg.focus();
+}
+
+function cancelStroke() {
+  if (!state.stroke) return;
+  state.stroke = null;
+  $('mesh').classList.remove('drawing');
+  $('mesh').querySelector('g.stroke')?.remove();
+  $('loop-close').disabled = true;
+  $('loop-hint').textContent = 'Click points on the canvas and click the first one (or press Enter) to close the loop, or drag to draw it freehand. The server chooses the corners.';
+}
+
+function redrawStroke() {
+  const st = state.stroke;
+  const closing = st.points.length >= 3 && st.pointer && nearFirst(st.pointer);
+  drawStroke($('mesh'), {points: st.points, pointer: st.freehand ? null : st.pointer, frame: state.frame, closing});
+  $('loop-close').disabled = st.points.length < 3;
+}
+
+/** Screen pixels per world unit of the mesh SVG. */
+function pixelsPerUnit() {
+  const box = $('mesh').getBoundingClientRect();
+  return box.width / state.frame.size;
+}
+
+function nearFirst(p) {
+  const first = state.stroke.points[0];
+  return first && Math.hypot(p[0] - first[0], p[1] - first[1]) * pixelsPerUnit() < CLOSE_PIXELS;
+}
+
+function closeStroke() {
+  const st = state.stroke;
+  if (!st) return;
+  let points = st.points.slice();
+  const edges = Number($('loop-edges').value) || 32;
+  if (st.freehand) {
+    if (points.length < 8) return;
+    cancelStroke();
+    setLoop({kind: 'smooth', control: points, edges}, {frame: false});
+    return;
+  }
+  if (points.length < 3) return;
+  cancelStroke();
+  points = points.map((p) => [Number(p[0].toFixed(4)), Number(p[1].toFixed(4))]);
+  setLoop({kind: 'polygon', control: points, edges: Math.max(edges, points.length)}, {frame: false});
+}
+
+function setupLoopEditing() {
+  const svg = $('mesh');
+  let drag = null;  // {handle (ordinal), pointerId, start, moved}
+  svg.addEventListener('pointerdown', (event) => {
+    if (state.mode !== 'loop') return;
+    const world = pointerToWorld(svg, event);
+    if (!world) return;
+    if (state.stroke) {
+      event.preventDefault();
+      svg.setPointerCapture(event.pointerId);
+      state.stroke.down = {x: event.clientX, y: event.clientY, pointerId: event.pointerId, world, raw: [world]};
+      return;
+    }
+    const target = event.target.closest && event.target.closest('.loop-point');
+    if (!target || !state.loop) return;
+    event.preventDefault();
+    const index = Number(target.dataset.index);
+    const handle = loopPoints(state.loop).handles.indexOf(index);
+    drag = {handle, pointerId: event.pointerId, start: [event.clientX, event.clientY], moved: false};
+    state.dragging = drag;
+    svg.setPointerCapture(event.pointerId);
+    svg.classList.add('dragging');
+  });
+  svg.addEventListener('pointermove', (event) => {
+    if (state.mode !== 'loop') return;
+    const world = pointerToWorld(svg, event);
+    if (!world) return;
+    const st = state.stroke;
+    if (st) {
+      st.pointer = world;
+      const down = st.down;
+      if (down && event.pointerId === down.pointerId) {
+        down.raw.push(world);
+        if (!st.freehand && st.points.length === 0 && Math.hypot(event.clientX - down.x, event.clientY - down.y) > FREEHAND_PIXELS) {
+          st.freehand = true;
+        }
+        if (st.freehand) st.points = down.raw.slice();
+      }
+      redrawStroke();
+      return;
+    }
+    if (!drag || event.pointerId !== drag.pointerId) return;
+    if (!drag.moved && Math.hypot(event.clientX - drag.start[0], event.clientY - drag.start[1]) < 3) return;
+    drag.moved = true;
+    const p = [Number(world[0].toFixed(4)), Number(world[1].toFixed(4))];
+    state.loop.control[drag.handle] = p;
+    state.loopPicked = null;
+    drawLoopOver(false);
+    scheduleUpdate(DRAG_DELAY_MS);
+  });
+  const end = (event) => {
+    if (state.mode !== 'loop') return;
+    const st = state.stroke;
+    if (st && st.down && event.pointerId === st.down.pointerId) {
+      const world = pointerToWorld(svg, event) || st.down.world;
+      st.down = null;
+      if (st.freehand) {
+        closeStroke();
+      } else if (st.points.length >= 3 && nearFirst(world)) {
+        closeStroke();
+      } else {
+        st.points.push([Number(world[0].toFixed(4)), Number(world[1].toFixed(4))]);
+        redrawStroke();
+      }
+      return;
+    }
+    if (!drag || event.pointerId !== drag.pointerId) return;
+    const {handle, moved} = drag;
+    drag = null;
+    state.dragging = null;
+    svg.classList.remove('dragging');
+    if (svg.hasPointerCapture(event.pointerId)) svg.releasePointerCapture(event.pointerId);
+    if (!moved) {
+      // A click on a point fixes it as a corner, or frees it.
+      if (state.loopPins.has(handle)) state.loopPins.delete(handle); else state.loopPins.add(handle);
+      state.loopPicked = null;
+      $('loop-unpin').disabled = state.loopPins.size === 0;
+      drawLoopOver(false);
+    }
+    update();
+  };
+  svg.addEventListener('pointerup', end);
+  svg.addEventListener('pointercancel', (event) => {
+    if (state.stroke && state.stroke.down) state.stroke.down = null;
+    end(event);
+  });
+  svg.addEventListener('keydown', (event) => {
+    if (state.mode !== 'loop' || !state.stroke) return;
+    if (event.key === 'Enter') closeStroke();
+    else if (event.key === 'Escape') {
+      cancelStroke();
+      if (state.loop) {
+        drawLoopOnly();
+        update();
+      }
+    } else if (event.key === 'Backspace' && !state.stroke.freehand) {
+      state.stroke.points.pop();
+      redrawStroke();
+    } else return;
+    event.preventDefault();
+  });
+}
+
+function setupLoopControls() {
+  const preset = $('loop-preset');
+  preset.replaceChildren(new Option('–', ''), ...Object.entries(PRESETS).map(([key, p]) => new Option(p.label, key)));
+  preset.addEventListener('change', () => {
+    const p = PRESETS[preset.value];
+    if (p) setLoop(p.make());
+  });
+  const n = $('loop-n');
+  n.replaceChildren(new Option('any (the server chooses)', ''), ...Array.from({length: 15}, (_, i) => new Option(String(i + 2), String(i + 2))));
+  n.addEventListener('change', () => {
+    state.loopN = n.value ? Number(n.value) : null;
+    state.loopPicked = null;
+    update();
+  });
+  $('loop-edges').addEventListener('change', () => setLoopEdges(Number($('loop-edges').value)));
+  $('loop-draw').addEventListener('click', startStroke);
+  $('loop-close').addEventListener('click', closeStroke);
+  $('loop-unpin').addEventListener('click', () => {
+    state.loopPins = new Set();
+    state.loopPicked = null;
+    $('loop-unpin').disabled = true;
+    update();
+  });
+  for (const id of ['mode-sides', 'mode-loop']) $(id).addEventListener('change', (e) => setMode(e.target.value));
+}
+
 // ---------- downloads ----------
 
 /** The OBJ or SVG of exactly what is shown: its layout, corners and options. */
 async function download(format) {
   if (!state.result) return;
-  const body = {sides: state.result.sides, layout: state.result.layout, ...optionsFor('quadrangulate')};
-  if (state.corners) body.boundary = {corners: state.corners};
+  const body = {...shownPatch(), ...optionsFor('quadrangulate')};
   const answer = await fetchFormat('/v1/quadrangulate', body, format);
   if (!answer.ok) {
     showError(answer.error, false);
@@ -717,8 +1245,15 @@ async function download(format) {
  * their defaults (&prefer=quality, ...): a reload or a shared link shows the same patch.
  */
 function writeHash() {
-  const params = [`sides=${state.sides.join(',')}`];
-  if (state.corners) params.push(`corners=${state.corners.map((c) => c.map((t) => String(t)).join(',')).join(';')}`);
+  const params = [];
+  if (state.mode === 'loop' && state.loop) {
+    params.push(`loop=${state.loop.kind}`, `edges=${state.loop.edges}`, `points=${state.loop.control.map((p) => p.join(',')).join(';')}`);
+    if (state.loopPins.size) params.push(`pins=${[...state.loopPins].sort((a, b) => a - b).join(',')}`);
+    if (state.loopN) params.push(`n=${state.loopN}`);
+  } else {
+    params.push(`sides=${state.sides.join(',')}`);
+  }
+  if (state.mode === 'sides' && state.corners) params.push(`corners=${state.corners.map((c) => c.map((t) => String(t)).join(',')).join(';')}`);
   for (const [name, option] of Object.entries(OPTIONS)) {
     const value = state.options[name];
     if (value !== option.default) params.push(`${name}=${value}`);
@@ -734,6 +1269,7 @@ function readHash() {
     const value = params.get(name);
     if (value && Object.hasOwn(option.labels, value)) state.options[name] = value;
   }
+  if (readLoopHash(params)) return null;
   const raw = params.get('sides');
   if (!raw || !/^[0-9,]+$/.test(raw)) return null;
   const sides = raw.split(',').filter(Boolean).map(Number);
@@ -744,6 +1280,23 @@ function readHash() {
     state.corners = corners.map((c) => [c[0], c[1], c[2] || 0]);
   }
   return sides;
+}
+
+/** A free loop in the URL (#loop=polygon|smooth&edges=n&points=x,y;...&pins=k,...&n=N). */
+function readLoopHash(params) {
+  const kind = params.get('loop');
+  if (kind !== 'polygon' && kind !== 'smooth') return false;
+  const control = (params.get('points') || '').split(';').filter(Boolean).map((c) => c.split(',').map(Number));
+  const edges = Number(params.get('edges'));
+  if (control.length < 3 || control.length > 2000 || !control.every((c) => c.length === 2 && c.every(Number.isFinite))) return false;
+  if (!Number.isInteger(edges) || edges < 3 || edges > 2000 || (kind === 'polygon' && edges < control.length)) return false;
+  state.mode = 'loop';
+  state.loop = {kind, control, edges: kind === 'smooth' ? control.length : edges};
+  const handles = loopPoints(state.loop).handles.length;
+  state.loopPins = new Set((params.get('pins') || '').split(',').filter(Boolean).map(Number).filter((k) => Number.isInteger(k) && k >= 0 && k < handles));
+  const n = Number(params.get('n'));
+  if (Number.isInteger(n) && n >= 2 && n <= 16) state.loopN = n;
+  return true;
 }
 
 // ---------- start ----------
@@ -782,6 +1335,16 @@ async function start() {
   if (fromHash) state.sides = fromHash;
   renderChoices();
   renderSideInputs();
+  setupLoopControls();
+  setupLoopEditing();
+  showMode();
+  if (state.mode === 'loop') {
+    $('loop-edges').value = String(state.loop.edges);
+    if (state.loopN) $('loop-n').value = String(state.loopN);
+    $('loop-unpin').disabled = state.loopPins.size === 0;
+    state.frame = frameAround(bounds(loopPoints(state.loop).points));
+    drawLoopOnly();
+  }
   count.addEventListener('input', () => onSideCount(false));
   count.addEventListener('change', () => {
     onSideCount(true);

@@ -75,7 +75,7 @@ const MARK_TITLES = {
  * data-quality), the boundary, side numbers, irregular vertices coloured by valence and the
  * corners (class "corner", focusable, data-corner = index) on top.
  */
-export function drawMesh(svg, result, frame, marks = new Map()) {
+export function drawMesh(svg, result, frame, marks = new Map(), {corners: drawCorners = true} = {}) {
   const {vertices, faces, corners, sides} = result.mesh;
   svg.setAttribute('viewBox', `${fmt(frame.x)} ${fmt(frame.y)} ${fmt(frame.size)} ${fmt(frame.size)}`);
   svg.replaceChildren();
@@ -145,6 +145,7 @@ export function drawMesh(svg, result, frame, marks = new Map()) {
   }
   svg.appendChild(singular);
 
+  if (!drawCorners) return;
   const cornerGroup = el('g', {class: 'corners'});
   corners.forEach((vi, i) => {
     const v = vertices[vi];
