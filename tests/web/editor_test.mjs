@@ -466,7 +466,35 @@ async function loopChecks(page) {
     // Back to any N for the loops below.
     await page.selectOption('#loop-n', '');
     await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    // The corner sets listed follow: the new choice first, and marked.
+    await page.waitForFunction(() => {
+      const first = document.querySelector('#alternatives .loop-alternative[data-index="0"]');
+      return first && first.dataset.corners === document.getElementById('info-loop').dataset.corners && first.getAttribute('aria-pressed') === 'true';
+    }, null, {timeout: WAIT_MS});
     return `N = ${current.answer.loop.corners.length}, sides ${current.answer.loop.sides.join(',')}: ${name} ${current.answer.layout.variables[name]} -> ${expected.body.layout.variables[name]}`;
+  });
+
+  await check('free loop: the OBJ download sends the loop with the shown corners and layout', async () => {
+    let body = null;
+    const onRequest = (r) => {
+      if (r.url().includes('/v1/quadrangulate?format=obj')) body = JSON.parse(r.postData());
+    };
+    page.on('request', onRequest);
+    const [obj] = await Promise.all([page.waitForEvent('download', {timeout: WAIT_MS}), page.click('#download-obj')]);
+    page.off('request', onRequest);
+    const file = path.join(outDir, `loop-${obj.suggestedFilename()}`);
+    await obj.saveAs(file);
+    assert(body && body.boundary && body.boundary.loop, 'the download did not send the loop');
+    const shown = (await page.getAttribute('#info-loop', 'data-corners')).split(',').map(Number);
+    assertEqual(body.corners, shown, 'corners of the download vs the corners shown');
+    assert(body.layout && !('sides' in body), `layout ${JSON.stringify(body.layout)}, sides ${body.sides}`);
+    const r = await fetch(`${base}/v1/quadrangulate?format=obj`, {method: 'POST', headers: {'Content-Type': 'application/json'}, body: JSON.stringify(body)});
+    const text = readFileSync(file, 'utf8');
+    assertEqual(text, await r.text(), 'downloaded OBJ vs the API\'s');
+    const faces = await page.locator('#mesh polygon.face').count();
+    assertEqual(text.split('\n').filter((l) => l.startsWith('f ')).length, faces, 'OBJ faces vs the faces shown');
+    await shot(page, '35-loop-trapezoid-pins.png');
+    return `${faces} faces, layout ${body.layout.kind} ${body.layout.id ?? ''}`;
   });
 
   await check('free loop: dragging a loop point sends it moved and shows the server\'s new choice', async () => {

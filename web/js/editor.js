@@ -728,11 +728,11 @@ document.addEventListener('focusin', (event) => {
  * The request fields of the loop as it stands: boundary.loop (its points), the corners the
  * user fixed (or an alternative's: `corners`, loop indices) and the number of corners allowed.
  */
-function loopRequest(corners = null) {
+function loopRequest(corners = null, {picked = true} = {}) {
   const {points} = loopPoints(state.loop);
   const boundary = {loop: points.map((p) => [p[0], p[1], 0])};
   const body = {boundary, ...optionsFor('quadrangulate')};
-  const exact = corners || state.loopPicked;
+  const exact = corners || (picked ? state.loopPicked : null);
   if (exact) {
     // A listed corner set: exactly these corners.
     body.corners = exact.slice();
@@ -910,8 +910,9 @@ function showMode() {
 // The alternatives panel of a loop: the chosen corner set, then the others the server compared,
 // as the answer to the loop without an alternative picked lists them.
 
+/** The request whose answer lists the corner sets: the loop without an alternative picked. */
 function loopAlternativesKey() {
-  const body = loopRequest(pinnedLoopIndices());
+  const body = loopRequest(null, {picked: false});
   delete body.prefer;
   return canonical(body);
 }
@@ -926,7 +927,7 @@ async function loadLoopAlternatives(key) {
   // The shown answer lists them unless an alternative was picked (then the corners are fixed).
   let choice = state.loopPicked === null && state.loopChoice ? state.loopChoice : null;
   if (!choice) {
-    const answer = await quadrangulate(loopRequest(pinnedLoopIndices()), {signal});
+    const answer = await quadrangulate(loopRequest(null, {picked: false}), {signal});
     if (answer.aborted || state.alternativesFor !== key) return;
     if (!answer.ok) {
       list.removeAttribute('aria-busy');
