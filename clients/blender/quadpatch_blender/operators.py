@@ -1,6 +1,8 @@
-"""Operators: mesh.quadpatch_fill (fill the selected hole or N-gon through the server) and
-quadpatch.check_server."""
+"""Operators: mesh.quadpatch_fill (fill the selected hole or N-gon through the server),
+mesh.quadpatch_remesh (the selected faces as a patch network, replaced by one welded quad mesh)
+and quadpatch.check_server."""
 
+import threading
 import time
 
 import bmesh
@@ -9,12 +11,56 @@ import bpy
 from . import fill
 from . import geometry as geo
 from . import quadpatch_client as qpc
+from . import remesh
 
 DEFAULT_TIMEOUT = 10.0  # seconds; the preferences' default
 
-# Variable names of the last layout, for the redo panel's search (the panel cannot ask the
-# server while it draws).
+# Variable names of the last layout, for the redo panel's search, and the corner sets the
+# server offered for the last loop, for the redo panel's list (the panel cannot ask the server
+# while it draws).
 _last_variables = []
+_last_corner_sets = []
+# How many corner sets the redo panel lists.
+LISTED_CORNER_SETS = 6
+
+
+def score_text(score):
+    """'irregular 0, min SJ 0.71' for a corner set's score."""
+    if not isinstance(score, dict):
+        return "no score"
+    text = f"irregular {score.get('irregular', '?')}"
+    if isinstance(score.get("min_scaled_jacobian"), (int, float)):
+        text += f", min SJ {score['min_scaled_jacobian']:.2f}"
+    if isinstance(score.get("mean_scaled_jacobian"), (int, float)):
+        text += f", mean {score['mean_scaled_jacobian']:.2f}"
+    return text
+
+
+def _corner_set_lines(current):
+    """The redo panel's lines about the corner sets of the last loop."""
+    if not _last_corner_sets:
+        return []
+    total = len(_last_corner_sets)
+    lines = [f"Corners {min(current, total)} of {total}"]
+    for k, entry in enumerate(_last_corner_sets[:LISTED_CORNER_SETS], start=1):
+        mark = ">" if k == current else " "
+        lines.append(f"{mark} {k}: {len(entry.get('corners', []))} sides, "
+                     f"{score_text(entry.get('score'))}")
+    if total > LISTED_CORNER_SETS:
+        lines.append(f"  ... {total - LISTED_CORNER_SETS} more")
+    return lines
+
+
+def _no_loop_route(error):
+    """True for the answer of a server that does not take boundary.loop (it asks for sides, or
+    calls the loop an unknown field)."""
+    if error.code not in ("invalid_field", "missing_field", "malformed_json") and not (
+            error.status in (400, 422)):
+        return False
+    field = error.field or ""
+    unknown = "unknown" in error.message
+    return (field == "sides" or (field in ("num_sides", "corners") and unknown)
+            or (field.startswith("boundary") and unknown))
 
 
 class DefaultPreferences:
@@ -167,9 +213,9 @@ def _irregular_count(result):
     return len(result.get("singularities", []))
 
 
-def record(context, loop, corners, sides, result, request, seconds, ring, flat):
+def record(context, loop, corners, sides, result, request, seconds, ring, flat, choice=None):
     """Keeps what the sidebar shows about the last fill."""
-    global _last_variables
+    global _last_variables, _last_corner_sets
     last = context.window_manager.quadpatch_last
     pattern = result.get("pattern", {})
     key = pattern.get("key", "")
@@ -196,6 +242,13 @@ def record(context, loop, corners, sides, result, request, seconds, ring, flat):
                  f"sent ({flat} of {len(loop.verts)} flat)" if flat else "sent")
     last.milliseconds = seconds * 1000.0
     last.calls = request.calls
+    sets = choice["sets"] if choice else []
+    _last_corner_sets = sets
+    last.corner_source = ("vertex group" if choice is None else
+                          "server" if sets else "add-on (the server does not choose)")
+    last.corner_sets = len(sets)
+    last.corner_set = choice["index"] if choice else 0
+    last.corner_score = score_text(sets[choice["index"] - 1].get("score")) if sets else ""
     controls = (result.get("controls") or {}).get("variables", {})
     _last_variables = list(controls)
     last.controls = ", ".join(
@@ -217,9 +270,13 @@ class MESH_OT_quadpatch_fill(bpy.types.Operator):
 
     num_sides: bpy.props.IntProperty(
         name="Sides", default=0, min=0, max=geo.MAX_SIDES,
-        description="Corners of the patch: 0 = the loop's turns that stand out (2..16; a "
-        "smooth loop gets 4), N = the N sharpest turns. The vertex group "
+        description="Corners of the patch: 0 = the server chooses them and their number, "
+        "N = the server chooses N of the loop's vertices. The vertex group "
         "'quadpatch_corners', when the object has it, gives the corners instead")
+    corner_set: bpy.props.IntProperty(
+        name="Corners", default=1, min=1,
+        description="Which corner set: 1 = the server's choice, k = the k-th set it offers, "
+        "best first (their scores are listed below)")
     corner_offset: bpy.props.IntProperty(
         name="Corner Offset", default=0,
         description="Rotates which corner is corner 0")
@@ -262,10 +319,47 @@ class MESH_OT_quadpatch_fill(bpy.types.Operator):
         obj = context.active_object
         return obj is not None and obj.type == 'MESH' and context.mode == 'EDIT_MESH'
 
+    def _server_corners(self, client, loop, ring, extra):
+        """Asks the server to choose the loop's corners (boundary.loop; Sides = N restricts N).
+        Returns (choice, answer): choice["corners"] the loop indices of the corner set picked
+        by Corners (1 = the server's choice), choice["sets"] all the sets offered; answer the
+        server's fill of its own choice (None for another set, which is filled again)."""
+        boundary = {"loop": [list(p) for p in loop.points]}
+        if ring is not None:
+            boundary["ring"] = [list(p) for p in ring]
+        fields = dict(extra)
+        if self.num_sides:
+            fields["num_sides"] = self.num_sides
+        try:
+            answer = client.quadrangulate(None, boundary=boundary, controls=True, **fields)
+        except qpc.QuadpatchError as e:
+            if not _no_loop_route(e):
+                raise
+            corners = geo.pick_corners(loop.points, loop.normal, self.num_sides)
+            return {"corners": corners, "calls": 1, "sets": [], "index": 0,
+                    "warning": "this quadpatch server does not choose corners (boundary.loop): "
+                    "the add-on picked them by the loop's turns"}, None
+        info = answer.get("loop")
+        if not isinstance(info, dict) or not isinstance(info.get("corners"), list):
+            raise fill.FillError("the server's answer to boundary.loop has no loop.corners")
+        sets = [info] + [a for a in info.get("alternatives", []) if isinstance(a, dict)]
+        k = self.corner_set
+        if k > len(sets):
+            raise fill.FillError(f"Corners {k}: the server offers {len(sets)} corner sets for "
+                                 f"this loop; pick 1..{len(sets)}")
+        chosen = sets[k - 1]
+        choice = {"corners": [int(c) for c in chosen["corners"]], "calls": 1, "sets": sets,
+                  "index": k}
+        return choice, (answer if k == 1 else None)
+
     def draw(self, context):
         layout = self.layout
         layout.use_property_split = True
-        for name in ("num_sides", "corner_offset", "alternative", "prefer", "odd"):
+        layout.prop(self, "num_sides")
+        layout.prop(self, "corner_set")
+        for line in _corner_set_lines(self.corner_set):
+            layout.label(text=line)
+        for name in ("corner_offset", "alternative", "prefer", "odd"):
             layout.prop(self, name)
         row = layout.row(align=True)
         row.prop(self, "adjust_variable")
@@ -282,69 +376,224 @@ class MESH_OT_quadpatch_fill(bpy.types.Operator):
         obj = context.edit_object
         bm = bmesh.from_edit_mesh(obj.data)
         client = client_for(context)
+        sides = None
         try:
             loop = fill.find_loop(bm)
             group = fill.corner_group_indices(obj, bm, loop)
-            if group is not None:
+            extra = {}
+            if self.prefer != 'SERVER':
+                extra["prefer"] = self.prefer.lower()
+            if self.odd == 'TRIANGLE':
+                extra["odd"] = "triangle"
+            ring, flat = (fill.ring_points(loop, self.crease_angle) if self.use_ring
+                          else (None, 0))
+            choice = None
+            first = None
+            if group is None:
+                if len(loop.verts) % 2 and self.odd == 'ERROR':
+                    corners = geo.pick_corners(loop.points, loop.normal, self.num_sides)
+                    raise fill.FillError(odd_message(
+                        loop.rotated(corners[0]), geo.sides_from_corners(
+                            len(loop.verts), [c - corners[0] for c in corners])))
+                choice, first = self._server_corners(client, loop, ring, extra)
+                corners = choice["corners"]
+            else:
                 if len(group) < 2:
                     raise geo.CornerError(
                         f"fewer than two corners: the vertex group '{fill.CORNER_GROUP}' holds "
                         f"{len(group)} of the loop's vertices; add at least two, or remove the "
-                        "group to let the add-on pick corners")
+                        "group to let the server choose the corners")
                 corners = group
-            else:
-                corners = geo.pick_corners(loop.points, loop.normal, self.num_sides)
             corners = geo.rotate(corners, self.corner_offset)
-            loop = loop.rotated(corners[0])
-            corners = [(c - corners[0]) % len(loop.verts) for c in corners]
+            start = corners[0]
+            loop = loop.rotated(start)
+            if ring is not None:
+                ring = geo.rotate(ring, start)
+            corners = [(c - start) % len(loop.verts) for c in corners]
             sides = geo.sides_from_corners(len(loop.verts), corners)
-            extra = {}
-            if sum(sides) % 2:
-                if self.odd == 'ERROR':
-                    raise fill.FillError(odd_message(loop, sides))
-                extra["odd"] = "triangle"
-            if self.prefer != 'SERVER':
-                extra["prefer"] = self.prefer.lower()
+            if sum(sides) % 2 and self.odd == 'ERROR':
+                raise fill.FillError(odd_message(loop, sides))
             boundary = {"points": [list(p) for p in loop.points]}
-            ring, flat = (fill.ring_points(loop, self.crease_angle) if self.use_ring
-                          else (None, 0))
             if ring is not None:
                 boundary["ring"] = [list(p) for p in ring]
             request = Request(client, sides, boundary, extra)
-            try:
-                result = request.run(self.alternative, self.adjust_variable.strip(),
-                                     self.adjust_steps)
-            except qpc.QuadpatchError as e:
-                if ring is None or e.field != "boundary.ring" or "unknown" not in e.message:
-                    raise
-                # A server from before boundary.ring: fill without it, and say so.
-                del boundary["ring"]
-                ring, flat = None, 0
-                request = Request(client, sides, boundary, extra)
-                result = request.run(self.alternative, self.adjust_variable.strip(),
-                                     self.adjust_steps)
-                request.warning = request.warning or (
-                    "this quadpatch server does not take boundary.ring: filled without "
-                    "continuing the surface")
+            if first is not None and self.corner_offset % len(corners) == 0 and not (
+                    self.alternative or self.adjust_steps):
+                result = first  # the search's own fill of the chosen corners
+                request.calls = choice["calls"]
+            else:
+                try:
+                    result = request.run(self.alternative, self.adjust_variable.strip(),
+                                         self.adjust_steps)
+                except qpc.QuadpatchError as e:
+                    if ring is None or e.field != "boundary.ring" or "unknown" not in e.message:
+                        raise
+                    # A server from before boundary.ring: fill without it, and say so.
+                    del boundary["ring"]
+                    ring, flat = None, 0
+                    request = Request(client, sides, boundary, extra)
+                    result = request.run(self.alternative, self.adjust_variable.strip(),
+                                         self.adjust_steps)
+                    request.warning = request.warning or (
+                        "this quadpatch server does not take boundary.ring: filled without "
+                        "continuing the surface")
+                if choice is not None:
+                    request.calls += choice["calls"]
+            if choice is not None and choice.get("warning"):
+                request.warning = request.warning or choice["warning"]
             fill.apply(bm, loop, result)
         except (fill.FillError, geo.CornerError) as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
         except qpc.QuadpatchError as e:
-            if e.code == "odd_total":
+            if e.code == "odd_total" and sides is not None:
                 self.report({'ERROR'}, odd_message(loop, sides))
             else:
                 self.report({'ERROR'}, server_message(e, client))
             return {'CANCELLED'}
         bmesh.update_edit_mesh(obj.data, loop_triangles=True, destructive=True)
         seconds = time.perf_counter() - started
-        record(context, loop, corners, sides, result, request, seconds, ring, flat)
+        record(context, loop, corners, sides, result, request, seconds, ring, flat, choice)
         if request.warning:
             self.report({'WARNING'}, request.warning)
         else:
             self.report({'INFO'}, f"quadpatch: {len(result['mesh']['faces'])} faces, "
                         f"{_irregular_count(result)} irregular vertices, "
                         f"{seconds * 1000:.0f} ms")
+        return {'FINISHED'}
+
+
+def call_with_progress(context, call, share=0.6):
+    """Runs `call()` on a thread while Blender's progress indicator (the cursor's counter in
+    the UI) ticks towards `share` of the whole; returns its result or raises its exception."""
+    out = {}
+
+    def work():
+        try:
+            out["result"] = call()
+        except BaseException as e:  # handed to the caller's thread
+            out["error"] = e
+
+    wm = context.window_manager
+    thread = threading.Thread(target=work, daemon=True)
+    thread.start()
+    waited = 0.0
+    while thread.is_alive():
+        thread.join(0.05)
+        waited += 0.05
+        # approaches `share` without reaching it: half of it after one second
+        wm.progress_update(100.0 * share * waited / (waited + 1.0))
+    if "error" in out:
+        raise out["error"]
+    return out["result"]
+
+
+def record_remesh(context, net, answer, new_faces, edge_length, seconds):
+    last = context.window_manager.quadpatch_last_remesh
+    quality = answer.get("quality") or {}
+    last.valid = True
+    last.patches = len(net.faces)
+    last.faces = len(new_faces)
+    last.curves = len(answer.get("counts", []))
+    last.border = len(net.border)
+    last.edge_length = edge_length
+    last.deviation = float(answer.get("deviation", 0.0) or 0.0)
+    last.optimal = bool(answer.get("optimal", False))
+    last.irregular = int(quality.get("irregular_vertices", 0) or 0)
+    last.max_valence = int(quality.get("max_valence", 0) or 0)
+    last.min_scaled_jacobian = float(quality.get("min_scaled_jacobian", 0.0) or 0.0)
+    last.mean_scaled_jacobian = float(quality.get("mean_scaled_jacobian", 0.0) or 0.0)
+    last.inverted_quads = int(quality.get("inverted_quads", 0) or 0)
+    last.milliseconds = seconds * 1000.0
+
+
+class MESH_OT_quadpatch_remesh(bpy.types.Operator):
+    """Replace the selected faces by one welded quad mesh from a quadpatch server: every face is
+    a patch, its vertices the corners, its edges the curves whose edge counts the server
+    chooses"""
+
+    bl_idname = "mesh.quadpatch_remesh"
+    bl_label = "quadpatch Remesh Faces"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    edge_length: bpy.props.FloatProperty(
+        name="Edge Length", default=0.0, min=0.0, soft_max=10.0, unit='LENGTH',
+        description="Target length of one new edge (each edge of the selection gets about "
+        "its length / this many edges); 0 = automatic: with Border Keep and faces around the "
+        "selection, the border edges' mean length; else the selected faces' mean edge length "
+        f"/ {remesh.AUTO_DIVISIONS}")
+    use_regularity: bpy.props.BoolProperty(
+        name="Set Regularity", default=False,
+        description="Send the Regularity weight (off: the server's default)")
+    regularity: bpy.props.FloatProperty(
+        name="Regularity", default=1.0, min=0.0, max=1000.0, soft_max=10.0,
+        description="Weight of regular patches (opposite sides of a quad patch equal, so it "
+        "has no singularity) against one edge of deviation from the edge length")
+    border: bpy.props.EnumProperty(
+        name="Border", default='KEEP',
+        items=[('KEEP', "Keep", "Edges between a selected and an unselected face stay one "
+                "edge each: the faces outside are not changed"),
+               ('SUBDIVIDE', "Subdivide", "Edges between a selected and an unselected face "
+                "follow the edge length too; the faces outside gain the new vertices on them "
+                "(a quad there may become an N-gon)")],
+        description="What the border of a partial selection does")
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == 'MESH' and context.mode == 'EDIT_MESH'
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(self, "edge_length")
+        row = layout.row(heading="Regularity")
+        row.prop(self, "use_regularity", text="")
+        sub = row.row()
+        sub.active = self.use_regularity
+        sub.prop(self, "regularity", text="")
+        layout.prop(self, "border")
+        last = context.window_manager.quadpatch_last_remesh
+        if last.valid:
+            layout.label(text=f"{last.faces} quads from {last.patches} faces, "
+                         f"{last.irregular} irregular")
+
+    def execute(self, context):
+        started = time.perf_counter()
+        obj = context.edit_object
+        bm = bmesh.from_edit_mesh(obj.data)
+        client = client_for(context)
+        wm = context.window_manager
+        net = None
+        wm.progress_begin(0.0, 100.0)
+        try:
+            net = remesh.Network(bm)
+            edge_length = self.edge_length or net.automatic_edge_length(self.border)
+            body = net.request(edge_length, self.border)
+            if self.use_regularity:
+                body["regularity"] = self.regularity
+            answer = call_with_progress(context, lambda: client.network(**body))
+            wm.progress_update(60.0)
+            new_faces = remesh.apply(bm, net, answer, self.border,
+                                     lambda f: wm.progress_update(60.0 + 40.0 * f))
+        except fill.FillError as e:
+            self.report({'ERROR'}, str(e))
+            return {'CANCELLED'}
+        except qpc.QuadpatchError as e:
+            where = net.face_name(e.field) if net is not None else None
+            message = server_message(e, client)
+            if where:
+                message += f" ({where} of the selection)"
+            self.report({'ERROR'}, message)
+            return {'CANCELLED'}
+        finally:
+            wm.progress_end()
+        bmesh.update_edit_mesh(obj.data, loop_triangles=True, destructive=True)
+        seconds = time.perf_counter() - started
+        record_remesh(context, net, answer, new_faces, edge_length, seconds)
+        last = wm.quadpatch_last_remesh
+        self.report({'INFO'}, f"quadpatch Remesh: {len(new_faces)} quads from {len(net.faces)} "
+                    f"faces, {last.irregular} irregular vertices, {seconds * 1000:.0f} ms")
         return {'FINISHED'}
 
 
@@ -365,4 +614,4 @@ class QUADPATCH_OT_check_server(bpy.types.Operator):
         return {'FINISHED'}
 
 
-classes = (MESH_OT_quadpatch_fill, QUADPATCH_OT_check_server)
+classes = (MESH_OT_quadpatch_fill, MESH_OT_quadpatch_remesh, QUADPATCH_OT_check_server)
