@@ -429,6 +429,33 @@ async function loopChecks(page) {
     return `${loop.length} points; N = ${answer.loop.corners.length} at ${answer.loop.corners.join(',')} (clicked at ${at.join(',')})`;
   });
 
+  await check('free loop: a focused loop point moves with the arrow keys; Enter fixes it as a corner', async () => {
+    const handle = page.locator('#mesh .loop-point').nth(1);
+    const index = Number(await handle.getAttribute('data-index'));
+    const before = current.body.boundary.loop[index];
+    await handle.focus();
+    const moved = loopEntries(await bodiesSent(page, '/v1/batch', async () => {
+      await page.keyboard.press('ArrowRight');
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    })).pop();
+    const after = moved.boundary.loop[index];
+    assert(after[0] > before[0] && after[1] === before[1], `point ${index}: ${before} -> ${after}`);
+    assert(await page.evaluate((i) => document.activeElement && document.activeElement.dataset.index === String(i), index), 'focus lost');
+    const fixed = loopEntries(await bodiesSent(page, '/v1/batch', async () => {
+      await page.keyboard.press('Enter');
+      await page.waitForSelector(`#mesh .loop-point.pinned[data-index="${index}"]`, {timeout: WAIT_MS});
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    })).pop();
+    assertEqual(fixed.corners, [index], 'corners sent');
+    const answer = await expect(fixed);
+    await waitForLoopAnswer(page, answer.loop.corners, answer.mesh.faces.length);
+    // Enter again frees it.
+    await page.keyboard.press('Enter');
+    await page.waitForSelector(`#mesh .loop-point.pinned`, {state: 'detached', timeout: WAIT_MS});
+    await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    return `point ${index}: x ${before[0]} -> ${after[0]}; fixed: N = ${answer.loop.corners.length} at ${answer.loop.corners.join(',')}`;
+  });
+
   await check('free loop: +/- on a variable sends the loop with its chosen corners and layout', async () => {
     // A trapezoid of 16 edges from the URL with its four vertices fixed as corners (N = 4):
     // sides 6, 3, 4, 3, a pattern with free variables.

@@ -352,7 +352,7 @@ async function run() {
       // Back to the default for the checks below.
       await page.fill('#regularity', '');
       await page.dispatchEvent('#regularity', 'change');
-      await page.waitForSelector('#regularity-row[hidden]', {state: 'attached', timeout: WAIT_MS});
+      await page.waitForSelector('#regularity-row', {state: 'hidden', timeout: WAIT_MS});
       await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
       shown = {body: {...body, regularity: undefined}, answer: await currentAnswer(page)};
       return `optimal ${expected.body.optimal}, gap ${expected.body.regularity.gap}, irregularity ${expected.body.regularity.irregularity}`;
@@ -415,6 +415,17 @@ async function run() {
       assertEqual(await page.$$eval('#pins li', (xs, k) => xs.map((x) => x.dataset.curve).includes(k), last), false, 'the refused fix is undone');
       await shot(page, 'network-05-refused.png');
       return `${expected.status} ${expected.body.error.code}: ${expected.body.error.message}`;
+    });
+
+    await check('readable on a narrow screen', async () => {
+      await page.setViewportSize({width: 390, height: 844});
+      const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+      assert(overflow <= 0, `the page is ${overflow}px wider than the screen`);
+      const box = await page.locator('#view').boundingBox();
+      assert(box.width >= 300, `the view is only ${box.width}px wide`);
+      await page.waitForFunction(() => window.quadpatchNetwork.view.coverage() > 0.05, null, {timeout: WAIT_MS});
+      await shot(page, 'network-06-narrow.png');
+      await page.setViewportSize({width: 1280, height: 800});
     });
 
     await check('no console errors, page errors or failed answers', async () => {

@@ -708,18 +708,26 @@ function setupCornerDragging() {
   });
 }
 
-// Redraws replace the corner circles; keep keyboard focus on the one being moved.
+// Redraws replace the corner circles (and the loop points); keep keyboard focus on the one
+// being moved.
 let refocusIndex = -1;
+let refocusSelector = '';
 function refocusCorner(index) {
   refocusIndex = index;
+  refocusSelector = `#mesh .corner[data-corner="${index}"]`;
+}
+function refocusLoopPoint(index) {
+  refocusIndex = index;
+  refocusSelector = `#mesh .loop-point[data-index="${index}"]`;
+  document.querySelector(refocusSelector)?.focus();
 }
 new MutationObserver(() => {
   if (refocusIndex < 0) return;
-  const circle = document.querySelector(`#mesh .corner[data-corner="${refocusIndex}"]`);
+  const circle = document.querySelector(refocusSelector);
   if (circle && document.activeElement !== circle) circle.focus();
-}).observe(document.getElementById('mesh'), {childList: true});
+}).observe(document.getElementById('mesh'), {childList: true, subtree: true});
 document.addEventListener('focusin', (event) => {
-  if (!event.target.closest || !event.target.closest('#mesh .corner')) refocusIndex = -1;
+  if (!event.target.closest || !event.target.closest('#mesh .corner, #mesh .loop-point')) refocusIndex = -1;
 });
 
 // ---------- free loop ----------
@@ -1173,6 +1181,34 @@ function setupLoopEditing() {
   svg.addEventListener('pointercancel', (event) => {
     if (state.stroke && state.stroke.down) state.stroke.down = null;
     end(event);
+  });
+  // A focused loop point: the arrow keys move it (Shift: larger steps), Enter or Space fixes
+  // it as a corner or frees it.
+  svg.addEventListener('keydown', (event) => {
+    if (state.mode !== 'loop' || state.stroke || !state.loop || !state.frame) return;
+    const target = event.target.closest && event.target.closest('.loop-point');
+    if (!target) return;
+    const index = Number(target.dataset.index);
+    const handle = loopPoints(state.loop).handles.indexOf(index);
+    if (handle < 0) return;
+    const step = state.frame.size * (event.shiftKey ? 0.05 : 0.01);
+    const moves = {ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, step], ArrowDown: [0, -step]};
+    if (moves[event.key]) {
+      const p = state.loop.control[handle];
+      state.loop.control[handle] = [Number((p[0] + moves[event.key][0]).toFixed(4)), Number((p[1] + moves[event.key][1]).toFixed(4))];
+      state.loopPicked = null;
+      scheduleUpdate(DRAG_DELAY_MS);
+    } else if (event.key === 'Enter' || event.key === ' ') {
+      if (state.loopPins.has(handle)) state.loopPins.delete(handle); else state.loopPins.add(handle);
+      state.loopPicked = null;
+      $('loop-unpin').disabled = state.loopPins.size === 0;
+      update();
+    } else {
+      return;
+    }
+    event.preventDefault();
+    drawLoopOver(false);
+    refocusLoopPoint(index);
   });
   svg.addEventListener('keydown', (event) => {
     if (state.mode !== 'loop' || !state.stroke) return;
