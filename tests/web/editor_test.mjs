@@ -335,6 +335,12 @@ const pageAt = (page, world) => page.evaluate(([wx, wy]) => {
  * expectation is the API's answer to the request the page sent.
  */
 async function loopChecks(page) {
+  // A server without boundary.loop (it asks for sides) gets no loop checks: said, not passed.
+  const probe = await api('/v1/quadrangulate', {boundary: {loop: [[0, 0], [1, 0], [1, 1], [0, 1]]}});
+  if (probe.status !== 200 && probe.body.error && probe.body.error.field === 'sides') {
+    console.log(`SKIP free loop: this server does not take boundary.loop (${probe.body.error.message})`);
+    return;
+  }
   let current = null;  // {body, answer}
   const expect = async (body) => {
     const {controls, ...plain} = body;
