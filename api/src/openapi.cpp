@@ -523,12 +523,15 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
               {"max_quads", {{"type", "integer"}, {"example", config.max_quads}}},
               {"batch_budget", {{"type", "number"}, {"example", limits.batch_budget}}},
               {"max_body_bytes", {{"type", "integer"}, {"example", limits.max_body_bytes}}},
+              {"max_network_body_bytes",
+               {{"type", "integer"}, {"example", limits.max_network_body_bytes}}},
               {"deadline_seconds", {{"type", "number"}, {"example", limits.deadline_seconds}}}},
              {"max_sides", "max_total", "max_batch", "max_patches", "max_quads", "batch_budget",
-              "max_body_bytes", "deadline_seconds"},
+              "max_body_bytes", "max_network_body_bytes", "deadline_seconds"},
              "the limits of this server: most sides, largest edge total (else too_large), most "
-             "entries of a batch and its budget in largest requests, largest body in bytes "
-             "(payload_too_large), and the deadline of a request (deadline_exceeded)");
+             "entries of a batch and its budget in largest requests, most patches and quads of a "
+             "network, largest body in bytes (payload_too_large; a /v1/network body has its own "
+             "limit), and the deadline of a request (deadline_exceeded)");
   s["Health"] =
       object({{"status", {{"type", "string"}, {"enum", {"ok"}}}}, {"limits", schema_ref("Limits")}},
              {"status", "limits"});

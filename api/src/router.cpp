@@ -234,11 +234,15 @@ RequestCost request_cost(std::string_view path, std::string_view body, const Api
 }
 
 std::string limits_json(const ApiConfig& config, const RouteLimits& limits) {
-  nlohmann::ordered_json j = {
-      {"max_sides", config.limits.max_sides},    {"max_total", config.limits.max_total},
-      {"max_batch", config.max_batch},           {"batch_budget", limits.batch_budget},
-      {"max_patches", config.max_patches},       {"max_quads", config.max_quads},
-      {"max_body_bytes", limits.max_body_bytes}, {"deadline_seconds", limits.deadline_seconds}};
+  nlohmann::ordered_json j = {{"max_sides", config.limits.max_sides},
+                              {"max_total", config.limits.max_total},
+                              {"max_batch", config.max_batch},
+                              {"batch_budget", limits.batch_budget},
+                              {"max_patches", config.max_patches},
+                              {"max_quads", config.max_quads},
+                              {"max_body_bytes", limits.max_body_bytes},
+                              {"max_network_body_bytes", limits.max_network_body_bytes},
+                              {"deadline_seconds", limits.deadline_seconds}};
   return dump(j);
 }
 

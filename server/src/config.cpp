@@ -128,6 +128,11 @@ const Setting kSettings[] = {
      [](ServerConfig& c, const std::string& v) {
        return set_int(c.max_body_bytes, v, 64, 1LL << 30, "max-body-bytes");
      }},
+    {"--max-network-body-bytes", "QP_MAX_NETWORK_BODY_BYTES",
+     "largest /v1/network request body, else 413 (default 33554432)",
+     [](ServerConfig& c, const std::string& v) {
+       return set_int(c.max_network_body_bytes, v, 64, 1LL << 31, "max-network-body-bytes");
+     }},
     {"--max-total", "QP_MAX_TOTAL", "largest sum of the sides, else 413 too_large (default 2000)",
      [](ServerConfig& c, const std::string& v) {
        return set_int(c.api.limits.max_total, v, 4, 1'000'000, "max-total");

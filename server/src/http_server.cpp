@@ -6,6 +6,7 @@
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -131,6 +132,7 @@ AdmissionConfig admission_config(const ServerConfig& c) {
 api::RouteLimits route_limits(const ServerConfig& c) {
   api::RouteLimits limits = c.routes;
   limits.max_body_bytes = c.max_body_bytes;
+  limits.max_network_body_bytes = c.max_network_body_bytes;
   limits.deadline_seconds = std::chrono::duration<double>(c.deadline).count();
   return limits;
 }
@@ -313,7 +315,7 @@ struct HttpServer::Impl {
   void configure() {
     const unsigned threads = config.threads;
     svr.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-    svr.set_payload_max_length(config.max_body_bytes);
+    svr.set_payload_max_length(std::max(config.max_body_bytes, config.max_network_body_bytes));
     // cpp-httplib sends headers and body in separate writes; with Nagle on, each answer
     // waits for the client's delayed ACK (about 40 ms on Linux).
     svr.set_tcp_nodelay(true);
@@ -362,11 +364,12 @@ struct HttpServer::Impl {
         [this](const httplib::Request& req, httplib::Response& res,
                const httplib::ContentReader& read) {
           std::string body;
-          bool too_large =
-              req.get_header_value<std::uint64_t>("Content-Length") > config.max_body_bytes;
+          const std::size_t limit =
+              req.path == "/v1/network" ? config.max_network_body_bytes : config.max_body_bytes;
+          bool too_large = req.get_header_value<std::uint64_t>("Content-Length") > limit;
           if (!too_large) {
             const bool ok = read([&](const char* data, size_t length) {
-              if (body.size() + length > config.max_body_bytes) {
+              if (body.size() + length > limit) {
                 too_large = true;
                 return false;
               }
@@ -387,7 +390,7 @@ struct HttpServer::Impl {
             res.set_header("Connection", "close");
             reply(res, api::error_response(ErrorCode::kPayloadTooLarge,
                                            "the request body is over the limit of " +
-                                               std::to_string(config.max_body_bytes) + " bytes"));
+                                               std::to_string(limit) + " bytes"));
             return;
           }
           handle(req, res, body);

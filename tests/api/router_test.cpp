@@ -199,11 +199,14 @@ TEST(Router, limits_route_and_health_state_the_configured_limits) {
   qp::api::RouteLimits limits;
   limits.batch_budget = 2.5;
   limits.max_body_bytes = 4096;
+  limits.max_network_body_bytes = 8192;
   limits.deadline_seconds = 1.5;
   const qp::api::Router r = qp::api::make_api_router(config, limits);
-  const json expected = {{"max_sides", 12},        {"max_total", 900},       {"max_batch", 17},
-                         {"max_patches", 300},     {"max_quads", 5000},      {"batch_budget", 2.5},
-                         {"max_body_bytes", 4096}, {"deadline_seconds", 1.5}};
+  const json expected = {{"max_sides", 12},        {"max_total", 900},
+                         {"max_batch", 17},        {"max_patches", 300},
+                         {"max_quads", 5000},      {"batch_budget", 2.5},
+                         {"max_body_bytes", 4096}, {"max_network_body_bytes", 8192},
+                         {"deadline_seconds", 1.5}};
   const Response answer = r.dispatch(get("/v1/limits"));
   ASSERT_EQ(answer.status, 200);
   EXPECT_EQ(json::parse(answer.body), expected);

@@ -99,7 +99,8 @@ echo 'export const answer = 42;' >"$web/app.js"
 echo 'body { margin: 0 }' >"$web/css/style.css"
 echo 'TOP-SECRET' >"$tmp/secret.txt"
 
-start_server "$tmp/server.log" --read-timeout 0.5 --max-body-bytes 65536 --static-dir "$web" \
+start_server "$tmp/server.log" --read-timeout 0.5 --max-body-bytes 65536 \
+  --max-network-body-bytes 150000 --static-dir "$web" \
   --cors-origins http://editor.example --threads 4
 
 choice='{"id":1,"permutation":3,"variables":{"p0":1,"p1":2,"p2":2,"p3":3,"x":3}}'
@@ -116,7 +117,7 @@ check "request id header" test -n "$(header X-Request-Id)"
 req GET /v1/limits
 check "limits 200" test "$status" = 200
 check "limits state the flags and defaults" test "$(jq \
-  '. == {"max_sides":16,"max_total":2000,"max_batch":256,"max_patches":20000,"max_quads":2000000,"batch_budget":4,"max_body_bytes":65536,"deadline_seconds":10}' \
+  '. == {"max_sides":16,"max_total":2000,"max_batch":256,"max_patches":20000,"max_quads":2000000,"batch_budget":4,"max_body_bytes":65536,"max_network_body_bytes":150000,"deadline_seconds":10}' \
   "$tmp/body")" = true
 healthz_limits=$(curl -s "$base/healthz" | jq -c .limits)
 check "healthz carries the same limits" test "$healthz_limits" = "$(jq -c . "$tmp/body")"
@@ -273,6 +274,20 @@ record POST /v1/quadrangulate
 check "oversized body 413" test "$status" = 413
 check "oversized body code" test "$(code)" = payload_too_large
 check "oversized body quick" quick
+# /v1/network has a limit of its own: the same body is read (and refused as JSON), one above
+# the network limit is refused unread.
+for size in 100000 200000; do
+  head -c $size /dev/zero | tr '\0' ' ' >"$tmp/net.json"
+  out=$(curl -s -o "$tmp/body" -D "$tmp/headers" -w '%{http_code}' -H 'Content-Type: application/json' \
+    --data-binary @"$tmp/net.json" --max-time 10 "$base/v1/network")
+  status=$out
+  record POST /v1/network
+  if [ $size = 100000 ]; then
+    check "network body under its own limit is read" test "$status" = 400 -a "$(code)" = malformed_json
+  else
+    check "network body over its own limit 413" test "$status" = 413 -a "$(code)" = payload_too_large
+  fi
+done
 batch=$(jq -cn '{requests: [range(300) | {sides: [2, 2]}]}')
 expect_error "batch too large" POST /v1/batch "$batch" 413 too_large
 heavy=$(jq -cn '{requests: [range(5) | {sides: [1000, 1000]}]}')

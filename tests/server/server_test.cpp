@@ -170,6 +170,7 @@ class Server : public ::testing::Test {
     c.static_dir = (dir_ / "web").string();
     c.read_timeout = std::chrono::milliseconds(400);
     c.max_body_bytes = 64 * 1024;
+    c.max_network_body_bytes = 128 * 1024;
     return c;
   }
   fs::path dir_;
@@ -307,6 +308,17 @@ TEST_F(Server, oversized_bodies_get_413_before_parsing) {
   chunked += "0\r\n\r\n";
   RawReply c = raw(s.port(), {chunked});
   EXPECT_EQ(c.status(), 413) << c.text.substr(0, 200);
+  // A network body has a limit of its own: 100 KiB is read (and refused as no JSON), 200 KiB
+  // is refused unparsed.
+  const std::string network(100 * 1024, ' ');
+  auto read = s.client().Post("/v1/network", network, kJson);
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->status, 400);
+  EXPECT_EQ(code_of(read->body), "malformed_json");
+  auto refused = s.client().Post("/v1/network", big, kJson);
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 413);
+  EXPECT_EQ(code_of(refused->body), "payload_too_large");
 }
 
 // These tests tell "answered" from "waited for a timeout": the bounds are far from the
@@ -616,6 +628,7 @@ TEST_F(Server, limits_route_states_the_configured_limits) {
                                           {"max_quads", 9000},
                                           {"batch_budget", 3.0},
                                           {"max_body_bytes", 64 * 1024},
+                                          {"max_network_body_bytes", 128 * 1024},
                                           {"deadline_seconds", 2.5}}));
   EXPECT_EQ(json::parse(s.client().Get("/healthz")->body)["limits"], json::parse(res->body));
   EXPECT_EQ(s.client().Get("/v1/limits?format=svg")->status, 400);

@@ -74,8 +74,9 @@ struct RouteLimits {
   /// request counted as the square of its edge total (mesh size grows with it). Else 413
   /// too_large. Keeps one batch from taking the machine for minutes.
   double batch_budget = 4;
-  std::size_t max_body_bytes = 1 << 20;  ///< reported only: the server enforces it
-  double deadline_seconds = 10;          ///< reported only: the server enforces it
+  std::size_t max_body_bytes = 1 << 20;           ///< reported only: the server enforces it
+  std::size_t max_network_body_bytes = 32 << 20;  ///< the same for POST /v1/network
+  double deadline_seconds = 10;                   ///< reported only: the server enforces it
 };
 
 /// The cost of a /v1/batch body in units of one request of `max_total` edges (see
@@ -105,7 +106,8 @@ struct RequestCost {
 RequestCost request_cost(std::string_view path, std::string_view body, const ApiConfig& config);
 
 /// The limits object of GET /v1/limits and of /healthz's "limits": max_sides, max_total,
-/// max_batch, batch_budget, max_body_bytes, deadline_seconds.
+/// max_batch, batch_budget, max_patches, max_quads, max_body_bytes, max_network_body_bytes,
+/// deadline_seconds.
 std::string limits_json(const ApiConfig& config, const RouteLimits& limits);
 
 /// The API routes: /v1/* (with `?format=json|obj|svg` on result routes), /v1/limits,

@@ -29,6 +29,10 @@ struct ServerConfig {
   /// included), else 503 deadline_exceeded; its `deadline_ms` may only shorten it.
   std::chrono::milliseconds deadline{10'000};
   std::size_t max_body_bytes = 1 << 20;
+  /// The body limit of POST /v1/network instead of max_body_bytes: a network of max_patches
+  /// patches is megabytes of JSON (a 10,000-patch tiling about 0.8 MB, curves' polylines
+  /// more).
+  std::size_t max_network_body_bytes = 32 << 20;
   std::chrono::milliseconds read_timeout{5000};
   std::chrono::milliseconds write_timeout{5000};
   std::chrono::milliseconds keep_alive_timeout{5000};
@@ -52,10 +56,10 @@ struct ConfigOutcome {
 
 /// Reads the environment through `getenv` (PORT, QP_HOST, QP_THREADS, QP_MAX_COMPUTE,
 /// QP_SMALL_RESERVE, QP_SMALL_COST, QP_HEAVY_WAIT, QP_DEADLINE, QP_MAX_BODY_BYTES, QP_MAX_TOTAL,
-/// QP_MAX_SIDES, QP_MAX_BATCH, QP_MAX_PATCHES, QP_MAX_QUADS, QP_CACHE_SIZE, QP_BATCH_THREADS, QP_BATCH_BUDGET,
-/// QP_READ_TIMEOUT, QP_WRITE_TIMEOUT, QP_KEEP_ALIVE_TIMEOUT, QP_KEEP_ALIVE_MAX, QP_STATIC_DIR,
-/// QP_CORS_ORIGINS, SPDLOG_LEVEL), then the flags in `args` (argv without the program name).
-/// Flags win over the environment. Never exits.
+/// QP_MAX_SIDES, QP_MAX_BATCH, QP_MAX_PATCHES, QP_MAX_QUADS, QP_CACHE_SIZE, QP_BATCH_THREADS,
+/// QP_BATCH_BUDGET, QP_READ_TIMEOUT, QP_WRITE_TIMEOUT, QP_KEEP_ALIVE_TIMEOUT, QP_KEEP_ALIVE_MAX,
+/// QP_STATIC_DIR, QP_CORS_ORIGINS, SPDLOG_LEVEL), then the flags in `args` (argv without the
+/// program name). Flags win over the environment. Never exits.
 ConfigOutcome parse_config(const std::vector<std::string>& args,
                            const std::function<const char*(const char*)>& getenv);
 
