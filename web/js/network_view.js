@@ -204,7 +204,9 @@ export class NetworkView {
       edges.setAttribute('position', positions(mesh.vertices));
       const pairs = edgeIndices(mesh.faces);
       edges.setIndex(pairs);
-      this.groups.mesh.add(new THREE.LineSegments(edges, new THREE.LineBasicMaterial({color: COLOURS.edge})));
+      // Dense meshes get fainter edges, so the surface still reads as a surface.
+      const faint = Math.min(1, Math.max(0.25, Math.sqrt(3000 / Math.max(1, mesh.faces.length))));
+      this.groups.mesh.add(new THREE.LineSegments(edges, new THREE.LineBasicMaterial({color: COLOURS.edge, transparent: faint < 1, opacity: faint})));
       this.stats = {
         quads: mesh.faces.filter((f) => f.length === 4).length,
         triangles: mesh.faces.filter((f) => f.length === 3).length,
