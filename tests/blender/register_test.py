@@ -131,6 +131,23 @@ def main():
     check("the sidebar names the server URL",
           any(item[0] == "label" and url in item[1] for item in log), str(log))
 
+    # The redo panel: the fill's properties and, when the server chose the corners, the sets.
+    log = []
+    props = {"num_sides": 0, "corner_set": 1, "corner_offset": 0, "alternative": 0,
+             "prefer": 'SERVER', "odd": 'ERROR', "adjust_variable": "", "adjust_steps": 0,
+             "use_ring": True, "crease_angle": 60.0, "layout": RecordingLayout(log)}
+    try:
+        operators.MESH_OT_quadpatch_fill.draw(type("Redo", (), props)(), bpy.context)
+        drawn = ""
+    except Exception as e:
+        drawn = repr(e)
+    check("the redo panel draws", drawn == "", drawn)
+    labels = [item[1] for item in log if item[0] == "label"]
+    if last.corner_sets:
+        check("the redo panel lists the corner sets with their scores",
+              f"Corners 1 of {last.corner_sets}" in labels
+              and any("irregular" in text for text in labels), str(labels))
+
     os.environ["QUADPATCH_URL"] = args.dead_url  # read at each call, not once at import
     bpy.ops.object.mode_set(mode='OBJECT')
     bpy.data.objects.remove(obj)
