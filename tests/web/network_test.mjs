@@ -280,6 +280,21 @@ async function run() {
       return `curve ${innerKey}: ${c.count} edges, target ${c.target.toFixed(2)}`;
     });
 
+    await check('clicking a count label picks its curve; Escape lets go', async () => {
+      const visible = await page.$$eval('.curve-label:not([hidden])', (xs) => xs.map((x) => x.dataset.curve));
+      const key = visible.find((k) => k !== innerKey);
+      assert(key, 'no other label in view');
+      await page.click(`.curve-label[data-curve="${key}"]`);
+      await page.waitForFunction((k) => document.querySelector(`.curve-label[data-curve="${k}"]`).classList.contains('selected') &&
+          document.querySelectorAll('.curve-label.selected').length === 1, key, {timeout: WAIT_MS});
+      assertEqual(await page.textContent('#curve-ends'), `curve ${key.replace('-', '–')}`, 'picked curve');
+      await page.keyboard.press('Escape');
+      await page.waitForSelector('#curve-detail', {state: 'hidden', timeout: WAIT_MS});
+      // Back to the curve the next check steps.
+      await pickByLabel(page, innerKey);
+      return `label of ${key}`;
+    });
+
     await check('+ on the picked curve sends it fixed with the shown counts as previous; the fewest others move', async () => {
       assert(shown, 'no answer shown');
       const before = countMap(shown.answer);
