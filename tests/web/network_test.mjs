@@ -4,6 +4,7 @@
 // picked in the picture and +/- on it (fixed + previous); the edge-length slider; the download.
 //
 // usage: node network_test.mjs SERVER_BINARY WEB_DIR SCREENSHOT_DIR
+// QP_WEB_JITTER_MS=400 delays every API answer by up to that much (races between edits).
 
 import {mkdtempSync, readFileSync, rmSync, writeFileSync} from 'node:fs';
 import {tmpdir} from 'node:os';
@@ -19,6 +20,7 @@ if (!serverBinary || !webDir || !outDir) {
   process.exit(2);
 }
 const TOTAL_MS = 180000;
+const JITTER_MS = Number(process.env.QP_WEB_JITTER_MS || 0);  // as in editor_test.mjs: answers held back at random
 // The software GL driver's notes on reading pixels back are not the page's warnings.
 const GL_NOTES = [/GL Driver Message/, /GPU stall due to ReadPixels/];
 
@@ -181,6 +183,12 @@ async function run() {
   const work = mkdtempSync(path.join(tmpdir(), 'qp-network-'));
   try {
     const page = browser.context.pages()[0] || await browser.context.newPage();
+    if (JITTER_MS > 0) {
+      await page.route('**/v1/**', async (route) => {
+        await new Promise((r) => setTimeout(r, Math.random() * JITTER_MS));
+        await route.continue();
+      });
+    }
     const {consoleErrors, badResponses} = watchPage(page, {ignore: GL_NOTES});
 
     await check('the server serves three.js from web/vendor as JavaScript', async () => {
