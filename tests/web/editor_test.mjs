@@ -558,9 +558,9 @@ async function loopChecks(page) {
     const box = await page.locator('#mesh').boundingBox();
     const cx = box.x + box.width / 2, cy = box.y + box.height / 2, r = box.width * 0.28;
     const bodies = await bodiesSent(page, '/v1/batch', async () => {
-      await page.mouse.move(cx + r, cy);
+      await page.mouse.move(cx + r * 1.18, cy);
       await page.mouse.down();
-      // A rounded triangle, roughly, as a hand draws it.
+      // A rounded triangle, roughly, as a hand draws it (from where the outline starts).
       for (let k = 1; k <= 60; ++k) {
         const a = (2 * Math.PI * k) / 60;
         const rr = r * (1 + 0.18 * Math.cos(3 * a));
@@ -582,6 +582,29 @@ async function loopChecks(page) {
     current = {body, answer};
     await shot(page, '34-loop-freehand.png');
     return `${loop.length} points (edge ratio ${ratio.toFixed(2)}); N = ${answer.loop.corners.length}, sides ${answer.loop.sides.join(',')}`;
+  });
+
+  await check('free loop: dragging a point of a freehand loop moves that point alone', async () => {
+    const handle = page.locator('#mesh .loop-point').nth(3);
+    const index = Number(await handle.getAttribute('data-index'));
+    const b = await handle.boundingBox();
+    const x = b.x + b.width / 2, y = b.y + b.height / 2;
+    const bodies = await bodiesSent(page, '/v1/batch', async () => {
+      await page.mouse.move(x, y);
+      await page.mouse.down();
+      await page.mouse.move(x + 12, y + 9, {steps: 3});
+      await page.mouse.up();
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    });
+    const body = loopEntries(bodies).pop();
+    const before = current.body.boundary.loop, after = body.boundary.loop;
+    assertEqual(after.length, before.length, 'loop points');
+    const moved = after.map((p, i) => i).filter((i) => JSON.stringify(after[i]) !== JSON.stringify(before[i]));
+    assertEqual(moved, [index], 'points that moved');
+    const answer = await expect(body);
+    await waitForLoopAnswer(page, answer.loop.corners, answer.mesh.faces.length);
+    current = {body, answer};
+    return `point ${index} -> ${after[index].slice(0, 2).join(', ')}; N = ${answer.loop.corners.length}`;
   });
 
   await check('free loop: clicking a point fixes it as a corner, sent as corners', async () => {

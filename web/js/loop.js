@@ -79,7 +79,9 @@ export function loopPoints(loop) {
     const {points, at} = subdividePolygon(loop.control, loop.edges);
     return {points, handles: at};
   }
-  const points = resampleClosed(loop.control, loop.edges);
+  // A smooth loop's control is its points once resampled (setLoop and a change of edges do
+  // that): a dragged point stays where it was dropped and the others do not move.
+  const points = loop.control.length === loop.edges ? loop.control.map((p) => p.slice()) : resampleClosed(loop.control, loop.edges);
   return {points, handles: points.map((_, i) => i)};
 }
 
