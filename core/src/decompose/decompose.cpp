@@ -608,12 +608,14 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
     if (expired) return deadline_error("decomposition search");
     return out;  // the previous order, unchanged
   }
+  size_t searched = 0;  // the first entries: the chord search's, distinct meshes already
   if (n >= 5) {
     detail::ChordSearchOptions search;
     search.deadline = options.deadline;
     auto found = detail::chord_search(sides, limits, search);
     if (!found) return found.error();
     for (auto& d : *found) add(std::move(d));
+    searched = out.size();
   }
   bool optimal = false;
   for (const auto& r : out) optimal = optimal || index_optimal(r.rank, n);
@@ -631,10 +633,14 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
   {
     std::vector<RankedDecomposition> distinct;
     detail::DistinctMeshes seen;
-    for (auto& r : out) {
-      if (!seen.add(
-              r.decomposition.topology, static_cast<int>(distinct.size()),
-              [&](int id) -> const Topology& { return distinct[id].decomposition.topology; })) {
+    for (size_t k = 0; k < out.size(); ++k) {
+      RankedDecomposition& r = out[k];
+      const int id = static_cast<int>(distinct.size());
+      if (k < searched) {
+        seen.add_distinct(r.decomposition.topology, id);
+      } else if (!seen.add(r.decomposition.topology, id, [&](int e) -> const Topology& {
+                   return distinct[e].decomposition.topology;
+                 })) {
         continue;
       }
       distinct.push_back(std::move(r));

@@ -18,10 +18,7 @@ class DistinctMeshes {
   /// `topology_of(id)` gives an earlier entry's mesh (the caller keeps them).
   template <class Lookup>
   bool add(const Topology& t, int id, Lookup topology_of) {
-    std::vector<int> signature{t.num_vertices, static_cast<int>(t.faces.size())};
-    for (const auto& s : t.singularities) signature.push_back(s.valence);
-    std::sort(signature.begin() + 2, signature.end());
-    auto& group = groups_[std::move(signature)];
+    auto& group = groups_[signature(t)];
     if (group.empty()) {
       group.push_back({id, {}});
       return true;
@@ -38,7 +35,18 @@ class DistinctMeshes {
     return true;
   }
 
+  /// Records `t` as entry `id` without comparing: the caller knows it differs from every mesh
+  /// added so far (e.g. one of a list already made distinct).
+  void add_distinct(const Topology& t, int id) { groups_[signature(t)].push_back({id, {}}); }
+
  private:
+  static std::vector<int> signature(const Topology& t) {
+    std::vector<int> out{t.num_vertices, static_cast<int>(t.faces.size())};
+    for (const auto& s : t.singularities) out.push_back(s.valence);
+    std::sort(out.begin() + 2, out.end());
+    return out;
+  }
+
   struct Seen {
     int id;
     std::vector<int> key;  // computed once a second mesh shares the signature

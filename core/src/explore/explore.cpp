@@ -24,7 +24,7 @@ std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces,
                                const std::vector<int>& corners,
                                const std::vector<std::vector<int>>& sides) {
   // Halfedges grouped by their start vertex (compressed rows): finding the twin of (a, b)
-  // scans the few halfedges leaving b.
+  // scans the few halfedges leaving b. Cyclic successors by comparison, not division.
   const int nf = static_cast<int>(faces.size());
   std::vector<int> start(num_vertices + 1, 0);
   for (const auto& q : faces) {
@@ -35,14 +35,21 @@ std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces,
     int to, face, slot;
   };
   std::vector<Half> out_half(start[num_vertices]);
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int f = 0; f < nf; ++f) {
-    const int size = face_size(faces[f]);
-    for (int k = 0; k < size; ++k) out_half[fill[faces[f][k]]++] = {faces[f][(k + 1) % size], f, k};
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int f = 0; f < nf; ++f) {
+      const int size = face_size(faces[f]);
+      for (int k = 0; k < size; ++k) {
+        const int next = k + 1 == size ? 0 : k + 1;
+        out_half[fill[faces[f][k]]++] = {faces[f][next], f, k};
+      }
+    }
   }
+  const int* first = start.data();
+  const Half* halves = out_half.data();
   auto find = [&](int a, int b) -> const Half* {
-    for (int t = start[a]; t < start[a + 1]; ++t) {
-      if (out_half[t].to == b) return &out_half[t];
+    for (int t = first[a], end = first[a + 1]; t < end; ++t) {
+      if (halves[t].to == b) return &halves[t];
     }
     return nullptr;
   };
@@ -60,15 +67,19 @@ std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces,
     const auto [f, k] = queue[head];
     if (seen[f]) continue;
     seen[f] = 1;
-    const int size = face_size(faces[f]);
+    const Quad& q = faces[f];
+    const int size = face_size(q);
+    // The face's vertices from slot k on.
+    int ring[4];
+    for (int t = 0, i = k; t < size; ++t, i = i + 1 == size ? 0 : i + 1) ring[t] = q[i];
     for (int t = 0; t < size; ++t) {
-      const int v = faces[f][(k + t) % size];
-      if (label[v] < 0) label[v] = next++;
-      out.push_back(label[v]);
+      int& l = label[ring[t]];
+      if (l < 0) l = next++;
+      out.push_back(l);
     }
     if (size == 3) out.push_back(-1);  // a triangle's key differs from any quad's
     for (int t = 0; t < size; ++t) {
-      const int a = faces[f][(k + t) % size], b = faces[f][(k + t + 1) % size];
+      const int a = ring[t], b = ring[t + 1 == size ? 0 : t + 1];
       const Half* twin = find(b, a);
       if (twin && !seen[twin->face]) queue.emplace_back(twin->face, twin->slot);
     }
