@@ -2,6 +2,7 @@
 // the plain corner-to-corner fan and of the optimised decomposition over a fixed random set.
 //   build/bin/qp_decompose_bench                    the N = 7..10 table (sides 1..12)
 //   build/bin/qp_decompose_bench --benchmark_filter=BM_decompose_large   N = 16, sides 1..50
+//   build/bin/qp_decompose_bench --benchmark_filter=BM_decompose_sixteen  N = 16, every side 125
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -51,6 +52,16 @@ BENCHMARK(BM_decompose)->DenseRange(7, 10)->Unit(benchmark::kMillisecond);
 
 void BM_decompose_large(benchmark::State& state) { run(state, 50, 20); }
 BENCHMARK(BM_decompose_large)->Arg(16)->Unit(benchmark::kMillisecond);
+
+// The search for the largest patch the API takes by default: 16 sides of 125 (2,000 edges).
+void BM_decompose_sixteen_sides_of_125(benchmark::State& state) {
+  const std::vector<int> sides(16, 125);
+  for (auto _ : state) {
+    auto d = qp::decompose(sides);
+    benchmark::DoNotOptimize(d);
+  }
+}
+BENCHMARK(BM_decompose_sixteen_sides_of_125)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

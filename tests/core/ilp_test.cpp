@@ -202,6 +202,43 @@ TEST_P(IlpMethods, random_programs_equal_fresh_glpk) {
   }
 }
 
+// solve_integer_program_within started again with the other branching rule (after one node,
+// so nearly every program that needs branching takes the second start) still returns a point of
+// the program with the optimal objective, as glp_intopt does with no limits.
+TEST(Ilp, a_second_start_with_the_other_branching_keeps_the_optimum) {
+  std::mt19937 rng(77);
+  qp::SolveLimits limits;
+  limits.switch_after_nodes = 1;
+  int compared = 0;
+  for (int k = 0; k < 150; ++k) {
+    RandomStructure rs = random_structure(rng);
+    for (int q = 0; q < 4; ++q) {
+      randomise_values(rs.ip, rng);
+      const auto optimum = qp::solve_integer_program_glpk(rs.ip);
+      const auto within = qp::solve_integer_program_within(rs.ip, limits);
+      ASSERT_TRUE(optimum && within) << "structure " << k << " query " << q;
+      const Program& ip = rs.ip;
+      double a = 0, b = 0;
+      for (int j = 0; j < ip.num_vars; ++j) {
+        a += ip.objective[j] * static_cast<double>((*optimum)[j]);
+        b += ip.objective[j] * static_cast<double>((*within)[j]);
+        ASSERT_GE((*within)[j], ip.lower[j]);
+        if (ip.upper[j] != Program::kUnbounded) ASSERT_LE((*within)[j], ip.upper[j]);
+      }
+      for (const auto& row : ip.rows) {
+        long long t = 0;
+        for (int j = 0; j < ip.num_vars; ++j) t += row.coeffs[j] * (*within)[j];
+        ASSERT_TRUE(row.relation == Rel::kEqual       ? t == row.rhs
+                    : row.relation == Rel::kLessEqual ? t <= row.rhs
+                                                      : t >= row.rhs);
+      }
+      ASSERT_EQ(a, b) << "structure " << k << " query " << q;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 600);
+}
+
 // The default selection of 400 random inputs (N 3..6, sides 1..12; the even totals among them);
 // `count` is how many were selected.
 void random_default_selections(int& count) {

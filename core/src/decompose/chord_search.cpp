@@ -608,6 +608,12 @@ struct Solved {
 };
 
 // `time_limit_ms` bounds GLPK's branch and bound (the best point found so far is used).
+// Nodes of GLPK's default branching before a template's program is started again with the
+// other rule (SolveLimits::switch_after_nodes).
+// Most programs the default settles do so in far fewer (the largest seen on random inputs of
+// up to 16 sides: about 1,000 nodes; most below 100).
+constexpr int kSwitchAfterNodes = 200;
+
 std::optional<Solved> solve_template(const Template& t, const std::vector<int>& sides,
                                      int time_limit_ms) {
   long long total = 0;
@@ -729,6 +735,7 @@ std::optional<Solved> solve_template(const Template& t, const std::vector<int>& 
   SolveLimits limits;
   limits.relative_gap = 0.02;
   limits.time_limit_ms = time_limit_ms;
+  limits.switch_after_nodes = kSwitchAfterNodes;
   auto sol = solve_integer_program_within(pb.program(), limits);
   if (!sol) return std::nullopt;
   Solved out;

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -283,6 +284,65 @@ std::optional<std::vector<long long>> solve_integer_program_glpk(const IntegerPr
   return run_intopt(lp.get(), ip);
 }
 
+namespace {
+
+// The branch and bound of solve_integer_program_within: glp_intopt on `p` (its relaxation
+// solved, or not: `presolve`) with `branching`, stopped after `node_limit` nodes (0: none) or
+// `time_limit_ms`. Returns glp_intopt's code; GLP_ESTOP when the node limit stopped it.
+int branch_and_bound(glp_prob* p, bool presolve, double gap, int branching, int node_limit,
+                     int time_limit_ms) {
+  glp_iocp parm;
+  glp_init_iocp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  parm.presolve = presolve ? GLP_ON : GLP_OFF;
+  parm.mip_gap = gap;
+  parm.br_tech = branching;
+  if (time_limit_ms > 0) parm.tm_lim = time_limit_ms;
+  if (node_limit > 0) {
+    parm.cb_func = [](glp_tree* tree, void* info) {
+      int active = 0, current = 0, total = 0;
+      glp_ios_tree_size(tree, &active, &current, &total);
+      if (total > *static_cast<const int*>(info)) glp_ios_terminate(tree);
+    };
+    parm.cb_info = &node_limit;
+  }
+  return glp_intopt(p, &parm);
+}
+
+// The relaxation of `p` by the dual simplex from an advanced basis (about a third fewer
+// instructions on the decomposition programs than the primal simplex from the standard basis).
+void solve_relaxation(glp_prob* p) {
+  glp_adv_basis(p, 0);
+  glp_smcp sp;
+  glp_init_smcp(&sp);
+  sp.msg_lev = GLP_MSG_OFF;
+  sp.meth = GLP_DUALP;
+  glp_simplex(p, &sp);
+}
+
+// glp_intopt's codes that solve_integer_program_within answers; others are failures.
+void check_intopt(int code) {
+  if (code != 0 && code != GLP_ETMLIM && code != GLP_EMIPGAP && code != GLP_ESTOP &&
+      code != GLP_ENOPFS && code != GLP_ENODFS && code != GLP_ENOFEAS) {
+    throw std::runtime_error("GLPK glp_intopt failed with code " + std::to_string(code));
+  }
+}
+
+bool no_feasible_point(int code) {
+  return code == GLP_ENOPFS || code == GLP_ENODFS || code == GLP_ENOFEAS;
+}
+
+// The integer point glp_intopt left in `p`, if it found one.
+std::optional<std::vector<long long>> mip_point(glp_prob* p, int num_vars) {
+  const int status = glp_mip_status(p);
+  if (status != GLP_OPT && status != GLP_FEAS) return std::nullopt;
+  std::vector<long long> x(num_vars);
+  for (int j = 0; j < num_vars; ++j) x[j] = std::llround(glp_mip_col_val(p, j + 1));
+  return x;
+}
+
+}  // namespace
+
 std::optional<std::vector<long long>> solve_integer_program_within(const IntegerProgram& ip,
                                                                    const SolveLimits& limits) {
   glpk_state();
@@ -290,35 +350,44 @@ std::optional<std::vector<long long>> solve_integer_program_within(const Integer
   Problem lp = build_problem(ip);
   glp_prob* p = lp.get();
   if (limits.lp_first) {
-    // An advanced initial basis and the dual simplex take about a third fewer instructions on
-    // the decomposition programs than the primal simplex from the standard basis.
-    glp_adv_basis(p, 0);
-    glp_smcp sp;
-    glp_init_smcp(&sp);
-    sp.msg_lev = GLP_MSG_OFF;
-    sp.meth = GLP_DUALP;
-    glp_simplex(p, &sp);
+    solve_relaxation(p);
     bool lp_infeasible = false;
     if (auto x = integral_lp_point(p, ip, lp_infeasible)) return x;
     if (lp_infeasible) return std::nullopt;
   }
-  glp_iocp parm;
-  glp_init_iocp(&parm);
-  parm.msg_lev = GLP_MSG_OFF;
   // Without the presolver glp_intopt starts from the optimal basis of the relaxation.
-  parm.presolve = limits.lp_first && glp_get_status(p) == GLP_OPT ? GLP_OFF : GLP_ON;
-  parm.mip_gap = limits.relative_gap;
-  if (limits.time_limit_ms > 0) parm.tm_lim = limits.time_limit_ms;
-  const int rc = glp_intopt(p, &parm);
-  if (rc == GLP_ENOPFS || rc == GLP_ENODFS || rc == GLP_ENOFEAS) return std::nullopt;
-  if (rc != 0 && rc != GLP_ETMLIM && rc != GLP_EMIPGAP) {
-    throw std::runtime_error("GLPK glp_intopt failed with code " + std::to_string(rc));
+  const bool presolve = !(limits.lp_first && glp_get_status(p) == GLP_OPT);
+  const auto start = std::chrono::steady_clock::now();
+  const int rc = branch_and_bound(p, presolve, limits.relative_gap, GLP_BR_DTH,
+                                  limits.switch_after_nodes, limits.time_limit_ms);
+  check_intopt(rc);
+  if (no_feasible_point(rc)) return std::nullopt;
+  if (rc != GLP_ESTOP) return mip_point(p, ip.num_vars);
+  // Not settled within the nodes: the program again, branching on the last fractional
+  // variable, for the time left; the better of the two points (the first on a tie).
+  int left_ms = 0;
+  if (limits.time_limit_ms > 0) {
+    const auto spent = std::chrono::duration_cast<std::chrono::milliseconds>(
+                           std::chrono::steady_clock::now() - start)
+                           .count();
+    left_ms = static_cast<int>(std::max<long long>(1, limits.time_limit_ms - spent));
   }
-  const int status = glp_mip_status(p);
-  if (status != GLP_OPT && status != GLP_FEAS) return std::nullopt;
-  std::vector<long long> x(ip.num_vars);
-  for (int j = 0; j < ip.num_vars; ++j) x[j] = std::llround(glp_mip_col_val(p, j + 1));
-  return x;
+  auto first = mip_point(p, ip.num_vars);
+  Problem again = build_problem(ip);
+  glp_prob* q = again.get();
+  if (limits.lp_first) solve_relaxation(q);
+  const int rc2 = branch_and_bound(q, presolve, limits.relative_gap, GLP_BR_LFV, 0, left_ms);
+  check_intopt(rc2);
+  auto second = no_feasible_point(rc2) ? std::nullopt : mip_point(q, ip.num_vars);
+  if (!second) return first;
+  if (!first) return second;
+  auto objective = [&](const std::vector<long long>& x) {
+    double v = 0;
+    for (int j = 0; j < ip.num_vars; ++j) v += ip.objective[j] * static_cast<double>(x[j]);
+    return v;
+  };
+  const double a = objective(*first), b = objective(*second);
+  return (ip.maximize ? b > a : b < a) ? second : first;
 }
 
 namespace {

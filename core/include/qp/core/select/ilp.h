@@ -59,6 +59,12 @@ struct SolveLimits {
   /// Try the LP relaxation first: an optimal vertex that is an integer point (checked exactly)
   /// is an integer optimum, and GLPK's branch and bound is skipped.
   bool lp_first = true;
+  /// Branch and bound nodes GLPK's default branching (Driebeck-Tomlin) may create before the
+  /// program is started again branching on the last fractional variable, for the time left
+  /// (0: no second start). The default branching can wander for seconds among the many equally
+  /// good points some programs have, which the other rule settles in a few nodes; a node count,
+  /// unlike time, does not depend on how busy the machine is.
+  int switch_after_nodes = 0;
 };
 
 /// As solve_integer_program, but may return the best integer point found within the limits
