@@ -34,11 +34,7 @@ case "$mode" in
     fi
     cmake --build "$build" -j"$jobs" --target "${targets[@]}"
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$(pwd)/tests/sanitize/tsan.supp"
-    # stop_drains_requests_in_progress times a 40-patch batch against the client's 10 s read
-    # timeout, which TSan's slowdown overruns on a busy machine; its threads are exercised by
-    # the other server tests.
-    ctest --test-dir "$build" --output-on-failure -j"$jobs" -R "$pattern" \
-      -E 'Server\.stop_drains_requests_in_progress'
+    ctest --test-dir "$build" --output-on-failure -j"$jobs" -R "$pattern"
     ;;
   *)
     echo "unknown mode $mode: use asan or tsan" >&2

@@ -11,8 +11,11 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -59,12 +62,73 @@ class RunningServer {
     c.set_read_timeout(10, 0);
     return c;
   }
+  // For requests that wait for cores behind other work, or compute a while under a sanitizer
+  // on a busy machine: a timeout no answer of these tests comes near.
+  httplib::Client patient_client() const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(600, 0);
+    return c;
+  }
 
  private:
   std::unique_ptr<HttpServer> server_;
   std::thread thread_;
   int port_ = -1;
 };
+
+// A compute route that holds each request until the test opens it: a test fills cores with
+// work that lasts exactly as long as it needs, instead of guessing how long real work takes
+// on this machine. POST /v1/hold is admitted like the geometry routes (priced from its body's
+// "sides"), so it waits for cores, holds them, and answers 200 with an empty object.
+class Gate {
+ public:
+  void add_to(HttpServer& server) {
+    server.add_route("POST", "/v1/hold", [this](const qp::api::HttpRequest&) {
+      std::unique_lock lock(mutex_);
+      ++entered_;
+      changed_.notify_all();
+      changed_.wait(lock, [this] { return open_; });
+      qp::api::Response r;
+      r.body = "{}";
+      return r;
+    });
+  }
+  void open() {
+    std::lock_guard lock(mutex_);
+    open_ = true;
+    changed_.notify_all();
+  }
+  /// Waits until `n` requests hold their cores; false after `limit` (something is broken).
+  bool wait_entered(int n, std::chrono::seconds limit = std::chrono::seconds(120)) {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, limit, [&] { return entered_ >= n; });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  int entered_ = 0;
+  bool open_ = false;
+};
+
+// Opens the gate when the scope ends, so that an early return of a failed check cannot leave
+// held requests (and the threads and server waiting for them) behind.
+struct OpenOnExit {
+  Gate& gate;
+  ~OpenOnExit() { gate.open(); }
+};
+
+// Polls `done` every few milliseconds until it holds; false after `limit`. For states the
+// server reaches on its own (a request queued); the limit only ends a broken run.
+bool wait_for(const std::function<bool()>& done,
+              std::chrono::seconds limit = std::chrono::seconds(120)) {
+  const auto start = Clock::now();
+  while (!done()) {
+    if (Clock::now() - start > limit) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
 
 // A raw TCP exchange, for what an HTTP client library would not send.
 struct RawReply {
@@ -118,6 +182,18 @@ RawReply raw(int port, const std::vector<std::string>& parts, double limit = 5,
   return reply;
 }
 
+// Whether a TCP connection to the port is accepted (false once the server stopped listening).
+bool connects(int port) {
+  int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const bool ok = ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  ::close(fd);
+  return ok;
+}
+
 std::string gunzip(const std::string& data) {
   z_stream z{};
   if (inflateInit2(&z, 15 + 16) != Z_OK) return {};
@@ -142,6 +218,18 @@ double sample(const std::string& text, const std::string& name) {
   const auto pos = text.find(key);
   if (pos == std::string::npos) return -1;
   return std::stod(text.substr(pos + key.size()));
+}
+
+// One sample of the server's /metrics now (which never waits for a core), -1 when absent.
+double metric(const RunningServer& s, const std::string& name) {
+  auto res = s.client().Get("/metrics");
+  return res ? sample(res->body, name) : -1;
+}
+
+// Requests waiting for cores in both lanes.
+double queued(const RunningServer& s) {
+  return metric(s, R"(qp_admission_queue_depth{lane="small"})") +
+         metric(s, R"(qp_admission_queue_depth{lane="heavy"})");
 }
 
 std::string code_of(const std::string& body) {
@@ -504,55 +592,83 @@ TEST_F(Server, last_resort_handler_answers_500_and_counts) {
   EXPECT_EQ(s.client().Get("/healthz")->status, 200);  // still serving
 }
 
+// stop() returns only once the requests in progress are answered: one held at the gate, and a
+// real batch waiting for the core it holds.
 TEST_F(Server, stop_drains_requests_in_progress) {
-  RunningServer s(config());
-  // A batch that takes a while: many mid-sized patches.
+  ServerConfig c = config();
+  c.max_compute = 1;
+  c.deadline = std::chrono::minutes(10);
+  Gate gate;
+  RunningServer s(c, [&](HttpServer& server) { gate.add_to(server); });
   json requests = json::array();
-  for (int i = 0; i < 40; ++i) requests.push_back({{"sides", {40 + i % 7, 36, 44, 30 + i % 7}}});
+  for (int i = 0; i < 8; ++i) requests.push_back({{"sides", {40 + i % 7, 36, 44, 30 + i % 7}}});
   const std::string body = json{{"requests", requests}}.dump();
-  int status = 0;
+  int held_status = 0, batch_status = 0;
   size_t results = 0;
-  std::thread client([&] {
-    auto res = s.client().Post("/v1/batch", body, kJson);
-    if (!res) return;
-    status = res->status;
-    results = json::parse(res->body)["results"].size();
-  });
-  const auto start = Clock::now();
-  while (s.server().metrics().in_flight() == 0 && seconds_since(start) < 5) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::atomic<bool> stopped{false};
+  {
+    std::vector<std::jthread> threads;
+    OpenOnExit release{gate};
+    threads.emplace_back([&] {
+      auto res = s.patient_client().Post("/v1/hold", R"({"sides":[8,6,4,10]})", kJson);
+      held_status = res ? res->status : -1;
+    });
+    ASSERT_TRUE(gate.wait_entered(1));
+    threads.emplace_back([&] {
+      auto res = s.patient_client().Post("/v1/batch", body, kJson);
+      batch_status = res ? res->status : -1;
+      if (res && res->status == 200) results = json::parse(res->body)["results"].size();
+    });
+    ASSERT_TRUE(wait_for([&] { return queued(s) == 1; })) << "the batch never queued";
+    threads.emplace_back([&] {
+      s.server().stop();  // returns once both requests are answered
+      stopped = true;
+    });
+    ASSERT_TRUE(wait_for([&] { return !connects(s.port()); })) << "stop() did not stop listening";
+    // While the gate is shut the held request cannot be answered, so a stop() that drains
+    // cannot have returned, however long this took.
+    EXPECT_FALSE(stopped) << "stop() returned with a request in progress";
+    gate.open();
   }
-  s.server().stop();  // returns once the in-flight batch is answered
-  client.join();
-  EXPECT_EQ(status, 200);
-  EXPECT_EQ(results, 40u);
-  EXPECT_FALSE(s.server().is_running());
+  EXPECT_TRUE(stopped);
+  EXPECT_EQ(held_status, 200);
+  EXPECT_EQ(batch_status, 200);
+  EXPECT_EQ(results, 8u);
 }
 
+// The only compute core is held and a batch waits for it: health, metrics and the editor's
+// files still answer, and the batch is computed once the core is free.
 TEST_F(Server, compute_limit_leaves_health_and_files_free) {
   ServerConfig c = config();
   c.max_compute = 1;
-  RunningServer s(c);
+  c.deadline = std::chrono::minutes(10);  // the batch waits as long as the core is held
+  Gate gate;
+  RunningServer s(c, [&](HttpServer& server) { gate.add_to(server); });
   json requests = json::array();
-  for (int i = 0; i < 40; ++i) requests.push_back({{"sides", {40 + i % 7, 36, 44, 30 + i % 7}}});
+  for (int i = 0; i < 8; ++i) requests.push_back({{"sides", {40 + i % 7, 36, 44, 30 + i % 7}}});
   const std::string body = json{{"requests", requests}}.dump();
   std::vector<int> statuses(2, 0);
-  std::vector<std::thread> clients;
-  for (int k = 0; k < 2; ++k) {
-    clients.emplace_back([&, k] {
-      auto res = s.client().Post("/v1/batch", body, kJson);
-      statuses[k] = res ? res->status : -1;
+  size_t results = 0;
+  {
+    std::vector<std::jthread> clients;
+    OpenOnExit release{gate};
+    clients.emplace_back([&] {
+      auto res = s.patient_client().Post("/v1/hold", R"({"sides":[8,6,4,10]})", kJson);
+      statuses[0] = res ? res->status : -1;
     });
+    ASSERT_TRUE(gate.wait_entered(1));
+    clients.emplace_back([&] {
+      auto res = s.patient_client().Post("/v1/batch", body, kJson);
+      statuses[1] = res ? res->status : -1;
+      if (res && res->status == 200) results = json::parse(res->body)["results"].size();
+    });
+    ASSERT_TRUE(wait_for([&] { return queued(s) == 1; })) << "the batch never queued";
+    EXPECT_EQ(s.client().Get("/healthz")->status, 200);
+    EXPECT_EQ(s.client().Get("/")->status, 200);
+    EXPECT_EQ(queued(s), 1) << "the batch did not wait for the held core";
   }
-  const auto start = Clock::now();
-  while (s.server().metrics().in_flight() < 2 && seconds_since(start) < 5) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  // Both batches are in flight, at most one computing: /healthz and / still answer.
-  EXPECT_EQ(s.client().Get("/healthz")->status, 200);
-  EXPECT_EQ(s.client().Get("/")->status, 200);
-  for (auto& t : clients) t.join();
   EXPECT_EQ(statuses, (std::vector<int>{200, 200}));
+  EXPECT_EQ(results, 8u);
 }
 
 TEST_F(Server, non_json_types_get_415_on_every_post_route) {
@@ -660,29 +776,28 @@ TEST_F(Server, large_answers_are_gzipped_for_clients_that_take_gzip) {
 
 TEST_F(Server, a_request_that_gets_no_core_before_its_deadline_gets_503) {
   ServerConfig c = config();
-  c.max_compute = 1;  // and so no reserve: the small request waits behind the heavy one
-  RunningServer s(c);
-  std::atomic<bool> heavy_done{false};
-  std::thread heavy([&] {
-    auto res = s.client().Post("/v1/quadrangulate", R"({"sides":[300,300,300,300]})", kJson);
-    heavy_done = true;
-  });
-  auto in_use = [&] {
-    return sample(s.client().Get("/metrics")->body, R"(qp_admission_cores_in_use{lane="heavy"})");
-  };
-  for (int i = 0; i < 500 && in_use() < 1; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  ASSERT_EQ(in_use(), 1);
-  auto late =
-      s.client().Post("/v1/quadrangulate", R"({"sides":[8,6,4,10],"deadline_ms":100})", kJson);
-  ASSERT_TRUE(late);
-  const bool heavy_was_running = !heavy_done;
-  EXPECT_EQ(late->status, 503);
-  EXPECT_EQ(code_of(late->body), "deadline_exceeded");
-  ASSERT_TRUE(late->has_header("Retry-After"));
-  EXPECT_GE(std::stoi(late->get_header_value("Retry-After")), 1);
-  heavy.join();
-  EXPECT_TRUE(heavy_was_running) << "the heavy request ended first: the test proved nothing";
+  c.max_compute = 1;  // and so no reserve: the small request waits behind the held one
+  Gate gate;
+  RunningServer s(c, [&](HttpServer& server) { gate.add_to(server); });
+  int held_status = 0;
+  {
+    std::vector<std::jthread> clients;
+    OpenOnExit release{gate};
+    clients.emplace_back([&] {
+      auto res = s.patient_client().Post("/v1/hold", R"({"sides":[300,300,300,300]})", kJson);
+      held_status = res ? res->status : -1;
+    });
+    ASSERT_TRUE(gate.wait_entered(1));
+    ASSERT_EQ(metric(s, R"(qp_admission_cores_in_use{lane="heavy"})"), 1);
+    auto late =
+        s.client().Post("/v1/quadrangulate", R"({"sides":[8,6,4,10],"deadline_ms":100})", kJson);
+    ASSERT_TRUE(late);
+    EXPECT_EQ(late->status, 503);
+    EXPECT_EQ(code_of(late->body), "deadline_exceeded");
+    ASSERT_TRUE(late->has_header("Retry-After"));
+    EXPECT_GE(std::stoi(late->get_header_value("Retry-After")), 1);
+  }
+  EXPECT_EQ(held_status, 200);
   const std::string m = s.client().Get("/metrics")->body;
   EXPECT_EQ(sample(m, R"(qp_deadline_exceeded_total{stage="queue"})"), 1) << m;
   EXPECT_EQ(sample(m, R"(qp_admission_rejected_total{lane="small"})"), 1);
@@ -716,35 +831,50 @@ TEST_F(Server, a_tiny_deadline_on_a_large_patch_stops_it_with_503) {
   EXPECT_EQ(sample(m, R"(qp_deadline_exceeded_total{stage="compute"})"), 1) << m;
 }
 
+// The heavy lane's one core is held and three heavy requests wait for it: small requests still
+// pass on the core reserved for them, and the heavy ones are computed once theirs is free.
 TEST_F(Server, small_requests_pass_heavy_ones_waiting_for_cores) {
   ServerConfig c = config();
   c.max_compute = 2;
   c.small_reserve = 1;     // heavy requests get one core, small ones the other
   c.small_cost_us = 1000;  // (120,120,120,120) is heavy, (8,6,4,10) small
   c.threads = 16;          // a connection per HTTP worker: the heavy ones and the probes
-  RunningServer s(c);
-  std::vector<std::thread> heavy;
+  c.deadline = std::chrono::minutes(10);  // the heavy ones wait as long as the core is held
+  Gate gate;
+  RunningServer s(c, [&](HttpServer& server) { gate.add_to(server); });
+  const std::string heavy_body = R"({"sides":[120,120,120,120]})";
+  int held_status = 0;
   std::atomic<int> heavy_ok{0};
-  for (int i = 0; i < 4; ++i) {
-    heavy.emplace_back([&] {
-      auto res = s.client().Post("/v1/quadrangulate", R"({"sides":[120,120,120,120]})", kJson);
-      if (res && res->status == 200) ++heavy_ok;
+  {
+    std::vector<std::jthread> clients;
+    OpenOnExit release{gate};
+    clients.emplace_back([&] {
+      auto res = s.patient_client().Post("/v1/hold", heavy_body, kJson);
+      held_status = res ? res->status : -1;
     });
+    ASSERT_TRUE(gate.wait_entered(1));
+    EXPECT_EQ(metric(s, R"(qp_admission_cores_in_use{lane="heavy"})"), 1);
+    for (int i = 0; i < 3; ++i) {
+      clients.emplace_back([&] {
+        auto res = s.patient_client().Post("/v1/quadrangulate", heavy_body, kJson);
+        if (res && res->status == 200) ++heavy_ok;
+      });
+    }
+    auto heavy_queued = [&] { return metric(s, R"(qp_admission_queue_depth{lane="heavy"})"); };
+    ASSERT_TRUE(wait_for([&] { return heavy_queued() == 3; })) << "the heavy ones never queued";
+    for (int i = 0; i < 5; ++i) {
+      auto small = s.client().Post("/v1/quadrangulate", R"({"sides":[8,6,4,10]})", kJson);
+      ASSERT_TRUE(small);
+      EXPECT_EQ(small->status, 200);
+    }
+    EXPECT_EQ(heavy_queued(), 3) << "a heavy request went before the held one";
+    EXPECT_EQ(
+        metric(s,
+               R"(qp_http_requests_total{route="/v1/quadrangulate",method="POST",status="200"})"),
+        5);
   }
-  auto queued = [&] {
-    return sample(s.client().Get("/metrics")->body, R"(qp_admission_queue_depth{lane="heavy"})");
-  };
-  for (int i = 0; i < 2000 && queued() < 2; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  ASSERT_GE(queued(), 2);  // one computes, the others wait in turn
-  for (int i = 0; i < 5; ++i) {
-    auto small = s.client().Post("/v1/quadrangulate", R"({"sides":[8,6,4,10]})", kJson);
-    ASSERT_TRUE(small);
-    EXPECT_EQ(small->status, 200);
-  }
-  EXPECT_GE(queued(), 1) << "the small requests waited until the heavy queue drained";
-  for (auto& t : heavy) t.join();
-  EXPECT_EQ(heavy_ok.load(), 4);  // the heavy ones finish too
+  EXPECT_EQ(held_status, 200);
+  EXPECT_EQ(heavy_ok.load(), 3);  // the heavy ones finish too
 }
 
 // Runs last in this file: every input above left the last-resort handler untouched except
