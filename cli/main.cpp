@@ -23,7 +23,7 @@ constexpr const char* kUsage = R"(usage:
   quadpatch L0 L1 ... [--obj FILE] [--svg FILE]   fill a patch with these side counts
   quadpatch batch                                 side lists on stdin (one per line)
   quadpatch alternatives L0 L1 ...                list the feasible layouts
-  quadpatch quadrangulate [--obj F] [--svg F]     JSON request on stdin (see README)
+  quadpatch quadrangulate [--obj F] [--svg F]     JSON request on stdin (docs/http-api.md)
   quadpatch adjust                                JSON request on stdin
   quadpatch transfer                              JSON request on stdin
 options:

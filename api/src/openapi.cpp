@@ -173,7 +173,7 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       {"kind"},
       "everything that rebuilds a mesh exactly: a catalogue pattern {kind: pattern, id, "
       "permutation, variables}, or a decomposition {kind: decomposition, chords, parts} whose "
-      "parts are the faces of the chord arrangement in canonical order (README, Layouts)");
+      "parts are the faces of the chord arrangement in canonical order (docs/layouts.md)");
 
   // Requests.
   s["PatternChoice"] =

@@ -1,4 +1,4 @@
-// quadpatch-server: the HTTP JSON service. See --help and README's "HTTP API" section.
+// quadpatch-server: the HTTP JSON service. See --help, docs/http-api.md and docs/operations.md.
 #include <pthread.h>
 #include <spdlog/spdlog.h>
 

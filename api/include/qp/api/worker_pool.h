@@ -1,7 +1,7 @@
 #pragma once
-// Threads shared by every /v1/batch of a process (issue 14 item 5): a batch computes on its
-// own thread plus up to a few helpers from here, so the threads a server starts for batches
-// are bounded by the pool, not by the number of batches.
+// Threads shared by every /v1/batch of a process: a batch computes on its own thread plus up
+// to a few helpers from here, so the threads a server starts for batches are bounded by the
+// pool, not by the number of batches.
 
 #include <condition_variable>
 #include <cstddef>
