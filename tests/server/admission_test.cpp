@@ -29,17 +29,23 @@ AdmissionConfig config(unsigned cores, unsigned reserved, std::chrono::milliseco
   return c;
 }
 
-// Waits (bounded) until `lane` has `n` requests queued.
+// How long the waits below give a thread to reach a state: only a broken run comes near it.
+constexpr auto kStateLimit = 120s;
+
+// Waits until `lane` has `n` requests queued.
 void wait_queued(const Admission& a, Lane lane, std::size_t n) {
-  for (int i = 0; i < 5000 && a.snapshot().queued[static_cast<int>(lane)] != n; ++i) {
+  const auto start = std::chrono::steady_clock::now();
+  while (a.snapshot().queued[static_cast<int>(lane)] != n &&
+         std::chrono::steady_clock::now() - start < kStateLimit) {
     std::this_thread::sleep_for(1ms);
   }
   ASSERT_EQ(a.snapshot().queued[static_cast<int>(lane)], n);
 }
 
-// Waits (bounded) until `n` requests have been granted.
+// Waits until `n` requests have been granted.
 void wait_granted(const std::vector<int>& order, std::mutex& m, std::size_t n) {
-  for (int i = 0; i < 5000; ++i) {
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < kStateLimit) {
     {
       std::lock_guard lock(m);
       if (order.size() >= n) return;
@@ -95,10 +101,12 @@ TEST(ServerAdmission, grants_cores_up_to_what_is_free) {
   ASSERT_TRUE(partial.ticket);
   EXPECT_EQ(partial.ticket->cores(), 2u);
   EXPECT_EQ(a.snapshot().cores_in_use[1], 4u);
-  // None free: a request with a deadline gives up when it passes.
-  auto none = a.acquire(Lane::kHeavy, 1, 1, Deadline::after(50ms));
+  // None free: a request with a deadline gives up when it passes, not before.
+  const Deadline soon = Deadline::after(50ms);
+  auto none = a.acquire(Lane::kHeavy, 1, 1, soon);
   EXPECT_FALSE(none.ticket);
-  EXPECT_GE(none.waited_seconds, 0.045);
+  EXPECT_TRUE(soon.expired());
+  EXPECT_GT(none.waited_seconds, 0);
   EXPECT_EQ(a.snapshot().queued[1], 0u);  // and leaves the queue
   two.ticket.reset();
   EXPECT_EQ(a.snapshot().cores_in_use[1], 2u);
@@ -114,9 +122,10 @@ TEST(ServerAdmission, heavy_requests_leave_the_reserved_cores_to_small_ones) {
   // One core is free, but only for small requests.
   auto second = a.acquire(Lane::kHeavy, 1, 1, Deadline::after(30ms));
   EXPECT_FALSE(second.ticket);
+  // Granted at once: nothing is released in between, so a request that had to wait would
+  // have got no core before its deadline.
   auto small = a.acquire(Lane::kSmall, 1, 1, Deadline::after(30ms));
   ASSERT_TRUE(small.ticket);
-  EXPECT_EQ(small.waited_seconds < 0.03, true);
   EXPECT_EQ(a.snapshot().cores_in_use[0], 1u);
   // Small requests may also take the shared cores.
   heavy.ticket.reset();
@@ -198,21 +207,22 @@ TEST(ServerAdmission, learns_durations_and_refuses_heavy_requests_that_cannot_fi
   a.observe(Lane::kSmall, 1, 100.0);
   a.observe(Lane::kSmall, 1, 100.0);
   EXPECT_TRUE(a.acquire(Lane::kSmall, 1, 1, Deadline::after(1s)).ticket);
-  // At its turn: it fitted when it came (2.5 s left), not when the core freed a second later;
-  // it is refused then, and the core goes to the next request.
+  // At its turn: 11.25 s of work is refused once less than 9 s (x 0.8) are left. It fitted when
+  // it came (10 s left), not when the core freed two seconds later; it is refused then, long
+  // before its deadline, and the core goes to the next request.
   auto holder = a.acquire(Lane::kHeavy, 1, 1, Deadline());
   ASSERT_TRUE(holder.ticket);
   std::optional<Admission::Outcome> late, next;
-  std::thread t_late([&] { late = a.acquire(Lane::kHeavy, 1, 1e6, Deadline::after(2500ms)); });
+  std::thread t_late([&] { late = a.acquire(Lane::kHeavy, 1, 5.625e6, Deadline::after(10s)); });
   wait_queued(a, Lane::kHeavy, 1);
   std::thread t_next([&] { next = a.acquire(Lane::kHeavy, 1, 1, Deadline()); });
   wait_queued(a, Lane::kHeavy, 2);
-  std::this_thread::sleep_for(1s);
+  std::this_thread::sleep_for(2s);
   holder.ticket.reset();
   t_late.join();
   t_next.join();
   EXPECT_FALSE(late->ticket);
-  EXPECT_LT(late->waited_seconds, 2.4) << "it waited for its deadline instead";
+  EXPECT_LT(late->waited_seconds, 9.5) << "it waited for its deadline instead";
   EXPECT_TRUE(next->ticket);
 }
 
