@@ -57,16 +57,11 @@ class RunningServer {
   }
   int port() const { return port_; }
   HttpServer& server() { return *server_; }
+  // A client whose read timeout only ends a broken run: requests here wait for cores behind
+  // other work, or compute for seconds under a sanitizer on a busy machine.
   httplib::Client client() const {
     httplib::Client c("127.0.0.1", port_);
-    c.set_read_timeout(10, 0);
-    return c;
-  }
-  // For requests that wait for cores behind other work, or compute a while under a sanitizer
-  // on a busy machine: a timeout no answer of these tests comes near.
-  httplib::Client patient_client() const {
-    httplib::Client c("127.0.0.1", port_);
-    c.set_read_timeout(600, 0);
+    c.set_read_timeout(120, 0);
     return c;
   }
 
@@ -610,12 +605,12 @@ TEST_F(Server, stop_drains_requests_in_progress) {
     std::vector<std::jthread> threads;
     OpenOnExit release{gate};
     threads.emplace_back([&] {
-      auto res = s.patient_client().Post("/v1/hold", R"({"sides":[8,6,4,10]})", kJson);
+      auto res = s.client().Post("/v1/hold", R"({"sides":[8,6,4,10]})", kJson);
       held_status = res ? res->status : -1;
     });
     ASSERT_TRUE(gate.wait_entered(1));
     threads.emplace_back([&] {
-      auto res = s.patient_client().Post("/v1/batch", body, kJson);
+      auto res = s.client().Post("/v1/batch", body, kJson);
       batch_status = res ? res->status : -1;
       if (res && res->status == 200) results = json::parse(res->body)["results"].size();
     });
@@ -653,12 +648,12 @@ TEST_F(Server, compute_limit_leaves_health_and_files_free) {
     std::vector<std::jthread> clients;
     OpenOnExit release{gate};
     clients.emplace_back([&] {
-      auto res = s.patient_client().Post("/v1/hold", R"({"sides":[8,6,4,10]})", kJson);
+      auto res = s.client().Post("/v1/hold", R"({"sides":[8,6,4,10]})", kJson);
       statuses[0] = res ? res->status : -1;
     });
     ASSERT_TRUE(gate.wait_entered(1));
     clients.emplace_back([&] {
-      auto res = s.patient_client().Post("/v1/batch", body, kJson);
+      auto res = s.client().Post("/v1/batch", body, kJson);
       statuses[1] = res ? res->status : -1;
       if (res && res->status == 200) results = json::parse(res->body)["results"].size();
     });
@@ -784,7 +779,7 @@ TEST_F(Server, a_request_that_gets_no_core_before_its_deadline_gets_503) {
     std::vector<std::jthread> clients;
     OpenOnExit release{gate};
     clients.emplace_back([&] {
-      auto res = s.patient_client().Post("/v1/hold", R"({"sides":[300,300,300,300]})", kJson);
+      auto res = s.client().Post("/v1/hold", R"({"sides":[300,300,300,300]})", kJson);
       held_status = res ? res->status : -1;
     });
     ASSERT_TRUE(gate.wait_entered(1));
@@ -849,14 +844,14 @@ TEST_F(Server, small_requests_pass_heavy_ones_waiting_for_cores) {
     std::vector<std::jthread> clients;
     OpenOnExit release{gate};
     clients.emplace_back([&] {
-      auto res = s.patient_client().Post("/v1/hold", heavy_body, kJson);
+      auto res = s.client().Post("/v1/hold", heavy_body, kJson);
       held_status = res ? res->status : -1;
     });
     ASSERT_TRUE(gate.wait_entered(1));
     EXPECT_EQ(metric(s, R"(qp_admission_cores_in_use{lane="heavy"})"), 1);
     for (int i = 0; i < 3; ++i) {
       clients.emplace_back([&] {
-        auto res = s.patient_client().Post("/v1/quadrangulate", heavy_body, kJson);
+        auto res = s.client().Post("/v1/quadrangulate", heavy_body, kJson);
         if (res && res->status == 200) ++heavy_ok;
       });
     }
