@@ -282,6 +282,22 @@ struct HttpServer::Impl {
     set_body(res, out);
   }
 
+  // Answers `out` and then closes the connection: after a body that could not be read to its
+  // end the stream is out of step, so nothing more may be read from it as a request.
+  // cpp-httplib keeps a connection open whatever the answer's Connection header says (it reads
+  // only the request's); a body written by a content provider that then reports failure makes
+  // it close the connection as soon as the answer is sent.
+  static void reply_and_close(httplib::Response& res, api::Response out) {
+    res.status = out.status;
+    res.set_header("Connection", "close");
+    auto body = std::make_shared<const std::string>(std::move(out.body));
+    res.set_content_provider(body->size(), out.content_type + "; charset=utf-8",
+                             [body](size_t offset, size_t length, httplib::DataSink& sink) {
+                               sink.write(body->data() + offset, length);
+                               return false;  // the answer is out: end the connection
+                             });
+  }
+
   // The body and its Content-Type, gzip-compressed (zlib's fastest level) when it is text of
   // at least kCompressMinBytes and the client accepts gzip. cpp-httplib's own compression
   // never runs (keep_headers_from_library hides Accept-Encoding from it).
@@ -374,11 +390,9 @@ struct HttpServer::Impl {
               return true;
             });
             if (!ok && !too_large) {
-              // The stream is out of step now: close the connection after answering.
-              res.set_header("Connection", "close");
-              reply(res, api::error_response(ErrorCode::kMalformedJson,
-                                             "the request body could not be read (bad framing, "
-                                             "or the client stalled)"));
+              reply_and_close(res, api::error_response(ErrorCode::kMalformedJson,
+                                                       "the request body could not be read (bad "
+                                                       "framing, or the client stalled)"));
               return;
             }
           }
@@ -399,10 +413,10 @@ struct HttpServer::Impl {
 
     // cpp-httplib calls this for every status >= 400, ours included: only fill empty bodies.
     svr.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
-      if (!res.body.empty()) return;
-      api::Response out = transport_error(res.status, t_request.started, req.method);
-      res.status = out.status;
-      set_body(res, out);
+      if (!res.body.empty() || res.content_provider_) return;
+      // An answer of cpp-httplib's own: a request line, headers or framing it could not read.
+      // The stream is out of step, so the connection ends with the answer.
+      reply_and_close(res, transport_error(res.status, t_request.started, req.method));
     });
 
     // Last resort: no tested input reaches it (tests check qp_http_internal_errors_total).

@@ -461,6 +461,59 @@ TEST_F(Server, slow_clients_are_cut_off_without_blocking_others) {
   slow_body.join();
 }
 
+// A request cut short by a stalled client (in its headers or its body) leaves the stream out of
+// step: the server answers 400 and ends the connection, so that nothing sent later on it is
+// read as a request.
+TEST_F(Server, a_request_that_cannot_be_read_ends_its_connection) {
+  RunningServer s(config());  // read timeout 400 ms
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Ty", "invalid_field"},
+      {"POST /v1/quadrangulate HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+       "Content-Length: 100\r\n\r\n{\"sides\":",
+       "malformed_json"},
+  };
+  for (const auto& [stalled, code] : cases) {
+    SCOPED_TRACE(code);
+    int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(s.port()));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    ::send(fd, stalled.data(), stalled.size(), MSG_NOSIGNAL);
+    std::string text;
+    char buf[4096];
+    auto read_some = [&] {
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, 120'000) <= 0) return false;  // only a broken server is this slow
+      const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+      if (n <= 0) return false;
+      text.append(buf, static_cast<size_t>(n));
+      return true;
+    };
+    // The 400, read to the end of its Content-Length.
+    auto complete = [&] {
+      const auto head = text.find("\r\n\r\n");
+      const auto cl = text.find("Content-Length: ");
+      return head != std::string::npos && cl != std::string::npos && cl < head &&
+             text.size() >= head + 4 + std::stoul(text.substr(cl + 16));
+    };
+    while (!complete() && read_some()) {
+    }
+    RawReply first{text, 0};
+    EXPECT_EQ(first.status(), 400) << text;
+    EXPECT_EQ(first.body()["error"]["code"], code) << text;
+    // Then a whole request on the same connection: a closed one answers nothing.
+    const size_t answered = text.size();
+    const std::string again = "\r\n\r\nGET /healthz HTTP/1.1\r\nHost: x\r\n\r\n";
+    ::send(fd, again.data(), again.size(), MSG_NOSIGNAL);
+    while (read_some()) {
+    }
+    ::close(fd);
+    EXPECT_EQ(text.substr(answered), "") << "the connection answered after its request broke";
+  }
+}
+
 TEST_F(Server, cors_is_off_by_default) {
   RunningServer s(config());
   auto res = s.client().Get("/healthz", {{"Origin", "http://evil.example"}});
