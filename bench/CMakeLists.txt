@@ -2,11 +2,12 @@
 # CMakeLists.txt). Labelled Benchmark so `ctest -LE Benchmark` skips them.
 add_executable(qp_bench_core bench_core.cpp)
 target_link_libraries(qp_bench_core PRIVATE qp::core benchmark::benchmark qp_flags)
+target_include_directories(qp_bench_core PRIVATE ${PROJECT_SOURCE_DIR}/tests/lib)  # solve_patch.h
 target_compile_definitions(qp_bench_core PRIVATE QP_BENCH_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bench_inputs.txt")
-# The quality table of issue 11 (a plain program: it counts, it does not time stages).
+# The quality table (a plain program: it counts, it does not time stages).
 add_executable(qp_quality_bench quality_bench.cpp)
 target_link_libraries(qp_quality_bench PRIVATE qp::core qp_flags)
-target_include_directories(qp_quality_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/lib)  # boundary_shapes.h
+target_include_directories(qp_quality_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/lib)  # boundary_shapes.h, solve_patch.h
 target_compile_definitions(qp_quality_bench PRIVATE QP_BENCH_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bench_inputs.txt")
 add_executable(qp_decompose_bench decompose_bench.cpp)
 target_link_libraries(qp_decompose_bench PRIVATE qp::core benchmark::benchmark qp_flags)
@@ -29,4 +30,5 @@ endif()
 # Layout histograms and timing above six sides (a plain program: it prints tables).
 add_executable(qp_layout_bench layout_bench.cpp)
 target_link_libraries(qp_layout_bench PRIVATE qp::core qp_flags)
+target_include_directories(qp_layout_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/lib)  # solve_patch.h
 target_compile_definitions(qp_layout_bench PRIVATE QP_BENCH_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bench_inputs.txt")

@@ -19,12 +19,13 @@
 
 #include "qp/core/catalogue/catalogue.h"
 #include "qp/core/explore/explore.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/geometry/place_vertices.h"
 #include "qp/core/select/ilp.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/select/selection_cache.h"
 #include "qp/core/topology/build_topology.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -156,13 +157,15 @@ void register_all(const std::string& set, const std::vector<Sides>& inputs) {
   add("place_vertices_laplacian", [](const Prepared& p) {
     auto boundary = qp::boundary_positions(p.sides, {}, qp::Geometry::kLaplacian);
     qp::PositionOptions opts;
-    opts.geometry = qp::Geometry::kLaplacian;
+    opts.context.geometry = qp::Geometry::kLaplacian;
+    opts.context.threads = 1;
     benchmark::DoNotOptimize(qp::place_vertices(p.topology, *boundary, opts));
     return 1;
   });
   add("place_vertices_smooth", [](const Prepared& p) {
     auto boundary = qp::boundary_positions(p.sides, {}, qp::Geometry::kSmooth);
-    qp::PositionOptions opts;  // as quadrangulate() sets them for the default boundary
+    qp::PositionOptions opts;  // as the fill stage sets them for the default boundary
+    opts.context.threads = 1;
     opts.convex_boundary = true;
     benchmark::DoNotOptimize(qp::place_vertices(p.topology, *boundary, opts));
     return 1;
@@ -175,25 +178,25 @@ void register_all(const std::string& set, const std::vector<Sides>& inputs) {
   // "All of it" with the default options (a large patch's positions may use two threads),
   // and the same on one thread.
   add("quadrangulate", [](const Prepared& p) {
-    benchmark::DoNotOptimize(qp::quadrangulate(p.sides));
+    benchmark::DoNotOptimize(qp::testing::solve_patch(p.sides));
     return 1;
   });
   add("quadrangulate_1thread", [](const Prepared& p) {
-    qp::QuadrangulateOptions opts;
-    opts.position_threads = 1;
-    benchmark::DoNotOptimize(qp::quadrangulate(p.sides, opts));
+    qp::PatchRequest opts;
+    opts.context.threads = 1;
+    benchmark::DoNotOptimize(qp::testing::solve_patch(p.sides, opts));
     return 1;
   });
   // The same with a warm selection cache (the API's default): the first pass fills it.
   static qp::SelectionCache cache(qp::SelectionCache::kDefaultCapacity);
   add("select_default_cached", [](const Prepared& p) {
-    benchmark::DoNotOptimize(qp::select_default(p.sides, {}, &cache));
+    benchmark::DoNotOptimize(qp::select_default(p.sides, &cache));
     return 1;
   });
   add("quadrangulate_cached", [](const Prepared& p) {
-    qp::QuadrangulateOptions opts;
-    opts.selection_cache = &cache;
-    benchmark::DoNotOptimize(qp::quadrangulate(p.sides, opts));
+    qp::PatchRequest opts;
+    opts.context.selection_cache = &cache;
+    benchmark::DoNotOptimize(qp::testing::solve_patch(p.sides, opts));
     return 1;
   });
   add("adjust", [](const Prepared& p) {

@@ -1,7 +1,7 @@
 // Layouts above six sides: histograms of the default layout's largest valence and of its
-// irregular count against the index bound N - 4, before (the previous chain search, still in
-// the core as DecomposeOptions::legacy) and after (the chord search ranked by rank.h), over a
-// fixed random set; and the time of the default layout per patch.
+// irregular count against the index bound N - 4, for the chain search alone
+// (DecomposeOptions::chain_search_only) and for the default (the chord search ranked by
+// rank.h), over a fixed random set; and the time of the default layout per patch.
 //   build/bin/qp_layout_bench                 the 600-input set (N = 7..16, sides 2..8)
 //   build/bin/qp_layout_bench --timing        also the N <= 16, sides <= 12 timing set
 //   build/bin/qp_layout_bench --sides 4,4,4,4,4,4,4,4   one input, both searches
@@ -18,9 +18,10 @@
 #include <vector>
 
 #include "qp/core/decompose/decompose.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/quality/quality.h"
 #include "qp/core/quality/rank.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -50,19 +51,19 @@ struct Outcome {
   double ms = 0;
 };
 
-// The default layout with its quality (as quadrangulate ranks it) and the wall time.
-Outcome run(const std::vector<int>& sides, bool legacy) {
+// The first layout with its quality (as the ranking measures it) and the wall time: of the
+// default search, or of the chain search alone.
+Outcome run(const std::vector<int>& sides, bool chains_only) {
   qp::DecomposeOptions opts;
-  opts.legacy = legacy;
-  qp::Limits limits;
+  opts.chain_search_only = chains_only;
   const auto t0 = Clock::now();
-  auto ranked = qp::ranked_decompositions(sides, limits, opts);
+  auto ranked = qp::ranked_decompositions(sides, opts);
   Outcome o;
   if (!ranked || ranked->empty()) return o;
   auto& best = ranked->front();
-  // Quality of the chosen layout (the legacy order does not measure it).
+  // Quality of the chosen layout (the chain search's own order does not measure it).
   if (!best.quality) {
-    auto q = qp::realise(sides, best.decomposition);
+    auto q = qp::fill_patch(sides, best.decomposition);
     if (q && q->quality) {
       best.rank.min_scaled_jacobian = q->quality->min_scaled_jacobian;
       best.rank.mean_scaled_jacobian = q->quality->mean_scaled_jacobian;
@@ -118,14 +119,14 @@ void prefer_table(const char* name, const std::vector<std::vector<int>>& set) {
               "mean sj", "ms/patch");
   int paper_straight = 0;
   for (auto p : {qp::Prefer::kPaper, qp::Prefer::kFewestSingularities, qp::Prefer::kQuality}) {
-    qp::QuadrangulateOptions opts;
+    qp::PatchRequest opts;
     opts.prefer = p;
     int straight = 0, poor = 0;
     double irregular = 0, sj = 0;
     std::vector<double> ms;
     for (const auto& l : set) {
       const auto t0 = Clock::now();
-      auto q = qp::quadrangulate(l, opts);
+      auto q = qp::testing::solve_patch(l, opts);
       ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
       if (!q || !q->quality) continue;
       straight += q->quality->straight_corners > 0;
@@ -189,7 +190,7 @@ int main(int argc, char** argv) {
     // Compare by the ranking alone (valences, then quality), not by the fixed order.
     qp::RankKey ka = a.key, kb = b.key;
     ka.decomposed = kb.decomposed = true;
-    ka.order0 = kb.order0 = ka.order1 = kb.order1 = 0;
+    ka.order_by = kb.order_by = ka.then_by = kb.then_by = 0;
     if (qp::rank_before(kb, ka)) {
       ++worse;
       std::printf(

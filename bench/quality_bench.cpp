@@ -34,11 +34,12 @@
 #include "boundary_shapes.h"
 #include "qp/core/catalogue/catalogue.h"
 #include "qp/core/decompose/decompose.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/geometry/place_vertices.h"
 #include "qp/core/quality/quality.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/topology/build_topology.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -74,10 +75,10 @@ std::string label(const std::vector<int>& s) {
 // fold-free layout instead where that one folds on the boundary); both modes place positions
 // on it.
 bool topology_for(const Shape& shape, const std::string& prefer, qp::Topology& out) {
-  qp::QuadrangulateOptions opts;
-  opts.boundary = shape.boundary;
+  qp::PatchRequest opts;
+  opts.context.boundary = shape.boundary;
   opts.prefer = prefer_of(prefer);
-  auto q = qp::quadrangulate(shape.sides, opts);
+  auto q = qp::testing::solve_patch(shape.sides, opts);
   if (!q) return false;
   out = qp::Topology{static_cast<int>(q->mesh.vertices.size()), q->mesh.faces, q->mesh.corners,
                      q->mesh.sides, q->singularities};
@@ -318,8 +319,9 @@ int main(int argc, char** argv) {
         const qp::Topology& topology = c.topology.at(mode.prefer);
         const auto t0 = std::chrono::steady_clock::now();
         auto boundary = qp::boundary_positions(c.shape.sides, c.shape.boundary, mode.geometry);
-        qp::PositionOptions po;  // as quadrangulate() sets them
-        po.geometry = mode.geometry;
+        qp::PositionOptions po;  // as the fill stage sets them, on one thread
+        po.context.geometry = mode.geometry;
+        po.context.threads = 1;
         po.convex_boundary = c.shape.boundary.kind == qp::BoundarySpec::Kind::kDefault;
         auto pos = qp::place_vertices(topology, *boundary, po);
         const auto t1 = std::chrono::steady_clock::now();

@@ -21,7 +21,7 @@ add_library(qp_core
   src/geometry/place_vertices.cpp
   src/geometry/untangle.cpp
   src/geometry/frontal_cholesky.cpp
-  src/fill/quadrangulate.cpp
+  src/fill/fill_patch.cpp
   src/explore/explore.cpp
   src/decompose/decompose.cpp
   src/topology/layout.cpp

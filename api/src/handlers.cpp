@@ -13,11 +13,6 @@
 #include "qp/api/errors.h"
 #include "qp/api/formats.h"
 #include "qp/core/catalogue/catalogue.h"
-#include "qp/core/choose/choose_layout.h"
-#include "qp/core/decompose/decompose.h"
-#include "qp/core/explore/explore.h"
-#include "qp/core/fill/quadrangulate.h"
-#include "qp/core/select/select_pattern.h"
 #include "qp/core/solve.h"
 #include "request_params.h"
 
@@ -70,7 +65,7 @@ Deadline effective_deadline(const RequestContext& context, const std::optional<l
 
 // Threads a positions solve may use: the core's default, or at most the granted cores.
 int position_threads(const RequestContext& context) {
-  const int fallback = QuadrangulateOptions{}.position_threads;
+  const int fallback = Context{}.threads;
   return context.cores == 0 ? fallback : std::min<int>(fallback, static_cast<int>(context.cores));
 }
 
@@ -160,12 +155,12 @@ Response handle_alternatives(std::string_view body, const ApiConfig& config,
                              const RequestContext& context) {
   auto p = decode(body, config, &parse_alternatives);
   if (!p) return from_error(p.error());
-  RankOptions options;
-  options.limits = config.limits;
-  options.deadline = effective_deadline(context, p->deadline_ms);
-  auto ranked = ranked_layouts(p->sides, options);
+  Context core_context;
+  core_context.limits = config.limits;
+  core_context.deadline = effective_deadline(context, p->deadline_ms);
+  core_context.threads = position_threads(context);
+  auto ranked = rank_alternatives(p->sides, core_context);
   if (!ranked) return from_error(ranked.error());
-  if (options.deadline.expired()) return from_error(deadline_error("the alternatives list"));
   Response r;
   r.body =
       dump(ojson{{"sides", p->sides},

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "qp/core/catalogue/catalogue.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/select/select_pattern.h"
 
 namespace qp::api::detail {

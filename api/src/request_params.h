@@ -12,7 +12,7 @@
 
 #include "qp/api/handlers.h"
 #include "qp/core/explore/explore.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/geometry/odd_loops.h"
 #include "qp/core/geometry/place_vertices.h"
 #include "qp/core/result.h"

@@ -9,7 +9,8 @@
 #include "qp/api/errors.h"
 #include "qp/api/handlers.h"
 #include "qp/api/router.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -23,11 +24,11 @@ const char* kArrow =
 json parse(const qp::api::Response& r) { return json::parse(r.body, nullptr, false); }
 
 std::vector<qp::Vec3> core_positions(qp::Geometry g) {
-  qp::QuadrangulateOptions opts;
-  opts.geometry = g;
-  opts.boundary.kind = qp::BoundarySpec::Kind::kCorners;
-  opts.boundary.points = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {1, 0.6, 0}, {0, 2, 0}};
-  return qp::quadrangulate({4, 4, 4, 4, 4}, opts)->mesh.vertices;
+  qp::PatchRequest opts;
+  opts.context.geometry = g;
+  opts.context.boundary.kind = qp::BoundarySpec::Kind::kCorners;
+  opts.context.boundary.points = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {1, 0.6, 0}, {0, 2, 0}};
+  return qp::testing::solve_patch({4, 4, 4, 4, 4}, opts)->mesh.vertices;
 }
 
 std::vector<qp::Vec3> vertices_of(const json& j) {

@@ -4,8 +4,9 @@
 
 #include "qp/api/formats.h"
 #include "qp/core/explore/explore.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "side_box.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -23,7 +24,7 @@ TEST(ResultText, equals_the_tree_dump_for_every_input_in_a_box) {
     const int max_side = n == 2 ? 12 : n == 3 ? 8 : n == 4 ? 6 : 4;
     std::vector<int> l(n, 1);
     while (true) {
-      auto q = qp::quadrangulate(l);
+      auto q = qp::testing::solve_patch(l);
       if (q.ok()) {
         ++checked;
         ASSERT_EQ(qp::api::result_json_text(*q), tree_text(*q, nullptr))
@@ -36,10 +37,11 @@ TEST(ResultText, equals_the_tree_dump_for_every_input_in_a_box) {
 }
 
 TEST(ResultText, equals_the_tree_dump_with_extras_and_odd_coordinates) {
-  qp::QuadrangulateOptions opts;
-  opts.boundary.kind = qp::BoundarySpec::Kind::kCorners;
-  opts.boundary.points = {{-1e-7, 0, 1e20}, {2.5, -0.0, 1}, {2, 3.25e-5, 3}, {0, 2, 123456789.125}};
-  auto q = qp::quadrangulate({8, 6, 4, 10}, opts);
+  qp::PatchRequest opts;
+  opts.context.boundary.kind = qp::BoundarySpec::Kind::kCorners;
+  opts.context.boundary.points = {
+      {-1e-7, 0, 1e20}, {2.5, -0.0, 1}, {2, 3.25e-5, 3}, {0, 2, 123456789.125}};
+  auto q = qp::testing::solve_patch({8, 6, 4, 10}, opts);
   ASSERT_TRUE(q.ok());
   nlohmann::ordered_json extra = nlohmann::ordered_json::object();
   extra["alternatives"] = nlohmann::ordered_json::array({{{"id", 1}, {"key", "4_1"}}});
@@ -53,12 +55,12 @@ TEST(ResultText, equals_the_tree_dump_with_extras_and_odd_coordinates) {
                                      {3, 5, 2, 4, 6, 1, 3},
                                      {2, 2, 2, 2, 2, 2, 2, 2},
                                      {5, 4, 3, 6, 2, 7, 1, 8, 4, 2}}) {
-    auto d = qp::quadrangulate(sides);
+    auto d = qp::testing::solve_patch(sides);
     ASSERT_TRUE(d.ok()) << ::testing::PrintToString(sides);
     EXPECT_EQ(qp::api::result_json_text(*d, &extra), tree_text(*d, &extra))
         << ::testing::PrintToString(sides);
   }
-  auto large = qp::quadrangulate({100, 100, 100, 100});
+  auto large = qp::testing::solve_patch({100, 100, 100, 100});
   ASSERT_TRUE(large.ok());
   EXPECT_EQ(qp::api::result_json_text(*large), tree_text(*large, nullptr));
 }

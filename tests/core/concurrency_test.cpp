@@ -6,7 +6,8 @@
 #include <thread>
 
 #include "qp/core/explore/explore.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -23,7 +24,7 @@ TEST(Concurrency, parallel_quadrangulations_equal_sequential_ones) {
   std::vector<qp::PatternChoice> expected;
   std::vector<size_t> expected_faces;
   for (const auto& l : inputs) {
-    auto q = qp::quadrangulate(l);
+    auto q = qp::testing::solve_patch(l);
     ASSERT_TRUE(q.ok());
     expected.push_back(q->choice);
     expected_faces.push_back(q->mesh.faces.size());
@@ -35,12 +36,12 @@ TEST(Concurrency, parallel_quadrangulations_equal_sequential_ones) {
     pool.emplace_back([&, t] {
       for (int round = 0; round < 2; ++round) {
         for (size_t i = t; i < inputs.size(); i += threads / 2) {
-          auto q = qp::quadrangulate(inputs[i]);
+          auto q = qp::testing::solve_patch(inputs[i]);
           if (!q.ok() || !(q->choice == expected[i]) || q->mesh.faces.size() != expected_faces[i])
             ++mismatches[t];
           if (i % 7 == 0) {
             auto alts = qp::list_alternatives(inputs[i]);
-            if (!alts.ok() || alts->empty()) ++mismatches[t];
+            if (alts.empty()) ++mismatches[t];
           }
         }
       }

@@ -9,7 +9,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -35,11 +36,11 @@ double worst_sphere_distance(const qp::QuadMesh& m) {
   return worst;
 }
 
-qp::QuadrangulateOptions with_points(std::vector<Vec3> points, std::vector<Vec3> ring = {}) {
-  qp::QuadrangulateOptions opts;
-  opts.boundary.kind = qp::BoundarySpec::Kind::kPoints;
-  opts.boundary.points = std::move(points);
-  opts.boundary.ring = std::move(ring);
+qp::PatchRequest with_points(std::vector<Vec3> points, std::vector<Vec3> ring = {}) {
+  qp::PatchRequest opts;
+  opts.context.boundary.kind = qp::BoundarySpec::Kind::kPoints;
+  opts.context.boundary.points = std::move(points);
+  opts.context.boundary.ring = std::move(ring);
   return opts;
 }
 
@@ -47,8 +48,8 @@ TEST(ContinueSurface, a_spherical_cap_comes_back_within_a_percent_of_the_radius)
   for (double theta : {std::numbers::pi / 8, 3 * std::numbers::pi / 16}) {
     std::vector<Vec3> points, ring;
     sphere_loop(32, theta, std::numbers::pi / 16, points, ring);
-    auto flat = qp::quadrangulate({8, 8, 8, 8}, with_points(points));
-    auto round = qp::quadrangulate({8, 8, 8, 8}, with_points(points, ring));
+    auto flat = qp::testing::solve_patch({8, 8, 8, 8}, with_points(points));
+    auto round = qp::testing::solve_patch({8, 8, 8, 8}, with_points(points, ring));
     ASSERT_TRUE(flat.ok() && round.ok());
     const double flat_error = worst_sphere_distance(flat->mesh);
     const double round_error = worst_sphere_distance(round->mesh);
@@ -64,7 +65,7 @@ TEST(ContinueSurface, a_finer_or_coarser_ring_still_follows_the_sphere) {
   for (double step : {std::numbers::pi / 32, std::numbers::pi / 8}) {
     std::vector<Vec3> points, ring;
     sphere_loop(32, std::numbers::pi / 8, step, points, ring);
-    auto q = qp::quadrangulate({8, 8, 8, 8}, with_points(points, ring));
+    auto q = qp::testing::solve_patch({8, 8, 8, 8}, with_points(points, ring));
     ASSERT_TRUE(q.ok());
     EXPECT_LT(worst_sphere_distance(q->mesh), step < 0.2 ? 0.01 : 0.025) << step;
   }
@@ -93,7 +94,7 @@ TEST(ContinueSurface, a_tilted_plane_is_filled_exactly_flat) {
     const double tx = n[0] - p[0], ty = n[1] - p[1], l = std::hypot(tx, ty);
     ring.push_back(plane({points[i][0] + 0.3 * ty / l, points[i][1] - 0.3 * tx / l, 0}));
   }
-  auto q = qp::quadrangulate(sides, with_points(points, ring));
+  auto q = qp::testing::solve_patch(sides, with_points(points, ring));
   ASSERT_TRUE(q.ok()) << q.error().message;
   for (const auto& v : q->mesh.vertices) EXPECT_NEAR(v[2], plane(v)[2], 1e-9);
 }
@@ -101,8 +102,8 @@ TEST(ContinueSurface, a_tilted_plane_is_filled_exactly_flat) {
 TEST(ContinueSurface, keeps_the_boundary_and_the_planar_layout) {
   std::vector<Vec3> points, ring;
   sphere_loop(24, std::numbers::pi / 6, std::numbers::pi / 12, points, ring);
-  auto flat = qp::quadrangulate({4, 8, 4, 8}, with_points(points));
-  auto round = qp::quadrangulate({4, 8, 4, 8}, with_points(points, ring));
+  auto flat = qp::testing::solve_patch({4, 8, 4, 8}, with_points(points));
+  auto round = qp::testing::solve_patch({4, 8, 4, 8}, with_points(points, ring));
   ASSERT_TRUE(flat.ok() && round.ok());
   ASSERT_EQ(flat->mesh.vertices.size(), round->mesh.vertices.size());
   EXPECT_EQ(flat->mesh.faces, round->mesh.faces);
@@ -123,7 +124,7 @@ TEST(ContinueSurface, a_ring_straight_below_the_loop_gives_a_finite_answer) {
     points.push_back({std::cos(a), std::sin(a), 1});
     ring.push_back({std::cos(a), std::sin(a), -1});
   }
-  auto q = qp::quadrangulate({4, 4, 4, 4}, with_points(points, ring));
+  auto q = qp::testing::solve_patch({4, 4, 4, 4}, with_points(points, ring));
   ASSERT_TRUE(q.ok());
   for (const auto& v : q->mesh.vertices) EXPECT_NEAR(v[2], 1.0, 1e-9);
 }
@@ -132,12 +133,12 @@ TEST(ContinueSurface, a_ring_of_the_wrong_size_or_with_a_non_finite_point_is_an_
   std::vector<Vec3> points, ring;
   sphere_loop(16, std::numbers::pi / 6, std::numbers::pi / 12, points, ring);
   std::vector<Vec3> short_ring(ring.begin(), ring.end() - 1);
-  auto q = qp::quadrangulate({4, 4, 4, 4}, with_points(points, short_ring));
+  auto q = qp::testing::solve_patch({4, 4, 4, 4}, with_points(points, short_ring));
   ASSERT_FALSE(q.ok());
   EXPECT_EQ(q.error().code, qp::ErrorCode::kInvalidField);
   EXPECT_EQ(q.error().field, "boundary.ring");
   ring[3][1] = std::nan("");
-  q = qp::quadrangulate({4, 4, 4, 4}, with_points(points, ring));
+  q = qp::testing::solve_patch({4, 4, 4, 4}, with_points(points, ring));
   ASSERT_FALSE(q.ok());
   EXPECT_EQ(q.error().field, "boundary.ring");
   EXPECT_TRUE(qp::check_ring(short_ring, 15) == std::nullopt);
@@ -146,9 +147,9 @@ TEST(ContinueSurface, a_ring_of_the_wrong_size_or_with_a_non_finite_point_is_an_
 TEST(ContinueSurface, an_odd_loop_with_a_ring_still_gets_one_triangle) {
   std::vector<Vec3> points, ring;
   sphere_loop(31, std::numbers::pi / 8, std::numbers::pi / 16, points, ring);
-  qp::QuadrangulateOptions opts = with_points(points, ring);
+  qp::PatchRequest opts = with_points(points, ring);
   opts.odd = qp::OddMode::kTriangle;
-  auto q = qp::quadrangulate({8, 8, 8, 7}, opts);
+  auto q = qp::testing::solve_patch({8, 8, 8, 7}, opts);
   ASSERT_TRUE(q.ok()) << q.error().message;
   EXPECT_EQ(q->triangles.size(), 1u);
   EXPECT_LT(worst_sphere_distance(q->mesh), 0.01);
@@ -157,31 +158,31 @@ TEST(ContinueSurface, an_odd_loop_with_a_ring_still_gets_one_triangle) {
 TEST(ContinueSurface, a_large_cap_converges_and_an_expired_deadline_stops_it) {
   std::vector<Vec3> points, ring;
   sphere_loop(400, std::numbers::pi / 8, std::numbers::pi / 160, points, ring);
-  auto q = qp::quadrangulate({100, 100, 100, 100}, with_points(points, ring));
+  auto q = qp::testing::solve_patch({100, 100, 100, 100}, with_points(points, ring));
   ASSERT_TRUE(q.ok());
   EXPECT_LT(worst_sphere_distance(q->mesh), 0.01);
-  qp::QuadrangulateOptions late = with_points(points, ring);
-  late.deadline = qp::Deadline(qp::Deadline::Clock::now() - std::chrono::seconds(1));
-  auto stopped = qp::quadrangulate({100, 100, 100, 100}, late);
+  qp::PatchRequest late = with_points(points, ring);
+  late.context.deadline = qp::Deadline(qp::Deadline::Clock::now() - std::chrono::seconds(1));
+  auto stopped = qp::testing::solve_patch({100, 100, 100, 100}, late);
   ASSERT_FALSE(stopped.ok());
   EXPECT_EQ(stopped.error().code, qp::ErrorCode::kDeadlineExceeded);
 }
 
 TEST(ContinueSurface, corners_with_a_ring_work_too) {
-  qp::QuadrangulateOptions opts;
-  opts.boundary.kind = qp::BoundarySpec::Kind::kCorners;
-  opts.boundary.points = {{0, 0, 0}, {4, 0, 0}, {4, 4, 0}, {0, 4, 0}};
+  qp::PatchRequest opts;
+  opts.context.boundary.kind = qp::BoundarySpec::Kind::kCorners;
+  opts.context.boundary.points = {{0, 0, 0}, {4, 0, 0}, {4, 4, 0}, {0, 4, 0}};
   // Each boundary vertex's ring point one unit outward and one unit up: a bowl.
-  auto base = qp::quadrangulate({4, 4, 4, 4}, opts);
+  auto base = qp::testing::solve_patch({4, 4, 4, 4}, opts);
   ASSERT_TRUE(base.ok());
   for (const auto& side : base->mesh.sides) {
     for (size_t k = 0; k + 1 < side.size(); ++k) {
       Vec3 p = base->mesh.vertices[side[k]];
       const double dx = p[0] - 2, dy = p[1] - 2, l = std::hypot(dx, dy);
-      opts.boundary.ring.push_back({p[0] + dx / l, p[1] + dy / l, 1});
+      opts.context.boundary.ring.push_back({p[0] + dx / l, p[1] + dy / l, 1});
     }
   }
-  auto bowl = qp::quadrangulate({4, 4, 4, 4}, opts);
+  auto bowl = qp::testing::solve_patch({4, 4, 4, 4}, opts);
   ASSERT_TRUE(bowl.ok());
   double lowest = 0;
   for (const auto& v : bowl->mesh.vertices) lowest = std::min(lowest, v[2]);

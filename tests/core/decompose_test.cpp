@@ -15,12 +15,13 @@
 
 #include "mesh_checks.h"
 #include "qp/core/catalogue/catalogue.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/quality/rank.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/topology/build_topology.h"
 #include "qp/core/topology/layout.h"
 #include "side_box.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -150,9 +151,9 @@ TEST(Decompose, quadrangulate_fills_seven_to_sixteen_sides_with_positions) {
     }
     if (total % 2 != 0) ++l[0];
     // The paper's geometry (regular N-gon, Laplacian); the default's is tested in positions_test.
-    qp::QuadrangulateOptions opts;
-    opts.geometry = qp::Geometry::kLaplacian;
-    auto q = qp::quadrangulate(l, opts);
+    qp::PatchRequest opts;
+    opts.context.geometry = qp::Geometry::kLaplacian;
+    auto q = qp::testing::solve_patch(l, opts);
     ASSERT_TRUE(q.ok()) << q.error().message;
     EXPECT_EQ(q->pattern, nullptr);
     EXPECT_EQ(q->choice.id, -1);
@@ -184,22 +185,24 @@ TEST(Decompose, quadrangulate_fills_seven_to_sixteen_sides_with_positions) {
 
 TEST(Decompose, side_cap_is_configurable) {
   EXPECT_EQ(qp::Limits{}.max_sides, 16);
-  auto too_many = qp::quadrangulate(std::vector<int>(17, 2));
+  auto too_many = qp::testing::solve_patch(std::vector<int>(17, 2));
   ASSERT_FALSE(too_many.ok());
   EXPECT_EQ(too_many.error().code, qp::ErrorCode::kUnsupportedSides);
-  qp::QuadrangulateOptions opts;
-  opts.limits.max_sides = 8;
-  auto capped = qp::quadrangulate(std::vector<int>(9, 2), opts);
+  qp::PatchRequest opts;
+  opts.context.limits.max_sides = 8;
+  auto capped = qp::testing::solve_patch(std::vector<int>(9, 2), opts);
   ASSERT_FALSE(capped.ok());
   EXPECT_EQ(capped.error().code, qp::ErrorCode::kUnsupportedSides);
-  opts.limits.max_sides = 20;
+  opts.context.limits.max_sides = 20;
   opts.positions = false;
-  EXPECT_TRUE(qp::quadrangulate(std::vector<int>(20, 3), opts).ok());
+  EXPECT_TRUE(qp::testing::solve_patch(std::vector<int>(20, 3), opts).ok());
 }
 
 TEST(Decompose, invalid_inputs_get_their_codes) {
   auto code = [](const std::vector<int>& l) {
-    auto d = qp::decompose(l);
+    qp::PatchRequest topology_only;
+    topology_only.positions = false;
+    auto d = qp::testing::solve_patch(l, topology_only);
     return d.ok() ? std::string("ok") : std::to_string(static_cast<int>(d.error().code));
   };
   auto c = [](qp::ErrorCode e) { return std::to_string(static_cast<int>(e)); };

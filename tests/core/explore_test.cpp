@@ -11,10 +11,11 @@
 
 #include "mesh_checks.h"
 #include "qp/core/catalogue/catalogue.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/topology/build_topology.h"
 #include "side_box.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -69,8 +70,7 @@ void check_alternatives(int n, int max_side) {
   for_each_valid_input(n, max_side, [&](const std::vector<int>& l) {
     ++inputs;
     auto alts = qp::list_alternatives(l);
-    ASSERT_TRUE(alts.ok()) << ::testing::PrintToString(l);
-    ASSERT_FALSE(alts->empty());
+    ASSERT_FALSE(alts.empty()) << ::testing::PrintToString(l);
     auto def = qp::select_default(l);
     ASSERT_TRUE(def.ok());
     const qp::Pattern* dp = qp::find_pattern(n, def->id);
@@ -78,11 +78,11 @@ void check_alternatives(int n, int max_side) {
     std::set<std::vector<int>> keys;
     bool default_listed = false;
     int fewest = std::numeric_limits<int>::max();
-    for (size_t i = 0; i < alts->size(); ++i) {
-      const auto& a = (*alts)[i];
+    for (size_t i = 0; i < alts.size(); ++i) {
+      const auto& a = alts[i];
       ++entries;
       if (i > 0) {
-        const auto& b = (*alts)[i - 1];
+        const auto& b = alts[i - 1];
         ASSERT_LE(std::tie(b.irregular_count, b.choice.id, b.choice.permutation),
                   std::tie(a.irregular_count, a.choice.id, a.choice.permutation));
       }
@@ -118,7 +118,7 @@ TEST(Alternatives, five_sides_up_to_5) { check_alternatives(5, 5); }
 TEST(Alternatives, six_sides_up_to_4) { check_alternatives(6, 4); }
 
 TEST(Alternatives, invalid_input_is_refused) {
-  auto r = qp::list_alternatives({3, 2, 2});
+  auto r = qp::rank_alternatives({3, 2, 2}, {});
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, qp::ErrorCode::kOddTotal);
 }
@@ -126,9 +126,8 @@ TEST(Alternatives, invalid_input_is_refused) {
 TEST(Alternatives, switching_only_patterns_are_listed) {
   // 3_3 (sides [4,2,2] at zero parameters) is never a default but must appear for its input.
   auto r = qp::list_alternatives({4, 2, 2});
-  ASSERT_TRUE(r.ok());
   bool has_3_3 = false;
-  for (const auto& a : *r) has_3_3 = has_3_3 || a.choice.id == 3;
+  for (const auto& a : r) has_3_3 = has_3_3 || a.choice.id == 3;
   EXPECT_TRUE(has_3_3);
 }
 
@@ -141,8 +140,7 @@ TEST(Adjust, is_optimal_against_brute_force) {
   for (auto [n, max_side] : boxes) {
     for_each_valid_input(n, max_side, [&](const std::vector<int>& l) {
       auto alts = qp::list_alternatives(l);
-      ASSERT_TRUE(alts.ok());
-      for (const auto& a : *alts) {
+      for (const auto& a : alts) {
         const qp::Pattern& p = *qp::find_pattern(n, a.choice.id);
         const auto permuted = qp::permute_sides(l, a.choice.permutation);
         std::vector<std::vector<long long>> feasible;
@@ -206,16 +204,15 @@ TEST(Transfer, keeps_the_boundary_and_moves_singularities) {
                                                 {10, 6, 3, 7}};
   for (const auto& l : inputs) {
     auto alts = qp::list_alternatives(l);
-    ASSERT_TRUE(alts.ok());
-    for (const auto& a : *alts) {
+    for (const auto& a : alts) {
       const auto c = qp::controls(l, a.choice);
       for (const auto& t : c.transfers) {
         auto next = qp::transfer(l, a.choice, t.from, t.to);
         ASSERT_TRUE(next.ok());
         EXPECT_EQ(next->variables[t.from], a.choice.variables[t.from] - 1);
         EXPECT_EQ(next->variables[t.to], a.choice.variables[t.to] + 1);
-        auto before = qp::quadrangulate(l, a.choice);
-        auto after = qp::quadrangulate(l, *next);
+        auto before = qp::testing::solve_patch(l, a.choice);
+        auto after = qp::testing::solve_patch(l, *next);
         ASSERT_TRUE(before.ok());
         ASSERT_TRUE(after.ok());
         const auto& m = after->mesh;
@@ -262,8 +259,7 @@ TEST(Controls, agree_with_adjust_and_transfer) {
   for (const auto& l :
        std::vector<std::vector<int>>{{8, 6, 4, 10}, {3, 5, 7, 9, 4, 2}, {7, 3, 4}, {5, 1}}) {
     auto alts = qp::list_alternatives(l);
-    ASSERT_TRUE(alts.ok());
-    for (const auto& a : *alts) {
+    for (const auto& a : alts) {
       const auto c = qp::controls(l, a.choice);
       const qp::Pattern& p = *qp::find_pattern(static_cast<int>(l.size()), a.choice.id);
       for (int j = 0; j < p.num_params; ++j) {
@@ -284,13 +280,13 @@ TEST(ExplicitChoice, is_checked) {
   auto def = qp::select_default(l);
   ASSERT_TRUE(def.ok());
   EXPECT_FALSE(qp::check_choice(l, *def).has_value());
-  auto q = qp::quadrangulate(l, *def);
+  auto q = qp::testing::solve_patch(l, *def);
   ASSERT_TRUE(q.ok());
   EXPECT_EQ(q->choice, *def);
 
   qp::PatternChoice bad = *def;
   bad.variables[0] += 1;  // breaks the equations
-  auto r = qp::quadrangulate(l, bad);
+  auto r = qp::testing::solve_patch(l, bad);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, qp::ErrorCode::kInfeasibleChoice);
 
@@ -312,7 +308,7 @@ TEST(ExplicitChoice, is_checked) {
   EXPECT_EQ(qp::check_choice(l, bad)->field, "pattern.permutation");
 
   // Invalid sides are reported before the choice is looked at.
-  auto odd = qp::quadrangulate({3, 5, 2, 3}, *def);
+  auto odd = qp::testing::solve_patch({3, 5, 2, 3}, *def);
   ASSERT_FALSE(odd.ok());
   EXPECT_EQ(odd.error().code, qp::ErrorCode::kOddTotal);
 }

@@ -16,10 +16,11 @@
 #include "qp/core/choose/choose_layout.h"
 #include "qp/core/decompose/decompose.h"
 #include "qp/core/explore/explore.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/quality/rank.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/topology/build_topology.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -27,15 +28,9 @@ using qp::ChordEnd;
 using qp::DecompositionLayout;
 using qp::ErrorCode;
 
-qp::Limits big_limits() {
-  qp::Limits l;
-  l.max_total = 1 << 20;
-  return l;
-}
-
 // Each part filled with the paper's default for its sides.
 const qp::PartChooser kPaperParts = [](const std::vector<int>& sides, const std::vector<int>&) {
-  return *qp::select_default(sides, big_limits());
+  return *qp::select_default(sides);
 };
 
 std::string valid(const std::vector<int>& sides, const qp::Decomposition& d) {
@@ -129,7 +124,7 @@ TEST(Layout, the_same_layout_rebuilds_the_same_mesh) {
   ASSERT_TRUE(b.ok()) << b.error().message;
   EXPECT_EQ(a->topology.faces, b->topology.faces);
   EXPECT_EQ(a->topology.num_vertices, b->topology.num_vertices);
-  auto q = qp::quadrangulate(kOctagon, qp::Layout{true, {}, a->layout});
+  auto q = qp::testing::solve_patch(kOctagon, qp::Layout{true, {}, a->layout});
   ASSERT_TRUE(q.ok()) << q.error().message;
   EXPECT_EQ(q->mesh.faces, a->topology.faces);
   EXPECT_TRUE(q->layout.decomposed);
@@ -227,7 +222,7 @@ TEST(Rank, compares_valences_then_quality_then_a_fixed_order) {
   a.min_scaled_jacobian = 0.7;
   EXPECT_TRUE(qp::rank_before(a, b));
   b.min_scaled_jacobian = 0.7 + 1e-9;  // below the quantum: the fixed order decides
-  a.order0 = 1;
+  a.order_by = 1;
   EXPECT_TRUE(qp::rank_before(b, a));
   EXPECT_FALSE(qp::rank_before(a, a));
   auto dec = key({5});
@@ -236,7 +231,7 @@ TEST(Rank, compares_valences_then_quality_then_a_fixed_order) {
 }
 
 TEST(ChordSearch, the_regular_octagon_gets_four_interior_valence_5_vertices) {
-  auto q = qp::quadrangulate(kOctagon);
+  auto q = qp::testing::solve_patch(kOctagon);
   ASSERT_TRUE(q.ok());
   ASSERT_EQ(q->singularities.size(), 4u);
   std::set<int> boundary;
@@ -271,14 +266,14 @@ TEST(ChordSearch, most_random_patches_reach_n_minus_4_valence_5_vertices) {
 }
 
 TEST(ChordSearch, an_expired_deadline_stops_the_search) {
-  qp::QuadrangulateOptions opts;
-  opts.deadline = qp::Deadline(qp::Deadline::Clock::now() - std::chrono::seconds(1));
-  auto q = qp::quadrangulate(std::vector<int>(16, 6), opts);
+  qp::PatchRequest opts;
+  opts.context.deadline = qp::Deadline(qp::Deadline::Clock::now() - std::chrono::seconds(1));
+  auto q = qp::testing::solve_patch(std::vector<int>(16, 6), opts);
   ASSERT_FALSE(q.ok());
   EXPECT_EQ(q.error().code, ErrorCode::kDeadlineExceeded);
   qp::DecomposeOptions dopts;
-  dopts.deadline = opts.deadline;
-  auto r = qp::ranked_decompositions(std::vector<int>(9, 2), {}, dopts);
+  dopts.context.deadline = opts.context.deadline;
+  auto r = qp::ranked_decompositions(std::vector<int>(9, 2), dopts);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ErrorCode::kDeadlineExceeded);
 }
@@ -350,7 +345,7 @@ TEST(LayoutAdjust, works_on_the_searchs_layouts_above_six_sides) {
   for (const auto& l :
        std::vector<std::vector<int>>{std::vector<int>{4, 5, 4, 7, 3, 8, 7},
                                      std::vector<int>{5, 3, 6, 4, 5, 7, 3, 4, 6, 5, 2}}) {
-    auto q = qp::quadrangulate(l);
+    auto q = qp::testing::solve_patch(l);
     ASSERT_TRUE(q.ok());
     ASSERT_TRUE(q->layout.decomposed);
     const auto c = qp::controls(l, q->layout.decomposition);
@@ -359,7 +354,7 @@ TEST(LayoutAdjust, works_on_the_searchs_layouts_above_six_sides) {
       if (!c.can_increase[k]) continue;
       auto next = qp::adjust(l, q->layout.decomposition, c.names[k], qp::Direction::kIncrease);
       ASSERT_TRUE(next.ok()) << c.names[k];
-      auto again = qp::quadrangulate(l, qp::Layout{true, {}, *next});
+      auto again = qp::testing::solve_patch(l, qp::Layout{true, {}, *next});
       ASSERT_TRUE(again.ok()) << again.error().message;
       ++moves;
     }

@@ -10,10 +10,11 @@
 
 #include "mesh_checks.h"
 #include "qp/core/explore/explore.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/quality/quality.h"
 #include "qp/core/topology/build_topology.h"
 #include "side_box.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -29,8 +30,8 @@ int folded_quads(const qp::QuadMesh& m) {
   return folded;
 }
 
-qp::QuadrangulateOptions triangle_options() {
-  qp::QuadrangulateOptions opts;
+qp::PatchRequest triangle_options() {
+  qp::PatchRequest opts;
   opts.odd = qp::OddMode::kTriangle;
   return opts;
 }
@@ -39,7 +40,7 @@ qp::QuadrangulateOptions triangle_options() {
 // boundary (one of its vertices is the vertex the merge kept, on the longest side); quality
 // counts it, and the merge folded nothing that the even patch it came from did not have.
 void expect_one_boundary_triangle(const std::vector<int>& sides, const qp::Quadrangulation& q,
-                                  const qp::QuadrangulateOptions& opts = triangle_options()) {
+                                  const qp::PatchRequest& opts = triangle_options()) {
   const auto& m = q.mesh;
   const std::string why = qp::testing::check_patch(sides, static_cast<int>(m.vertices.size()),
                                                    m.faces, m.corners, m.sides, q.singularities, 1);
@@ -62,11 +63,11 @@ void expect_one_boundary_triangle(const std::vector<int>& sides, const qp::Quadr
   EXPECT_EQ(q.irregular_count, static_cast<int>(q.singularities.size()));
   ASSERT_TRUE(q.quality.has_value());
   EXPECT_EQ(q.quality->triangles, 1);
-  qp::QuadrangulateOptions even_opts = opts;
+  qp::PatchRequest even_opts = opts;
   even_opts.odd = qp::OddMode::kError;
-  even_opts.boundary = *qp::extend_boundary(opts.boundary, *plan);
-  auto even = q.pattern ? qp::quadrangulate(plan->extended, q.choice, even_opts)
-                        : qp::quadrangulate(plan->extended, even_opts);
+  even_opts.context.boundary = *qp::extend_boundary(opts.context.boundary, *plan);
+  auto even = q.pattern ? qp::testing::solve_patch(plan->extended, q.choice, even_opts)
+                        : qp::testing::solve_patch(plan->extended, even_opts);
   ASSERT_TRUE(even.ok());
   EXPECT_LE(folded_quads(m), folded_quads(even->mesh)) << ::testing::PrintToString(sides);
   EXPECT_FALSE(q.extended_sides.empty());
@@ -86,7 +87,7 @@ TEST(OddLoops, plan_adds_an_edge_in_the_middle_of_the_first_longest_side) {
 }
 
 TEST(OddLoops, the_default_still_refuses_an_odd_total) {
-  auto q = qp::quadrangulate({3, 5, 2, 3});
+  auto q = qp::testing::solve_patch({3, 5, 2, 3});
   ASSERT_FALSE(q.ok());
   EXPECT_EQ(q.error().code, qp::ErrorCode::kOddTotal);
   EXPECT_NE(q.error().message.find("\"odd\": \"triangle\""), std::string::npos);
@@ -101,7 +102,7 @@ TEST(OddLoops, every_small_odd_input_gets_one_boundary_triangle) {
       long long total = 0;
       for (int l : sides) total += l;
       if (total % 2 == 0 || total < 3) continue;
-      auto q = qp::quadrangulate(sides, triangle_options());
+      auto q = qp::testing::solve_patch(sides, triangle_options());
       ASSERT_TRUE(q.ok()) << ::testing::PrintToString(sides) << " " << q.error().message;
       expect_one_boundary_triangle(sides, *q);
       ++checked;
@@ -113,15 +114,15 @@ TEST(OddLoops, every_small_odd_input_gets_one_boundary_triangle) {
 TEST(OddLoops, decompositions_above_six_sides_too) {
   for (const std::vector<int>& sides : std::vector<std::vector<int>>{
            {3, 3, 3, 3, 3, 3, 3, 2}, {1, 1, 1, 1, 1, 1, 1}, {5, 2, 7, 3, 4, 2, 6, 1, 3}}) {
-    auto q = qp::quadrangulate(sides, triangle_options());
+    auto q = qp::testing::solve_patch(sides, triangle_options());
     ASSERT_TRUE(q.ok()) << ::testing::PrintToString(sides);
     expect_one_boundary_triangle(sides, *q);
   }
 }
 
 TEST(OddLoops, an_even_total_is_untouched_by_the_option) {
-  auto plain = qp::quadrangulate({8, 6, 4, 10});
-  auto with = qp::quadrangulate({8, 6, 4, 10}, triangle_options());
+  auto plain = qp::testing::solve_patch({8, 6, 4, 10});
+  auto with = qp::testing::solve_patch({8, 6, 4, 10}, triangle_options());
   ASSERT_TRUE(plain.ok() && with.ok());
   EXPECT_EQ(plain->mesh.vertices, with->mesh.vertices);
   EXPECT_EQ(plain->mesh.faces, with->mesh.faces);
@@ -132,20 +133,20 @@ TEST(OddLoops, an_even_total_is_untouched_by_the_option) {
 TEST(OddLoops, given_points_are_kept_and_the_merged_vertex_disappears) {
   // A 13-edge loop on a circle: every asked boundary point is a boundary vertex of the answer.
   const std::vector<int> sides{3, 4, 3, 3};
-  qp::QuadrangulateOptions opts = triangle_options();
-  opts.boundary.kind = qp::BoundarySpec::Kind::kPoints;
+  qp::PatchRequest opts = triangle_options();
+  opts.context.boundary.kind = qp::BoundarySpec::Kind::kPoints;
   for (int i = 0; i < 13; ++i) {
     const double a = 2 * std::numbers::pi * i / 13;
-    opts.boundary.points.push_back({std::cos(a), std::sin(a), 0.1 * i});
+    opts.context.boundary.points.push_back({std::cos(a), std::sin(a), 0.1 * i});
   }
-  auto q = qp::quadrangulate(sides, opts);
+  auto q = qp::testing::solve_patch(sides, opts);
   ASSERT_TRUE(q.ok());
   expect_one_boundary_triangle(sides, *q, opts);
   std::vector<qp::Vec3> boundary;
   for (const auto& side : q->mesh.sides) {
     for (size_t k = 0; k + 1 < side.size(); ++k) boundary.push_back(q->mesh.vertices[side[k]]);
   }
-  EXPECT_EQ(boundary, opts.boundary.points);
+  EXPECT_EQ(boundary, opts.context.boundary.points);
 }
 
 TEST(OddLoops, an_explicit_choice_is_for_the_extended_sides) {
@@ -153,10 +154,9 @@ TEST(OddLoops, an_explicit_choice_is_for_the_extended_sides) {
   auto plan = qp::plan_odd_fill(sides);
   ASSERT_TRUE(plan.has_value());
   auto alts = qp::list_alternatives(plan->extended);
-  ASSERT_TRUE(alts.ok());
-  ASSERT_FALSE(alts->empty());
-  for (const auto& a : *alts) {
-    auto q = qp::quadrangulate(sides, a.choice, triangle_options());
+  ASSERT_FALSE(alts.empty());
+  for (const auto& a : alts) {
+    auto q = qp::testing::solve_patch(sides, a.choice, triangle_options());
     ASSERT_TRUE(q.ok()) << q.error().message;
     expect_one_boundary_triangle(sides, *q);
     EXPECT_EQ(q->choice, a.choice);
@@ -164,9 +164,9 @@ TEST(OddLoops, an_explicit_choice_is_for_the_extended_sides) {
 }
 
 TEST(OddLoops, topology_only_answers_merge_too) {
-  qp::QuadrangulateOptions opts = triangle_options();
+  qp::PatchRequest opts = triangle_options();
   opts.positions = false;
-  auto q = qp::quadrangulate({7, 5, 6, 3}, opts);
+  auto q = qp::testing::solve_patch({7, 5, 6, 3}, opts);
   ASSERT_TRUE(q.ok());
   const auto& m = q->mesh;
   EXPECT_EQ(qp::testing::check_patch({7, 5, 6, 3}, static_cast<int>(m.vertices.size()), m.faces,
@@ -176,7 +176,7 @@ TEST(OddLoops, topology_only_answers_merge_too) {
 }
 
 TEST(OddLoops, canonical_keys_tell_a_triangle_from_a_quad) {
-  auto q = qp::quadrangulate({3, 5, 2, 3}, triangle_options());
+  auto q = qp::testing::solve_patch({3, 5, 2, 3}, triangle_options());
   ASSERT_TRUE(q.ok());
   const auto& m = q->mesh;
   const auto key =

@@ -16,10 +16,11 @@
 #include "geometry/laplacian_solver.h"
 #include "qp/core/catalogue/catalogue.h"
 #include "qp/core/decompose/decompose.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/quality/quality.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/topology/build_topology.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -27,10 +28,10 @@ using qp::Geometry;
 using qp::testing::Shape;
 
 qp::Result<qp::Quadrangulation> fill(const Shape& s, Geometry g) {
-  qp::QuadrangulateOptions opts;
-  opts.geometry = g;
-  opts.boundary = s.boundary;
-  return qp::quadrangulate(s.sides, opts);
+  qp::PatchRequest opts;
+  opts.context.geometry = g;
+  opts.context.boundary = s.boundary;
+  return qp::testing::solve_patch(s.sides, opts);
 }
 
 qp::Result<qp::Quadrangulation> fill(const std::vector<int>& sides, Geometry g) {
@@ -87,16 +88,17 @@ std::vector<qp::Vec3> boundary_loop(const qp::QuadMesh& m) {
   return out;
 }
 
-// Above six sides the decomposition of bcda3d7's search (DecomposeOptions::legacy), so that the
-// fingerprints below test the positions and not the layout the ranking picks today.
-qp::Decomposition legacy_decomposition(const std::vector<int>& sides) {
+// Above six sides the first decomposition of the chain search alone
+// (DecomposeOptions::chain_search_only), so that the fingerprints below test the positions and
+// not the layout the ranking picks.
+qp::Decomposition chain_decomposition(const std::vector<int>& sides) {
   qp::DecomposeOptions o;
-  o.legacy = true;
+  o.chain_search_only = true;
   return qp::decomposition_candidates(sides, o).front();
 }
 
 qp::Topology topology_of(const std::vector<int>& sides) {
-  if (sides.size() > 6) return legacy_decomposition(sides).topology;
+  if (sides.size() > 6) return chain_decomposition(sides).topology;
   auto c = qp::select_default(sides);
   return qp::build_topology(*qp::find_pattern(static_cast<int>(sides.size()), c->id), c->variables,
                             c->permutation);
@@ -105,8 +107,8 @@ qp::Topology topology_of(const std::vector<int>& sides) {
 // ---- the paper's geometry -----------------------------------------------------------------
 
 TEST(LaplacianGeometry, is_the_paper_bit_for_bit) {
-  // Fingerprints of the positions of commit bcda3d7 (before the default geometry existed) on
-  // this platform (x86-64, SSE2; another compiler's floating-point contraction may differ).
+  // Fingerprints of the paper's positions (uniform Laplacian on the regular N-gon) on this
+  // platform (x86-64, SSE2; another compiler's floating-point contraction may differ).
   struct Case {
     std::vector<int> sides;
     std::vector<qp::Vec3> corners;
@@ -133,11 +135,12 @@ TEST(LaplacianGeometry, is_the_paper_bit_for_bit) {
       s.boundary.kind = qp::BoundarySpec::Kind::kCorners;
       s.boundary.points = c.corners;
     }
-    qp::QuadrangulateOptions opts;
-    opts.geometry = Geometry::kLaplacian;
-    opts.boundary = s.boundary;
-    auto q = c.sides.size() > 6 ? qp::realise(c.sides, legacy_decomposition(c.sides), opts)
-                                : qp::quadrangulate(c.sides, opts);
+    qp::PatchRequest opts;
+    opts.context.geometry = Geometry::kLaplacian;
+    opts.context.boundary = s.boundary;
+    auto q = c.sides.size() > 6
+                 ? qp::fill_patch(c.sides, chain_decomposition(c.sides), {.context = opts.context})
+                 : qp::testing::solve_patch(c.sides, opts);
     ASSERT_TRUE(q.ok());
     EXPECT_EQ(fingerprint(q->mesh.vertices), c.fnv) << ::testing::PrintToString(c.sides);
     // The same through the positions stage's own entry points.
@@ -334,7 +337,7 @@ TEST(DefaultBoundary, is_the_regular_polygon_otherwise_and_in_the_paper_geometry
   EXPECT_EQ(*qp::boundary_positions({9, 3}, {}, Geometry::kSmooth),
             *qp::boundary_positions({9, 3}, {}, Geometry::kLaplacian));
   // The default geometry is the default everywhere, decompositions included.
-  auto d = qp::quadrangulate({5, 3, 6, 4, 2, 7, 1});
+  auto d = qp::testing::solve_patch({5, 3, 6, 4, 2, 7, 1});
   ASSERT_TRUE(d.ok());
   EXPECT_EQ(boundary_loop(d->mesh),
             *qp::boundary_positions({5, 3, 6, 4, 2, 7, 1}, {}, Geometry::kSmooth));
@@ -389,9 +392,9 @@ TEST(SmoothPositions, issue_shapes_are_fold_free_where_the_topology_admits_it) {
   const Shape& c = shapes[2];
   auto b = qp::boundary_positions(c.sides, c.boundary, Geometry::kSmooth);
   qp::DecomposeOptions by_valences;  // no positions measured: the valence ranking alone
-  by_valences.boundary = c.boundary;
+  by_valences.context.boundary = c.boundary;
   by_valences.measured = 0;
-  auto ranked = qp::ranked_decompositions(c.sides, {}, by_valences);
+  auto ranked = qp::ranked_decompositions(c.sides, by_valences);
   ASSERT_TRUE(ranked.ok());
   EXPECT_TRUE(qp::testing::chord_leaves_polygon(ranked->front().decomposition.topology, *b));
   auto q = fill(c, Geometry::kSmooth);
@@ -513,13 +516,13 @@ TEST(SmoothPositions, are_deterministic_for_any_thread_count) {
            {60, 40, 80, 20}, {120, 40, 41, 119}, {68, 44, 83, 68, 112, 117}, {1, 10, 3}})
     shapes.push_back(Shape{"", l, {}});
   for (const auto& s : shapes) {
-    qp::QuadrangulateOptions one, two;
-    one.boundary = two.boundary = s.boundary;
-    one.position_threads = 1;
-    two.position_threads = 2;
-    auto a = qp::quadrangulate(s.sides, one);
-    auto b = qp::quadrangulate(s.sides, two);
-    auto c = qp::quadrangulate(s.sides, two);
+    qp::PatchRequest one, two;
+    one.context.boundary = two.context.boundary = s.boundary;
+    one.context.threads = 1;
+    two.context.threads = 2;
+    auto a = qp::testing::solve_patch(s.sides, one);
+    auto b = qp::testing::solve_patch(s.sides, two);
+    auto c = qp::testing::solve_patch(s.sides, two);
     ASSERT_TRUE(a.ok() && b.ok() && c.ok());
     EXPECT_EQ(fingerprint(a->mesh.vertices), fingerprint(b->mesh.vertices)) << s.name;
     EXPECT_EQ(fingerprint(b->mesh.vertices), fingerprint(c->mesh.vertices)) << s.name;
@@ -539,19 +542,23 @@ TEST(SmoothPositions, are_deterministic_for_any_thread_count) {
 }
 
 TEST(SmoothPositions, a_passed_deadline_stops_the_optimiser) {
-  qp::QuadrangulateOptions opts;
-  opts.boundary = qp::testing::issue_shapes()[0].boundary;  // the arrow needs untangling
-  opts.deadline = qp::Deadline(qp::Deadline::Clock::now() - std::chrono::seconds(1));
-  auto q = qp::quadrangulate({4, 4, 4, 4, 4}, opts);
+  const qp::BoundarySpec arrow = qp::testing::issue_shapes()[0].boundary;  // needs untangling
+  const std::vector<int> sides = {4, 4, 4, 4, 4};
+  qp::PositionOptions late;
+  late.context.deadline = qp::Deadline(qp::Deadline::Clock::now() - std::chrono::seconds(1));
+  auto q = qp::place_vertices(topology_of(sides), *qp::boundary_positions(sides, arrow), late);
   ASSERT_FALSE(q.ok());
   EXPECT_EQ(q.error().code, qp::ErrorCode::kDeadlineExceeded);
   EXPECT_NE(q.error().message.find("positions"), std::string::npos);
   // The paper's geometry has no optimiser to stop; a patch that needs no work neither.
-  opts.geometry = Geometry::kLaplacian;
-  EXPECT_TRUE(qp::quadrangulate({4, 4, 4, 4, 4}, opts).ok());
-  qp::QuadrangulateOptions easy;
-  easy.deadline = opts.deadline;
-  EXPECT_TRUE(qp::quadrangulate({4, 4, 4, 4}, easy).ok());
+  late.context.geometry = Geometry::kLaplacian;
+  EXPECT_TRUE(
+      qp::place_vertices(topology_of(sides), *qp::boundary_positions(sides, arrow), late).ok());
+  late.context.geometry = Geometry::kSmooth;
+  const std::vector<int> square = {4, 4, 4, 4};
+  EXPECT_TRUE(qp::place_vertices(topology_of(square),
+                                 *qp::boundary_positions(square, {}, Geometry::kSmooth), late)
+                  .ok());
 }
 
 TEST(SmoothPositions, keep_the_boundary_and_flat_or_constant_heights_exactly) {
@@ -590,9 +597,9 @@ TEST(SmoothPositions, a_paper_layout_that_folds_on_the_boundary_gives_way_to_a_f
     // What the paper's selection gives, with the default positions on it.
     auto choice = qp::select_default(s.sides);
     ASSERT_TRUE(choice.ok());
-    qp::QuadrangulateOptions opts;
-    opts.boundary = s.boundary;
-    auto paper_layout = qp::realise(s.sides, *choice, opts);
+    qp::PatchRequest opts;
+    opts.context.boundary = s.boundary;
+    auto paper_layout = qp::fill_patch(s.sides, *choice, {.context = opts.context});
     ASSERT_TRUE(paper_layout.ok());
     if (paper_layout->quality->inverted_quads == 0) {
       // No fold: the paper's layout is kept.

@@ -1,4 +1,4 @@
-// Preferences for N <= 6 (QuadrangulateOptions::prefer) and the ranked alternatives: the
+// Preferences for N <= 6 (PatchRequest::prefer) and the ranked alternatives: the
 // paper's default stays bit-identical, fewest_singularities never ranks below it, quality
 // keeps singularities off straight sides where a layout with as few irregular vertices can.
 #include <gtest/gtest.h>
@@ -7,16 +7,17 @@
 #include "qp/core/catalogue/catalogue.h"
 #include "qp/core/choose/choose_layout.h"
 #include "qp/core/explore/explore.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/quality/rank.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/topology/build_topology.h"
 #include "side_box.h"
+#include "solve_patch.h"
 
 namespace {
 
-qp::QuadrangulateOptions with(qp::Prefer p) {
-  qp::QuadrangulateOptions o;
+qp::PatchRequest with(qp::Prefer p) {
+  qp::PatchRequest o;
   o.prefer = p;
   return o;
 }
@@ -41,8 +42,8 @@ void for_box(int n, int max_side, F f) {
 TEST(Prefer, paper_is_the_default_selection_bit_for_bit) {
   for (int n = 2; n <= 6; ++n) {
     for_box(n, n <= 4 ? 5 : 3, [&](const std::vector<int>& l) {
-      auto plain = qp::quadrangulate(l);
-      auto paper = qp::quadrangulate(l, with(qp::Prefer::kPaper));
+      auto plain = qp::testing::solve_patch(l);
+      auto paper = qp::testing::solve_patch(l, with(qp::Prefer::kPaper));
       ASSERT_TRUE(plain.ok() && paper.ok());
       EXPECT_EQ(paper->choice, *qp::select_default(l));
       EXPECT_EQ(paper->mesh.faces, plain->mesh.faces);
@@ -56,8 +57,8 @@ TEST(Prefer, fewest_singularities_never_ranks_below_the_paper) {
   int better = 0;
   for (int n = 3; n <= 6; ++n) {
     for_box(n, n <= 4 ? 5 : 3, [&](const std::vector<int>& l) {
-      auto paper = qp::quadrangulate(l);
-      auto fewest = qp::quadrangulate(l, with(qp::Prefer::kFewestSingularities));
+      auto paper = qp::testing::solve_patch(l);
+      auto fewest = qp::testing::solve_patch(l, with(qp::Prefer::kFewestSingularities));
       ASSERT_TRUE(paper.ok() && fewest.ok()) << ::testing::PrintToString(l);
       const auto& m = fewest->mesh;
       EXPECT_EQ(qp::testing::check_patch(l, static_cast<int>(m.vertices.size()), m.faces, m.corners,
@@ -70,7 +71,7 @@ TEST(Prefer, fewest_singularities_never_ranks_below_the_paper) {
   }
   EXPECT_GT(better, 0);
   // The example: 5_2 has five irregular vertices; a layout with three exists.
-  auto q = qp::quadrangulate({2, 4, 10, 2, 4}, with(qp::Prefer::kFewestSingularities));
+  auto q = qp::testing::solve_patch({2, 4, 10, 2, 4}, with(qp::Prefer::kFewestSingularities));
   ASSERT_TRUE(q.ok());
   EXPECT_LE(q->singularities.size(), 3u);
 }
@@ -86,7 +87,7 @@ TEST(Prefer, alternatives_are_ranked_best_first_and_every_layout_rebuilds) {
       EXPECT_FALSE(qp::rank_before((*ranked)[i].rank, (*ranked)[i - 1].rank));
     }
     for (const auto& r : *ranked) {
-      auto q = qp::quadrangulate(l, r.layout);
+      auto q = qp::testing::solve_patch(l, r.layout);
       ASSERT_TRUE(q.ok()) << q.error().message;
       EXPECT_EQ(q->layout, r.layout);
       EXPECT_EQ(static_cast<int>(q->mesh.faces.size()), r.face_count);
@@ -116,14 +117,14 @@ TEST(Prefer, quality_keeps_the_fewest_irregular_vertices_and_avoids_straight_cor
   int paper_straight = 0, quality_straight = 0;
   for (int n = 3; n <= 6; ++n) {
     for_box(n, n <= 4 ? 6 : 3, [&](const std::vector<int>& l) {
-      auto paper = qp::quadrangulate(l);
-      auto best = qp::quadrangulate(l, with(qp::Prefer::kQuality));
+      auto paper = qp::testing::solve_patch(l);
+      auto best = qp::testing::solve_patch(l, with(qp::Prefer::kQuality));
       ASSERT_TRUE(paper.ok() && best.ok()) << ::testing::PrintToString(l);
       ASSERT_FALSE(best->layout.decomposed);
       EXPECT_EQ(qp::check_choice(l, best->choice), std::nullopt);
       auto alts = qp::list_alternatives(l);
       int fewest = 1 << 20;
-      for (const auto& a : *alts) fewest = std::min(fewest, a.irregular_count);
+      for (const auto& a : alts) fewest = std::min(fewest, a.irregular_count);
       EXPECT_EQ(best->irregular_count, fewest) << ::testing::PrintToString(l);
       // A paper default with as few irregular vertices and no straight corner is a
       // candidate, so quality never has one then.
@@ -141,10 +142,10 @@ TEST(Prefer, quality_keeps_the_fewest_irregular_vertices_and_avoids_straight_cor
 
 TEST(Prefer, above_six_sides_every_preference_takes_the_ranked_decomposition) {
   const std::vector<int> l = {4, 5, 4, 7, 3, 8, 7};
-  auto a = qp::quadrangulate(l);
+  auto a = qp::testing::solve_patch(l);
   ASSERT_TRUE(a.ok());
   for (auto p : {qp::Prefer::kFewestSingularities, qp::Prefer::kQuality}) {
-    auto b = qp::quadrangulate(l, with(p));
+    auto b = qp::testing::solve_patch(l, with(p));
     ASSERT_TRUE(b.ok());
     EXPECT_EQ(a->layout, b->layout);
   }

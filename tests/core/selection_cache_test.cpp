@@ -10,8 +10,9 @@
 #include <thread>
 #include <vector>
 
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/select/select_pattern.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -54,7 +55,7 @@ TEST(SelectionCache, capacity_zero_turns_it_off) {
   EXPECT_EQ(s.size, 0u);
   EXPECT_EQ(s.hits + s.misses, 0u);
   // Selection through a disabled cache still answers, and stores nothing.
-  auto with = qp::select_default({8, 6, 4, 10}, {}, &cache);
+  auto with = qp::select_default({8, 6, 4, 10}, &cache);
   auto without = qp::select_default({8, 6, 4, 10});
   ASSERT_TRUE(with.ok());
   EXPECT_EQ(*with, *without);
@@ -75,7 +76,10 @@ TEST(SelectionCache, shrinking_evicts_and_zero_empties) {
 
 TEST(SelectionCache, invalid_sides_are_neither_looked_up_nor_stored) {
   qp::SelectionCache cache(4);
-  EXPECT_FALSE(qp::select_default({1, 2, 2}, {}, &cache).ok());
+  qp::PatchRequest request;
+  request.sides = {1, 2, 2};
+  request.context.selection_cache = &cache;
+  EXPECT_FALSE(qp::solve(request).ok());
   EXPECT_EQ(cache.stats().hits + cache.stats().misses, 0u);
   EXPECT_EQ(cache.stats().size, 0u);
 }
@@ -101,13 +105,13 @@ TEST(SelectionCache, many_threads_sharing_a_small_cache_get_the_uncached_answers
   for (int t = 0; t < kThreads; ++t) {
     pool.emplace_back([&, t] {
       std::mt19937 local(100 + t);
-      qp::QuadrangulateOptions opts;
+      qp::PatchRequest opts;
       opts.positions = false;
-      opts.selection_cache = &cache;
+      opts.context.selection_cache = &cache;
       for (int c = 0; c < kCalls; ++c) {
         // Skewed towards a few inputs so that hits happen as well as evictions.
         const size_t i = (c % 3 == 0) ? local() % inputs.size() : local() % 8;
-        auto q = qp::quadrangulate(inputs[i], opts);
+        auto q = qp::testing::solve_patch(inputs[i], opts);
         if (!q.ok() || q->choice != expected[i]) ++mismatches;
       }
     });

@@ -9,9 +9,10 @@
 
 #include "mesh_checks.h"
 #include "qp/core/catalogue/catalogue.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/select/select_pattern.h"
 #include "side_box.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -58,9 +59,9 @@ void sweep(int n, int max_side) {
   for_each_input(n, max_side, [&](const std::vector<int>& l) {
     long long total = 0;
     for (int x : l) total += x;
-    qp::QuadrangulateOptions opts;
+    qp::PatchRequest opts;
     opts.positions = total <= 40;
-    auto q = qp::quadrangulate(l, opts);
+    auto q = qp::testing::solve_patch(l, opts);
     if (total % 2 != 0) {
       ++invalid;
       ASSERT_FALSE(q.ok());
@@ -112,8 +113,8 @@ TEST(ExhaustiveSweep, six_sides_up_to_6) { sweep(6, 6); }
 
 TEST(InputValidation, invalid_inputs_get_their_codes) {
   auto code = [](std::vector<int> l, qp::Limits lim = {}) {
-    auto r = qp::select_default(l, lim);
-    return r.ok() ? std::string("ok") : std::to_string(static_cast<int>(r.error().code));
+    auto err = qp::validate_sides(l, lim);
+    return !err ? std::string("ok") : std::to_string(static_cast<int>(err->code));
   };
   auto c = [](qp::ErrorCode e) { return std::to_string(static_cast<int>(e)); };
   EXPECT_EQ(code({1, 1}), c(qp::ErrorCode::kTooFewEdges));

@@ -169,4 +169,16 @@ std::vector<int> default_selection_order(int num_sides) {
   return ids;
 }
 
+int permuted_side(int i, int permutation, int n) {
+  if (permutation < n) return (i + permutation) % n;
+  return n - 1 - ((i + permutation - n) % n);
+}
+
+std::vector<int> permute_sides(const std::vector<int>& sides, int permutation) {
+  const int n = static_cast<int>(sides.size());
+  std::vector<int> out(n);
+  for (int i = 0; i < n; ++i) out[i] = sides[permuted_side(i, permutation, n)];
+  return out;
+}
+
 }  // namespace qp

@@ -1,4 +1,4 @@
-// Choosing a layout: ranked alternatives and the preferences of QuadrangulateOptions::prefer.
+// Choosing among layouts: the ranked alternatives and the quality search (choose_layout.h).
 #include "qp/core/choose/choose_layout.h"
 
 #include <algorithm>
@@ -121,39 +121,24 @@ RankKey pattern_rank_key(int num_sides, const PatternChoice& choice) {
     k.valence_excess += std::abs(v - 4);
   }
   k.irregular = static_cast<int>(pattern_valences(*p).size());
-  k.order0 = choice.id;
-  k.order1 = choice.permutation;
+  k.order_by = choice.id;
+  k.then_by = choice.permutation;
   return k;
-}
-
-RankOptions rank_options(const QuadrangulateOptions& options) {
-  RankOptions ro;
-  ro.limits = options.limits;
-  ro.boundary = options.boundary;
-  ro.geometry = options.geometry;
-  ro.deadline = options.deadline;
-  ro.position_threads = 1;
-  return ro;
 }
 
 Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
                                                  const RankOptions& options) {
-  if (auto err = validate_sides(sides, options.limits)) return *err;
+  const Context& context = options.context;
   const int n = static_cast<int>(sides.size());
   std::vector<RankedLayout> out;
   DecomposeOptions dopts;
-  dopts.boundary = options.boundary;
-  // Above six sides the decompositions are ranked (and measured) exactly as quadrangulate
-  // ranks them; below, they are measured with the patterns.
+  dopts.context = context;
+  // Above six sides the decompositions are ranked (and measured) by ranked_decompositions;
+  // below, they are measured with the patterns.
   const bool above = patterns_for(n).empty();
   dopts.measured = above ? options.measured : 0;
-  dopts.position_threads = options.position_threads;
-  dopts.geometry = options.geometry;
-  dopts.deadline = options.deadline;
-  if (!patterns_for(n).empty()) {
-    auto alts = list_alternatives(sides, options.limits);
-    if (!alts) return alts.error();
-    for (const auto& a : *alts) {
+  if (!above) {
+    for (const auto& a : list_alternatives(sides)) {
       RankedLayout r;
       r.layout.pattern = a.choice;
       r.rank = pattern_rank_key(n, a.choice);
@@ -164,7 +149,7 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
     }
   }
   if (n >= 3) {
-    auto decs = ranked_decompositions(sides, options.limits, dopts);
+    auto decs = ranked_decompositions(sides, dopts);
     if (!decs) return decs.error();
     std::optional<RankKey> best_pattern;
     for (const auto& r : out) {
@@ -194,7 +179,8 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
   std::stable_sort(out.begin(), out.end(), by_rank);
   long long budget = 60000;  // quads: positions of large patches cost time (as decompose.cpp)
   // Positions on the requested boundary; none are measured when it does not fit the sides.
-  const auto boundary = boundary_positions(sides, options.boundary, options.geometry);
+  const auto boundary = boundary_positions(sides, context.boundary, context.geometry);
+  const PositionOptions positions{context};
   // Places positions for entry k (if the budget allows); false when it cannot be measured.
   auto measure_entry = [&](size_t k) {
     budget -= out[k].face_count;
@@ -205,8 +191,7 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
         out[k].decomposition
             ? out[k].decomposition->topology
             : (built = build_topology(*find_pattern(n, c.id), c.variables, c.permutation));
-    auto q = measure_layout(topology, *boundary, options.geometry, options.position_threads,
-                            options.deadline);
+    auto q = measure_layout(topology, *boundary, positions);
     if (!q) return false;
     out[k].quality = *q;
     out[k].rank.min_scaled_jacobian = q->min_scaled_jacobian;
@@ -215,35 +200,32 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
   };
   for (size_t k = 0; k < out.size() && static_cast<int>(k) < options.measured; ++k) {
     if (!same_valences(out[k].rank, out[0].rank)) break;
-    if (options.deadline.expired()) return deadline_error("ranking the alternatives");
+    if (context.deadline.expired()) return deadline_error("ranking the alternatives");
     const bool measured = measure_entry(k);
-    if (options.deadline.expired()) return deadline_error("ranking the alternatives");
+    if (context.deadline.expired()) return deadline_error("ranking the alternatives");
     if (!measured) break;
   }
   std::stable_sort(out.begin(), out.end(), by_rank);
   move_first_fold_free_to_front(out, measure_entry);
-  if (options.deadline.expired()) return deadline_error("ranking the alternatives");
+  if (context.deadline.expired()) return deadline_error("ranking the alternatives");
   return out;
 }
 
-Result<PatternChoice> quality_layout(const std::vector<int>& sides,
-                                     const QuadrangulateOptions& options) {
-  if (auto err = validate_sides(sides, options.limits)) return *err;
+Result<PatternChoice> quality_layout(const std::vector<int>& sides, const Context& context) {
   const int n = static_cast<int>(sides.size());
-  auto alts = list_alternatives(sides, options.limits);
-  if (!alts) return alts.error();
-  if (alts->empty()) {
+  const auto alts = list_alternatives(sides);
+  if (alts.empty()) {
     return make_error(ErrorCode::kNoPattern, "no catalogue pattern fits these sides", "sides");
   }
-  int fewest = alts->front().irregular_count;
-  for (const auto& a : *alts) fewest = std::min(fewest, a.irregular_count);
+  int fewest = alts.front().irregular_count;
+  for (const auto& a : alts) fewest = std::min(fewest, a.irregular_count);
   std::vector<PatternChoice> candidates;
   auto add = [&](const PatternChoice& c) {
     if (std::find(candidates.begin(), candidates.end(), c) == candidates.end()) {
       candidates.push_back(c);
     }
   };
-  for (const auto& a : *alts) {
+  for (const auto& a : alts) {
     if (a.irregular_count == fewest) add(a.choice);
   }
   for (const Pattern* p : patterns_for(n)) {
@@ -264,7 +246,7 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides,
     }
     std::vector<std::vector<int>> seen;
     for (int r = 0; r < 2 * n; ++r) {
-      if (options.deadline.expired()) return deadline_error("the quality search");
+      if (context.deadline.expired()) return deadline_error("the quality search");
       auto permuted = permute_sides(sides, r);
       if (std::find(seen.begin(), seen.end(), permuted) != seen.end()) continue;
       seen.push_back(permuted);
@@ -295,15 +277,15 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides,
   int best_index = -1;
   // Positions on the requested boundary; on the default one when that does not fit these sides
   // (an odd loop's extended sides).
-  auto boundary = boundary_positions(sides, options.boundary, options.geometry);
-  if (!boundary) boundary = boundary_positions(sides, BoundarySpec{}, options.geometry);
+  auto boundary = boundary_positions(sides, context.boundary, context.geometry);
+  if (!boundary) boundary = boundary_positions(sides, BoundarySpec{}, context.geometry);
   if (!boundary) return boundary.error();
+  const PositionOptions positions{context};
   for (size_t k = 0; k < candidates.size(); ++k) {
-    if (options.deadline.expired()) return deadline_error("the quality search");
+    if (context.deadline.expired()) return deadline_error("the quality search");
     const auto& c = candidates[k];
     const Topology t = build_topology(*find_pattern(n, c.id), c.variables, c.permutation);
-    auto q =
-        measure_layout(t, *boundary, options.geometry, options.position_threads, options.deadline);
+    auto q = measure_layout(t, *boundary, positions);
     if (!q) return q.error();
     Scored s{q->inverted_quads > 0 ? 1 : 0,
              straight_corners(t) > 0 ? 1 : 0,
@@ -320,30 +302,6 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides,
     }
   }
   return candidates[best_index];
-}
-
-Result<Layout> preferred_layout(const std::vector<int>& sides,
-                                const QuadrangulateOptions& options) {
-  const int n = static_cast<int>(sides.size());
-  Layout layout;
-  if (!patterns_for(n).empty() && options.prefer == Prefer::kPaper) {
-    auto c = select_default(sides, options.limits, options.selection_cache);
-    if (!c) return c.error();
-    layout.pattern = *c;
-    return layout;
-  }
-  if (!patterns_for(n).empty() && options.prefer == Prefer::kQuality) {
-    auto c = quality_layout(sides, options);
-    if (!c) return c.error();
-    layout.pattern = *c;
-    return layout;
-  }
-  auto ranked = ranked_layouts(sides, rank_options(options));
-  if (!ranked) return ranked.error();
-  if (ranked->empty()) {
-    return make_error(ErrorCode::kNoPattern, "no layout found for these sides", "sides");
-  }
-  return std::move(ranked->front().layout);
 }
 
 }  // namespace qp

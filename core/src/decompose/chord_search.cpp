@@ -755,9 +755,7 @@ std::optional<Solved> solve_template(const Template& t, const std::vector<int>& 
 
 // Any choice for the sides (the paper's default, or a lower-count pattern that fits).
 PatternChoice fallback_choice(const std::vector<int>& sides) {
-  Limits limits;
-  limits.max_total = std::numeric_limits<long long>::max();
-  auto def = select_default(sides, limits);
+  auto def = select_default(sides);
   if (!def) throw std::logic_error("no catalogue pattern for a part: " + def.error().message);
   return *def;
 }

@@ -24,7 +24,6 @@
 #include "decompose/chord_search.h"
 #include "decompose/distinct_meshes.h"
 #include "qp/core/catalogue/catalogue.h"
-#include "qp/core/explore/explore.h"
 #include "qp/core/geometry/place_vertices.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/topology/build_topology.h"
@@ -48,9 +47,7 @@ std::vector<const Pattern*> by_irregular_count(int n) {
 // The paper's default for the region, replaced by a pattern with fewer irregular vertices
 // when one fits the equations (its recipe relaxed to A.v = b if needed).
 PatternChoice choose_sub_pattern(const std::vector<int>& sides) {
-  Limits limits;
-  limits.max_total = std::numeric_limits<long long>::max();
-  auto def = select_default(sides, limits);
+  auto def = select_default(sides);
   if (!def) throw std::logic_error("no catalogue pattern for a sub-patch: " + def.error().message);
   const int n = static_cast<int>(sides.size());
   const int def_count = find_pattern(n, def->id)->irregular_count();
@@ -585,9 +582,8 @@ bool index_optimal(const RankKey& k, int n) {
 }  // namespace
 
 Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector<int>& sides,
-                                                               const Limits& limits,
                                                                const DecomposeOptions& options) {
-  if (auto err = validate_sides(sides, limits)) return *err;
+  const Context& context = options.context;
   const int n = static_cast<int>(sides.size());
   std::vector<RankedDecomposition> out;
   if (n < 3) return out;
@@ -595,23 +591,23 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
     RankedDecomposition r;
     r.rank = rank_key(d.topology.singularities);
     r.rank.decomposed = true;
-    r.rank.order0 = static_cast<int>(d.topology.faces.size());
-    r.rank.order1 = static_cast<int>(out.size());
+    r.rank.order_by = static_cast<int>(d.topology.faces.size());
+    r.rank.then_by = static_cast<int>(out.size());
     r.decomposition = std::move(d);
     out.push_back(std::move(r));
   };
   bool expired = false;
-  if (options.legacy) {
-    for (auto& d : chain_candidates(sides, options.candidates, options.deadline, expired)) {
+  if (options.chain_search_only) {
+    for (auto& d : chain_candidates(sides, options.candidates, context.deadline, expired)) {
       add(std::move(d));
     }
     if (expired) return deadline_error("decomposition search");
-    return out;  // the previous order, unchanged
+    return out;  // in the chain search's own order
   }
   if (n >= 5) {
     detail::ChordSearchOptions search;
-    search.deadline = options.deadline;
-    auto found = detail::chord_search(sides, limits, search);
+    search.deadline = context.deadline;
+    auto found = detail::chord_search(sides, context.limits, search);
     if (!found) return found.error();
     for (auto& d : *found) add(std::move(d));
   }
@@ -619,14 +615,14 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
   for (const auto& r : out) optimal = optimal || index_optimal(r.rank, n);
   if (!optimal) {
     // Nothing reached N - 4 vertices of valence 5: the chains with corner chords may win.
-    for (auto& d : chain_candidates(sides, options.candidates, options.deadline, expired)) {
+    for (auto& d : chain_candidates(sides, options.candidates, context.deadline, expired)) {
       add(std::move(d));
     }
     if (expired) return deadline_error("decomposition search");
   } else if (n >= 7) {
     add(plain_decomposition(sides));
   }
-  if (options.deadline.expired()) return deadline_error("decomposition search");
+  if (context.deadline.expired()) return deadline_error("decomposition search");
   // Distinct meshes only (the searches may meet).
   {
     std::vector<RankedDecomposition> distinct;
@@ -648,27 +644,28 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
   // Quality breaks ties among the few best (positions cost time): the first found of those
   // tied with the best, since the search found them in the order of its geometric score.
   if (!out.empty() && options.measured > 0) {
-    auto boundary = boundary_positions(sides, options.boundary, options.geometry);
+    auto boundary = boundary_positions(sides, context.boundary, context.geometry);
+    const PositionOptions positions{context};
     if (boundary) {
       std::vector<size_t> tied;
       for (size_t k = 0; k < out.size() && same_valences(out[k].rank, out[0].rank); ++k) {
         tied.push_back(k);
       }
-      std::stable_sort(tied.begin(), tied.end(),
-                       [&](size_t a, size_t b) { return out[a].rank.order1 < out[b].rank.order1; });
+      std::stable_sort(tied.begin(), tied.end(), [&](size_t a, size_t b) {
+        return out[a].rank.then_by < out[b].rank.then_by;
+      });
       if (tied.size() > static_cast<size_t>(options.measured)) tied.resize(options.measured);
       long long budget = kMeasuredQuads;
       std::optional<Error> failed;
       // Measures entry k while the budget lasts (large patches: the fixed order decides).
       auto measure = [&](size_t k) {
-        if (options.deadline.expired()) {
+        if (context.deadline.expired()) {
           failed = deadline_error("decomposition search");
           return false;
         }
         budget -= static_cast<long long>(out[k].decomposition.topology.faces.size());
         if (budget < 0) return false;
-        auto q = measure_layout(out[k].decomposition.topology, *boundary, options.geometry,
-                                options.position_threads, options.deadline);
+        auto q = measure_layout(out[k].decomposition.topology, *boundary, positions);
         if (!q) {
           failed = q.error();
           return false;
@@ -693,22 +690,20 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
 std::vector<Decomposition> decomposition_candidates(const std::vector<int>& sides,
                                                     const DecomposeOptions& options) {
   std::vector<Decomposition> out;
-  Limits limits;
-  limits.max_total = std::numeric_limits<int>::max() / 16;
-  auto ranked = ranked_decompositions(sides, limits, options);
+  DecomposeOptions unlimited = options;
+  unlimited.context.limits.max_total = std::numeric_limits<int>::max() / 16;
+  auto ranked = ranked_decompositions(sides, unlimited);
   if (!ranked) return out;
   for (auto& r : *ranked) out.push_back(std::move(r.decomposition));
   return out;
 }
 
-Result<Decomposition> decompose(const std::vector<int>& sides, const Limits& limits,
-                                const DecomposeOptions& options) {
-  if (auto err = validate_sides(sides, limits)) return *err;
+Result<Decomposition> decompose(const std::vector<int>& sides, const DecomposeOptions& options) {
   if (sides.size() < 3) {
     return make_error(ErrorCode::kUnsupportedSides, "a decomposition needs at least 3 sides",
                       "sides");
   }
-  auto all = ranked_decompositions(sides, limits, options);
+  auto all = ranked_decompositions(sides, options);
   if (!all) return all.error();
   if (all->empty()) {
     return make_error(ErrorCode::kNoPattern, "no decomposition found for these sides", "sides");

@@ -1,13 +1,13 @@
 #pragma once
 // Internal: tells whether a mesh was seen before. Identical meshes share (vertex count, face
-// count, sorted valences); canonical keys (explore.h), the costly part on large meshes, are
+// count, sorted valences); canonical keys (build_topology.h), the costly part on large meshes, are
 // only computed among meshes that share that signature.
 
 #include <algorithm>
 #include <map>
 #include <vector>
 
-#include "qp/core/explore/explore.h"
+#include "qp/core/topology/build_topology.h"
 #include "qp/core/types.h"
 
 namespace qp::detail {

@@ -727,8 +727,9 @@ std::vector<Vec3> place_vertices(const Topology& topology, const std::vector<Vec
 Result<std::vector<Vec3>> place_vertices(const Topology& topology,
                                          const std::vector<Vec3>& boundary,
                                          const PositionOptions& options) {
-  if (options.geometry == Geometry::kLaplacian)
-    return place_vertices(topology, boundary, options.threads);
+  const Context& context = options.context;
+  if (context.geometry == Geometry::kLaplacian)
+    return place_vertices(topology, boundary, context.threads);
   const int nv = topology.num_vertices;
   const int nb = static_cast<int>(boundary.size());
   std::vector<char> fixed(nv, 0);
@@ -768,9 +769,9 @@ Result<std::vector<Vec3>> place_vertices(const Topology& topology,
   bool flat = true;
   for (const Vec3& p : layout_boundary) flat = flat && p[2] == 0.0;
 
-  std::vector<Vec3> layout = detail::laplacian_positions(topology, layout_boundary, options.threads,
+  std::vector<Vec3> layout = detail::laplacian_positions(topology, layout_boundary, context.threads,
                                                          detail::SolverBackend::kFrontal);
-  const auto outcome = detail::smooth_layout(topology.faces, fixed, layout, options.deadline);
+  const auto outcome = detail::smooth_layout(topology.faces, fixed, layout, context.deadline);
   if (outcome.deadline_passed) return deadline_error("positions");
 
   std::vector<Vec3> pos;
@@ -794,7 +795,7 @@ Result<std::vector<Vec3>> place_vertices(const Topology& topology,
   } else {
     // Harmonic interpolation of the 3D boundary over the convex layout; the paper's positions
     // stand in should that system fail.
-    pos = place_vertices(topology, boundary, options.threads);
+    pos = place_vertices(topology, boundary, context.threads);
     mean_value_fill(topology, fixed, layout, pos, {0, 1, 2});
   }
   for (int i = 0; i < nb; ++i) pos[loop[i]] = boundary[i];

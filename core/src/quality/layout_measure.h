@@ -7,7 +7,6 @@
 #include <utility>
 #include <vector>
 
-#include "qp/core/deadline.h"
 #include "qp/core/geometry/place_vertices.h"
 #include "qp/core/quality/quality.h"
 #include "qp/core/result.h"
@@ -20,15 +19,10 @@ namespace qp {
 inline constexpr size_t kFoldFreeTries = 24;
 
 /// The quality of topology `t` with positions on `boundary` placed as the result would have
-/// them. Errors: kDeadlineExceeded.
+/// them (`options`: the request's context). Errors: kDeadlineExceeded.
 inline Result<QualityReport> measure_layout(const Topology& t, const std::vector<Vec3>& boundary,
-                                            Geometry geometry, int threads,
-                                            const Deadline& deadline) {
-  PositionOptions po;
-  po.geometry = geometry;
-  po.threads = threads;
-  po.deadline = deadline;
-  auto pos = place_vertices(t, boundary, po);
+                                            const PositionOptions& options) {
+  auto pos = place_vertices(t, boundary, options);
   if (!pos) return pos.error();
   return measure_quality(QuadMesh{std::move(*pos), t.faces, t.corners, t.sides});
 }

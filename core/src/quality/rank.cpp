@@ -40,7 +40,8 @@ bool rank_before(const RankKey& a, const RankKey& b) {
     const long long mb = std::llround(b.mean_scaled_jacobian * 1e6);
     if (ma != mb) return ma > mb;
   }
-  return std::tie(a.decomposed, a.order0, a.order1) < std::tie(b.decomposed, b.order0, b.order1);
+  return std::tie(a.decomposed, a.order_by, a.then_by) <
+         std::tie(b.decomposed, b.order_by, b.then_by);
 }
 
 }  // namespace qp

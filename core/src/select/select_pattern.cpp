@@ -14,7 +14,6 @@
 #include <string>
 
 #include "qp/core/select/ilp.h"
-#include "qp/core/topology/build_topology.h"
 
 namespace qp {
 namespace {
@@ -298,9 +297,7 @@ std::optional<Error> validate_sides(const std::vector<int>& sides, const Limits&
   return std::nullopt;
 }
 
-Result<PatternChoice> select_default(const std::vector<int>& sides, const Limits& limits,
-                                     SelectionCache* cache) {
-  if (auto err = validate_sides(sides, limits)) return *err;
+Result<PatternChoice> select_default(const std::vector<int>& sides, SelectionCache* cache) {
   if (cache) {
     if (auto hit = cache->find(sides)) return std::move(*hit);
   }
@@ -318,6 +315,43 @@ Result<PatternChoice> select_default(const std::vector<int>& sides, const Limits
     }
   }
   return make_error(ErrorCode::kNoPattern, "no catalogue pattern fits these sides", "sides");
+}
+
+std::optional<Error> check_choice(const std::vector<int>& sides, const PatternChoice& choice) {
+  const int n = static_cast<int>(sides.size());
+  const Pattern* p = find_pattern(n, choice.id);
+  if (!p) {
+    return make_error(
+        ErrorCode::kInvalidField,
+        "there is no pattern " + std::to_string(choice.id) + " for " + std::to_string(n) + " sides",
+        "pattern.id");
+  }
+  if (choice.permutation < 0 || choice.permutation >= 2 * n) {
+    return make_error(ErrorCode::kInvalidField,
+                      "permutation must be between 0 and " + std::to_string(2 * n - 1),
+                      "pattern.permutation");
+  }
+  if (static_cast<int>(choice.variables.size()) != p->num_params) {
+    return make_error(
+        ErrorCode::kInvalidField,
+        "pattern " + p->key() + " has " + std::to_string(p->num_params) + " variables",
+        "pattern.variables");
+  }
+  for (int j = 0; j < p->num_params; ++j) {
+    if (choice.variables[j] < 0) {
+      return make_error(
+          ErrorCode::kInfeasibleChoice,
+          "variable " + p->data.parameters[j] + " is negative; variables are non-negative integers",
+          "pattern.variables." + p->data.parameters[j]);
+    }
+  }
+  if (!satisfies_equations(*p, permute_sides(sides, choice.permutation), choice.variables)) {
+    return make_error(ErrorCode::kInfeasibleChoice,
+                      "these variables do not give the requested sides with pattern " + p->key() +
+                          " and permutation " + std::to_string(choice.permutation),
+                      "pattern.variables");
+  }
+  return std::nullopt;
 }
 
 }  // namespace qp

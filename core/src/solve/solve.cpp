@@ -10,22 +10,6 @@
 namespace qp {
 namespace {
 
-// The options the fill stage builds with, from the request's.
-QuadrangulateOptions fill_options(const PatchRequest& request, std::optional<OddFill> odd_fill) {
-  QuadrangulateOptions o;
-  o.limits = request.context.limits;
-  o.boundary = request.context.boundary;
-  o.positions = request.positions;
-  o.selection_cache = request.context.selection_cache;
-  o.position_threads = request.context.threads;
-  o.geometry = request.context.geometry;
-  o.prefer = request.prefer;
-  o.deadline = request.context.deadline;
-  o.odd = request.odd;
-  o.odd_fill = std::move(odd_fill);
-  return o;
-}
-
 // The parameter index of a pattern variable named `name` (kUnknownVariable naming `field`).
 Result<int> pattern_variable(const Pattern& pattern, const std::string& name, const char* field) {
   const auto& names = pattern.data.parameters;
@@ -66,58 +50,67 @@ Result<Layout> apply_edit(const std::vector<int>& sides, Layout layout, const Ed
   return layout;
 }
 
-// The mesh of the best-ranked layout of `ranked`.
-Result<Quadrangulation> realise_best(const std::vector<int>& sides,
-                                     const std::vector<RankedLayout>& ranked,
-                                     const QuadrangulateOptions& options) {
+// The ranking of the request's alternatives, computed once: `ranked` keeps it.
+std::optional<Error> rank_once(const std::vector<int>& sides, const Context& context,
+                               std::optional<std::vector<RankedLayout>>& ranked) {
+  if (ranked) return std::nullopt;
+  auto r = ranked_layouts(sides, RankOptions{context});
+  if (!r) return r.error();
+  ranked = std::move(*r);
+  return std::nullopt;
+}
+
+// The best-ranked layout of `ranked`, filled.
+Result<Quadrangulation> fill_best(const std::vector<int>& sides,
+                                  const std::vector<RankedLayout>& ranked,
+                                  const FillOptions& fill) {
   if (ranked.empty()) {
     return make_error(ErrorCode::kNoPattern, "no layout found for these sides", "sides");
   }
   const RankedLayout& best = ranked.front();
-  return best.decomposition ? realise(sides, *best.decomposition, options)
-                            : realise(sides, best.layout.pattern, options);
+  return best.decomposition ? fill_patch(sides, *best.decomposition, fill)
+                            : fill_patch(sides, best.layout.pattern, fill);
 }
 
-// The layout the preference picks, built. `ranked` receives the ranking when it was computed
-// (the alternatives list reuses it).
-Result<Quadrangulation> decide_and_realise(const std::vector<int>& sides,
-                                           const QuadrangulateOptions& options,
-                                           std::optional<std::vector<RankedLayout>>& ranked) {
-  const int n = static_cast<int>(sides.size());
-  auto rank = [&]() -> std::optional<Error> {
-    if (ranked) return std::nullopt;
-    auto r = ranked_layouts(sides, rank_options(options));
-    if (!r) return r.error();
-    ranked = std::move(*r);
-    return std::nullopt;
-  };
-  if (patterns_for(n).empty() || options.prefer == Prefer::kFewestSingularities) {
-    if (auto err = rank()) return *err;
-    if (options.deadline.expired()) return deadline_error("the decomposition search");
-    return realise_best(sides, *ranked, options);
+// True when the paper's layout `q` folds where the ranking may find one that does not: a
+// custom flat boundary with the default geometry (an edge of the layout across a notch folds
+// whatever the positions do). geometry laplacian, a ring and an odd loop keep the paper's
+// answer as it is.
+bool fold_fallback_applies(const Quadrangulation& q, const FillOptions& fill) {
+  const Context& context = fill.context;
+  return q.quality && q.quality->inverted_quads > 0 && context.geometry == Geometry::kSmooth &&
+         context.boundary.kind != BoundarySpec::Kind::kDefault && context.boundary.ring.empty() &&
+         !fill.odd_fill;
+}
+
+// The layout the request's preference picks, filled: above six sides and for
+// fewest_singularities the best-ranked; quality: the quality search; paper: the paper's default
+// choice, or the ranking's first fold-free layout where that one folds (fold_fallback_applies).
+// `ranked` receives the ranking when it was computed (the alternatives list reuses it).
+Result<Quadrangulation> decide_and_fill(const std::vector<int>& sides, const PatchRequest& request,
+                                        const FillOptions& fill,
+                                        std::optional<std::vector<RankedLayout>>& ranked) {
+  const Context& context = request.context;
+  const bool catalogue = !patterns_for(static_cast<int>(sides.size())).empty();
+  if (!catalogue || request.prefer == Prefer::kFewestSingularities) {
+    if (auto err = rank_once(sides, context, ranked)) return *err;
+    if (context.deadline.expired()) return deadline_error("the decomposition search");
+    return fill_best(sides, *ranked, fill);
   }
-  if (options.prefer == Prefer::kQuality) {
-    auto chosen = quality_layout(sides, options);
+  if (request.prefer == Prefer::kQuality) {
+    auto chosen = quality_layout(sides, context);
     if (!chosen) return chosen.error();
-    return realise(sides, *chosen, options);
+    return fill_patch(sides, *chosen, fill);
   }
-  auto choice = select_default(sides, options.limits, options.selection_cache);
+  auto choice = select_default(sides, context.selection_cache);
   if (!choice) return choice.error();
-  auto q = realise(sides, *choice, options);
-  // The paper's layout can fold on a non-convex boundary whatever the positions do (an edge
-  // of the layout across a notch); with the default geometry the ranking's first fold-free
-  // layout is taken then. geometry laplacian keeps the paper's answer as it is.
-  if (!q || !q->quality || q->quality->inverted_quads == 0 ||
-      options.geometry != Geometry::kSmooth ||
-      options.boundary.kind == BoundarySpec::Kind::kDefault || !options.boundary.ring.empty() ||
-      options.odd_fill) {
-    return q;
-  }
-  if (auto err = rank()) return *err;
+  auto q = fill_patch(sides, *choice, fill);
+  if (!q || !fold_fallback_applies(*q, fill)) return q;
+  if (auto err = rank_once(sides, context, ranked)) return *err;
   if (ranked->empty() || !ranked->front().quality || ranked->front().quality->inverted_quads > 0) {
     return q;
   }
-  return realise_best(sides, *ranked, options);
+  return fill_best(sides, *ranked, fill);
 }
 
 }  // namespace
@@ -125,11 +118,11 @@ Result<Quadrangulation> decide_and_realise(const std::vector<int>& sides,
 Result<PatchSolution> solve(const PatchRequest& request) {
   const Context& context = request.context;
   if (context.deadline.expired()) return deadline_error("the queue");
-  std::optional<OddFill> odd_fill;
-  if (request.odd == OddMode::kTriangle) odd_fill = plan_odd_fill(request.sides);
-  const std::vector<int> sides = odd_fill ? odd_fill->extended : request.sides;
+  // The sides to compute with: an odd loop is filled as its extended sides.
+  FillOptions fill{context, request.positions, std::nullopt};
+  if (request.odd == OddMode::kTriangle) fill.odd_fill = plan_odd_fill(request.sides);
+  const std::vector<int>& sides = fill.odd_fill ? fill.odd_fill->extended : request.sides;
   if (auto err = validate_sides(sides, context.limits)) return *err;
-  const QuadrangulateOptions options = fill_options(request, std::move(odd_fill));
 
   std::optional<Layout> layout = request.layout;
   if (layout) {
@@ -144,16 +137,12 @@ Result<PatchSolution> solve(const PatchRequest& request) {
   }
 
   PatchSolution out;
-  auto q = layout ? realise(sides, *layout, options)
-                  : decide_and_realise(sides, options, out.alternatives);
+  auto q = layout ? fill_patch(sides, *layout, fill)
+                  : decide_and_fill(sides, request, fill, out.alternatives);
   if (!q) return q.error();
   out.patch = std::move(*q);
   if (request.alternatives) {
-    if (!out.alternatives) {
-      auto ranked = ranked_layouts(sides, rank_options(options));
-      if (!ranked) return ranked.error();
-      out.alternatives = std::move(*ranked);
-    }
+    if (auto err = rank_once(sides, context, out.alternatives)) return *err;
     if (context.deadline.expired()) return deadline_error("the alternatives list");
   } else {
     out.alternatives.reset();
@@ -167,6 +156,15 @@ Result<PatchSolution> solve(const PatchRequest& request) {
   }
   if (context.deadline.expired()) return deadline_error("the result");
   return out;
+}
+
+Result<std::vector<RankedLayout>> rank_alternatives(const std::vector<int>& sides,
+                                                    const Context& context) {
+  if (auto err = validate_sides(sides, context.limits)) return *err;
+  auto ranked = ranked_layouts(sides, RankOptions{context});
+  if (!ranked) return ranked.error();
+  if (context.deadline.expired()) return deadline_error("the alternatives list");
+  return std::move(*ranked);
 }
 
 }  // namespace qp

@@ -10,18 +10,6 @@
 
 namespace qp {
 
-int permuted_side(int i, int permutation, int n) {
-  if (permutation < n) return (i + permutation) % n;
-  return n - 1 - ((i + permutation - n) % n);
-}
-
-std::vector<int> permute_sides(const std::vector<int>& sides, int permutation) {
-  const int n = static_cast<int>(sides.size());
-  std::vector<int> out(n);
-  for (int i = 0; i < n; ++i) out[i] = sides[permuted_side(i, permutation, n)];
-  return out;
-}
-
 std::vector<long long> pattern_side_counts(const Pattern& pattern,
                                            const std::vector<long long>& values) {
   std::vector<long long> l(pattern.constant.begin(), pattern.constant.end());
@@ -212,6 +200,63 @@ std::vector<Singularity> find_singularities(int num_vertices, const std::vector<
   for (int v = 0; v < num_vertices; ++v) {
     if (valence[v] != 4) out.push_back({v, valence[v]});
   }
+  return out;
+}
+
+std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces,
+                               const std::vector<int>& corners,
+                               const std::vector<std::vector<int>>& sides) {
+  // Halfedges grouped by their start vertex (compressed rows): finding the twin of (a, b)
+  // scans the few halfedges leaving b.
+  const int nf = static_cast<int>(faces.size());
+  std::vector<int> start(num_vertices + 1, 0);
+  for (const auto& q : faces) {
+    for (int k = 0; k < face_size(q); ++k) ++start[q[k] + 1];
+  }
+  for (int v = 0; v < num_vertices; ++v) start[v + 1] += start[v];
+  struct Half {
+    int to, face, slot;
+  };
+  std::vector<Half> out_half(start[num_vertices]);
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int f = 0; f < nf; ++f) {
+    const int size = face_size(faces[f]);
+    for (int k = 0; k < size; ++k) out_half[fill[faces[f][k]]++] = {faces[f][(k + 1) % size], f, k};
+  }
+  auto find = [&](int a, int b) -> const Half* {
+    for (int t = start[a]; t < start[a + 1]; ++t) {
+      if (out_half[t].to == b) return &out_half[t];
+    }
+    return nullptr;
+  };
+  std::vector<int> label(num_vertices, -1);
+  std::vector<char> seen(nf, 0);
+  std::vector<int> out;
+  out.reserve(faces.size() * 4 + corners.size());
+  int next = 0;
+  std::vector<std::pair<int, int>> queue;  // FIFO: read position `head`
+  queue.reserve(faces.size());
+  if (!sides.empty() && sides[0].size() >= 2 && sides[0][0] >= 0 && sides[0][0] < num_vertices) {
+    if (const Half* h = find(sides[0][0], sides[0][1])) queue.emplace_back(h->face, h->slot);
+  }
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const auto [f, k] = queue[head];
+    if (seen[f]) continue;
+    seen[f] = 1;
+    const int size = face_size(faces[f]);
+    for (int t = 0; t < size; ++t) {
+      const int v = faces[f][(k + t) % size];
+      if (label[v] < 0) label[v] = next++;
+      out.push_back(label[v]);
+    }
+    if (size == 3) out.push_back(-1);  // a triangle's key differs from any quad's
+    for (int t = 0; t < size; ++t) {
+      const int a = faces[f][(k + t) % size], b = faces[f][(k + t + 1) % size];
+      const Half* twin = find(b, a);
+      if (twin && !seen[twin->face]) queue.emplace_back(twin->face, twin->slot);
+    }
+  }
+  for (int c : corners) out.push_back(c >= 0 && c < num_vertices ? label[c] : -1);
   return out;
 }
 

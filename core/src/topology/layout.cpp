@@ -11,7 +11,6 @@
 #include <string>
 
 #include "qp/core/catalogue/catalogue.h"
-#include "qp/core/fill/quadrangulate.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/topology/build_topology.h"
 

@@ -8,7 +8,7 @@
 #include "qp/core/choose/choose_layout.h"
 #include "qp/core/decompose/decompose.h"
 #include "qp/core/explore/explore.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/topology/layout.h"
 
 namespace qp::api {

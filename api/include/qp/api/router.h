@@ -90,7 +90,7 @@ struct RequestCost {
   /// patch from a one-second one, not for scheduling to the millisecond.
   double work_us = 0;
   /// Threads the request would use at once: a batch's workers, two for a positions solve
-  /// large enough to be split (QuadrangulateOptions::position_threads), else one.
+  /// large enough to be split (qp::Context::threads), else one.
   unsigned threads = 1;
   /// The body's top-level `deadline_ms` when it is a positive finite number, else 0 (the
   /// handler validates the field; this is only the scan the server needs before admission).

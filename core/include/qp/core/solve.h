@@ -1,10 +1,11 @@
 #pragma once
 // One request, one pipeline: the entry every route and the command line call for a patch.
-// solve() validates the sides once, plans an odd loop, applies an edit of a given layout,
-// decides the layout (an explicit one, or the preference's: the paper's default, the ranking,
-// the quality search, a decomposition above six sides, the fold fallback) in one place, then
-// builds the mesh and places the vertices (fill/quadrangulate.h), and adds the alternatives
-// and controls the request asks for.
+// solve() plans an odd loop, checks the sides once, checks and edits a given layout, decides
+// the layout (an explicit one, or the preference's: the paper's default with its fold
+// fallback, the ranking, the quality search, a decomposition above six sides) in one place,
+// fills it (fill/fill_patch.h: topology and positions), and adds the alternatives and controls
+// the request asks for. The stage functions below it (select, decompose, choose, fill, ...)
+// expect what solve() has checked.
 
 #include <optional>
 #include <string>
@@ -12,7 +13,7 @@
 
 #include "qp/core/choose/choose_layout.h"
 #include "qp/core/explore/explore.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/options.h"
 #include "qp/core/result.h"
 #include "qp/core/topology/layout.h"
@@ -64,5 +65,11 @@ struct PatchSolution {
 /// those of boundary_positions and continue_surface (fields "boundary..."), kNoPattern (never
 /// for valid input), kDeadlineExceeded.
 Result<PatchSolution> solve(const PatchRequest& request);
+
+/// The alternatives of `sides` alone, best first (route /v1/alternatives): the sides checked
+/// once, then ranked_layouts with `context`. Errors: those of validate_sides (field "sides"),
+/// kDeadlineExceeded.
+Result<std::vector<RankedLayout>> rank_alternatives(const std::vector<int>& sides,
+                                                    const Context& context);
 
 }  // namespace qp

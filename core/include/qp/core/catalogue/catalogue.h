@@ -82,6 +82,11 @@ const Pattern* find_pattern(int num_sides, int id);
 /// Pattern ids tried by the default selection for N, in order.
 std::vector<int> default_selection_order(int num_sides);
 
+/// The side index of the input that pattern side i plays under permutation r (pi_r(i)).
+int permuted_side(int i, int permutation, int num_sides);
+/// l'_i = l_{pi_r(i)}: the input as the pattern sees it.
+std::vector<int> permute_sides(const std::vector<int>& sides, int permutation);
+
 /// Derives a Pattern from its data. Throws std::logic_error when the data is inconsistent
 /// (non-quad, non-manifold, a polychord that crosses itself or another parameter's).
 Pattern derive_pattern(const PatternData& data);

@@ -8,9 +8,9 @@
 //    inside sides and from points on earlier chords, counts from one integer program per
 //    layout so that every part takes its minimal pattern; it reaches the index bound of
 //    N - 4 valence-5 vertices on most inputs;
-//  - the previous chain search (chords between corners and side midpoints, fans around
-//    corners, scored by a fast estimate) and the plain corner-to-corner fan; they run when
-//    the chord search found nothing at the bound, and always keep every valid N <= 16 input
+//  - the chain search (chords between corners and side midpoints, fans
+//    around corners, scored by a fast estimate) and the plain corner-to-corner fan; they run
+//    when the chord search found nothing at the bound, and keep every valid N <= 16 input
 //    fillable.
 // The pool is ranked by rank.h (valences, then the quality of positions for the few best).
 
@@ -18,8 +18,7 @@
 #include <optional>
 #include <vector>
 
-#include "qp/core/deadline.h"
-#include "qp/core/geometry/place_vertices.h"
+#include "qp/core/options.h"
 #include "qp/core/quality/quality.h"
 #include "qp/core/quality/rank.h"
 #include "qp/core/result.h"
@@ -30,16 +29,15 @@ namespace qp {
 
 /// How the search runs.
 struct DecomposeOptions {
-  int candidates = 6;     ///< chains built per run of the chain search (besides the plain fan)
-  BoundarySpec boundary;  ///< where positions go when quality breaks a tie
-  int measured = 5;       ///< positions placed for at most this many layouts tied with the best
-  int position_threads = 1;
-  /// The positions the measured layouts are ranked by (those the result will have).
-  Geometry geometry = Geometry::kSmooth;
-  /// The previous search only, in its own order (irregular count, faces, evenness of quad
-  /// areas): the default before the chord search existed, kept for comparison benchmarks.
-  bool legacy = false;
-  Deadline deadline;  ///< checked between templates, chains and position solves
+  /// Read: limits; boundary, geometry and threads of the positions that break ties among the
+  /// best (those the result will have); deadline (checked between templates, chains and
+  /// position solves).
+  Context context;
+  int candidates = 6;  ///< chains built per run of the chain search (besides the plain fan)
+  int measured = 5;    ///< positions placed for at most this many layouts tied with the best
+  /// The chain search alone, in its own order (irregular count, faces, evenness of quad
+  /// areas), without the chord search: for comparison benchmarks and tests.
+  bool chain_search_only = false;
 };
 
 /// A candidate with its rank key (and its quality when positions were placed to rank it).
@@ -56,18 +54,19 @@ Decomposition plain_decomposition(const std::vector<int>& sides);
 
 /// Every decomposition found, best first by rank.h; distinct meshes only. For N >= 7 it holds
 /// the plain fan or the chains, so it is never empty. For N <= 6 only cut patches (possibly
-/// none, always none for N < 3). Errors: those of validate_sides; kDeadlineExceeded
+/// none, always none for N < 3). \pre sides valid (validate_sides). Errors: kDeadlineExceeded
 /// ("decomposition search").
 Result<std::vector<RankedDecomposition>> ranked_decompositions(
-    const std::vector<int>& sides, const Limits& limits = {}, const DecomposeOptions& options = {});
+    const std::vector<int>& sides, const DecomposeOptions& options = {});
 
-/// The decompositions of ranked_decompositions without their keys (empty on an error).
+/// The decompositions of ranked_decompositions without their keys (empty on an error), with
+/// the size limits lifted. \pre sides valid but for the limits.
 std::vector<Decomposition> decomposition_candidates(const std::vector<int>& sides,
                                                     const DecomposeOptions& options = {});
 
-/// The best decomposition. Errors: those of validate_sides; kUnsupportedSides for N < 3;
-/// kNoPattern when the search finds none (never for N >= 7); kDeadlineExceeded.
-Result<Decomposition> decompose(const std::vector<int>& sides, const Limits& limits = {},
+/// The best decomposition. \pre sides valid. Errors: kUnsupportedSides for N < 3; kNoPattern
+/// when the search finds none (never for N >= 7); kDeadlineExceeded.
+Result<Decomposition> decompose(const std::vector<int>& sides,
                                 const DecomposeOptions& options = {});
 
 /// Builds the merged mesh of an explicit set of non-crossing boundary-to-boundary chords (the

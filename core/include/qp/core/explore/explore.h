@@ -24,9 +24,8 @@ struct Alternative {
 /// Every feasible (pattern, permutation) over all patterns for N, each with its recipe's
 /// parameters (relaxed to the equalities where the recipe alone fails), sorted by irregular
 /// count, pattern id, permutation; entries giving the same mesh (canonical renumbering from
-/// corner 0) are listed once. Errors: those of validate_sides.
-Result<std::vector<Alternative>> list_alternatives(const std::vector<int>& sides,
-                                                   const Limits& limits = {});
+/// corner 0) are listed once. \pre sides valid (validate_sides).
+std::vector<Alternative> list_alternatives(const std::vector<int>& sides);
 
 enum class Direction { kIncrease, kDecrease };
 
@@ -99,12 +98,5 @@ struct LayoutControls {
 
 /// \pre the layout builds.
 LayoutControls controls(const std::vector<int>& sides, const DecompositionLayout& layout);
-
-/// Canonical form of a quad disk (a triangle allowed: it takes four slots, the last -1): faces
-/// renumbered by a walk from corner 0 along side 0, flattened, followed by the renumbered
-/// corners. Equal keys = identical meshes.
-std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces,
-                               const std::vector<int>& corners,
-                               const std::vector<std::vector<int>>& sides);
 
 }  // namespace qp

@@ -7,7 +7,6 @@
 
 #include <vector>
 
-#include "qp/core/deadline.h"
 #include "qp/core/options.h"
 #include "qp/core/result.h"
 #include "qp/core/types.h"
@@ -16,11 +15,10 @@ namespace qp {
 
 /// Options of the positions stage.
 struct PositionOptions {
-  Geometry geometry = Geometry::kSmooth;
-  /// Threads the Laplacian solve of a large patch may use (the result is the same).
-  int threads = 1;
-  /// Checked between optimiser iterations.
-  Deadline deadline;
+  /// Read: geometry; threads (the Laplacian solve of a large patch may use them, the result is
+  /// the same); deadline (checked between optimiser iterations). The boundary spec is not read:
+  /// place_vertices takes the boundary positions themselves.
+  Context context;
   /// The caller knows the boundary is a convex, counter-clockwise polygon in the plane z = 0
   /// (the default boundary): the simplicity test is skipped. The positions are the same.
   bool convex_boundary = false;
@@ -38,8 +36,8 @@ Result<std::vector<Vec3>> boundary_positions(const std::vector<int>& sides,
                                              const BoundarySpec& spec);
 
 /// Positions of all vertices: boundary fixed at `boundary` (in order from corner 0 along the
-/// topology's sides), interior by `options.geometry`. kSmooth: a boundary whose projection to
-/// its best-fit (Newell) plane is simple is laid out there, a non-simple one on a circle by arc
+/// topology's sides), interior by `options.context.geometry`. kSmooth: a boundary whose projection
+/// to its best-fit (Newell) plane is simple is laid out there, a non-simple one on a circle by arc
 /// length; the planar layout is untangled and smoothed, then carried to 3D (heights over the
 /// plane, or harmonic interpolation over the circle layout). Deterministic for any thread count.
 /// Errors: kDeadlineExceeded when options.deadline passes during the optimisation.

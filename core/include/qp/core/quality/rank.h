@@ -30,8 +30,10 @@ struct RankKey {
   std::optional<double> min_scaled_jacobian;  ///< set once positions were measured
   double mean_scaled_jacobian = 0;            ///< with min_scaled_jacobian
   bool decomposed = false;
-  int order0 = 0;  ///< pattern: id; decomposition: face count
-  int order1 = 0;  ///< pattern: permutation; decomposition: search order
+  /// Criterion 5, the fixed order, by `order_by` then `then_by`: a pattern's id then its
+  /// permutation; a decomposition's face count then the order the search found it in.
+  int order_by = 0;
+  int then_by = 0;
 };
 
 /// The valence part of a key (order fields and quality left for the caller).

@@ -48,14 +48,19 @@ bool equalities_surely_infeasible(const Pattern& pattern, const std::vector<long
 std::optional<Error> validate_sides(const std::vector<int>& sides, const Limits& limits);
 
 /// The paper's default choice: patterns in the default order, permutations 0..2N-1, first
-/// success wins. With a `cache`, valid sides are looked up first and computed choices stored
-/// (the answer is the same either way). Errors: those of validate_sides, and kNoPattern
+/// success wins. With a `cache`, the sides are looked up first and computed choices stored
+/// (the answer is the same either way). \pre sides valid (validate_sides). Errors: kNoPattern
 /// (never for valid N <= 6).
-Result<PatternChoice> select_default(const std::vector<int>& sides, const Limits& limits = {},
+Result<PatternChoice> select_default(const std::vector<int>& sides,
                                      SelectionCache* cache = nullptr);
 
 /// True when the pattern's equations A.v + constant = l' hold exactly (l' = permuted input).
 bool satisfies_equations(const Pattern& pattern, const std::vector<int>& permuted,
                          const std::vector<long long>& values);
+
+/// Checks an explicit choice for the input. Errors: kInvalidField (unknown pattern id for N,
+/// permutation out of 0..2N-1, wrong number of values; field "pattern.id" etc.),
+/// kInfeasibleChoice (negative values, or the pattern's equations fail for these sides).
+std::optional<Error> check_choice(const std::vector<int>& sides, const PatternChoice& choice);
 
 }  // namespace qp

@@ -9,11 +9,6 @@
 
 namespace qp {
 
-/// The side index of the input that pattern side i plays under permutation r (pi_r(i)).
-int permuted_side(int i, int permutation, int num_sides);
-/// l'_i = l_{pi_r(i)}: the input as the pattern sees it.
-std::vector<int> permute_sides(const std::vector<int>& sides, int permutation);
-
 /// Side counts that (pattern, values) produce in pattern order: A.v + constant.
 std::vector<long long> pattern_side_counts(const Pattern& pattern,
                                            const std::vector<long long>& values);
@@ -31,5 +26,12 @@ Topology build_topology(const Pattern& pattern, const std::vector<long long>& va
 std::vector<Singularity> find_singularities(int num_vertices, const std::vector<Quad>& faces,
                                             const std::vector<int>& corners,
                                             const std::vector<std::vector<int>>& sides);
+
+/// Canonical form of a quad disk (a triangle allowed: it takes four slots, the last -1): faces
+/// renumbered by a walk from corner 0 along side 0, flattened, followed by the renumbered
+/// corners. Equal keys = identical meshes.
+std::vector<int> canonical_key(int num_vertices, const std::vector<Quad>& faces,
+                               const std::vector<int>& corners,
+                               const std::vector<std::vector<int>>& sides);
 
 }  // namespace qp
