@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/network/counts.h"
 #include "qp/core/options.h"
 #include "qp/core/quality/quality.h"
