@@ -25,6 +25,7 @@ add_library(qp_core
   src/explore/explore.cpp
   src/decompose/decompose.cpp
   src/topology/layout.cpp
+  src/topology/resolve_layout.cpp
   src/decompose/chord_search.cpp
   src/quality/rank.cpp
   src/choose/choose_layout.cpp

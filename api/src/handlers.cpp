@@ -51,10 +51,10 @@ Response from_error(const Error& e) {
 // The body decoded by a route's parser, or the error of the body or of its fields.
 template <class Params>
 Result<Params> decode(std::string_view body, const ApiConfig& config,
-                      Result<Params> (*parse)(const json&, const ApiConfig&)) {
+                      Result<Params> (*parse)(const json&)) {
   auto j = parse_body(body, config);
   if (!j) return j.error();
-  return parse(*j, config);
+  return parse(*j);
 }
 
 // The request's deadline: the transport's, shortened by the body's deadline_ms.
@@ -63,10 +63,16 @@ Deadline effective_deadline(const RequestContext& context, const std::optional<l
   return context.deadline.earliest(Deadline(context.received + std::chrono::milliseconds(*ms)));
 }
 
-// Threads a positions solve may use: the core's default, or at most the granted cores.
-int position_threads(const RequestContext& context) {
-  const int fallback = Context{}.threads;
-  return context.cores == 0 ? fallback : std::min<int>(fallback, static_cast<int>(context.cores));
+// What every stage of the core reads: the configured limits and cache, the request's deadline,
+// and the threads a positions solve may use (the core's default, at most the granted cores).
+Context core_context(const ApiConfig& config, const RequestContext& context,
+                     const std::optional<long long>& deadline_ms) {
+  Context c;
+  c.limits = config.limits;
+  c.deadline = effective_deadline(context, deadline_ms);
+  if (context.cores > 0) c.threads = std::min<int>(c.threads, static_cast<int>(context.cores));
+  c.selection_cache = config.selection_cache.get();
+  return c;
 }
 
 // Every alternative, best first, each with its layout.
@@ -76,23 +82,16 @@ ojson alternatives_json(int num_sides, const std::vector<RankedLayout>& ranked) 
   return list;
 }
 
-// The core request of a decoded result body (the transport's deadline and cores applied).
-PatchRequest patch_request(const ResultParams& p, const ApiConfig& config, const Deadline& deadline,
-                           int threads) {
+// The core request of a decoded result body.
+PatchRequest patch_request(const ResultParams& p, const ApiConfig& config,
+                           const RequestContext& context) {
   PatchRequest req;
-  req.sides = p.odd_fill ? p.odd_fill->sides : p.sides;
+  req.sides = p.sides;
   req.odd = p.odd;
-  if (p.layout) {
-    req.layout = Layout{true, {}, *p.layout};
-  } else if (p.pattern) {
-    req.layout = Layout{false, *p.pattern, {}};
-  }
-  req.context.limits = config.limits;
+  req.named_layout = p.layout;
+  req.context = core_context(config, context, p.deadline_ms);
   req.context.boundary = p.boundary;
   req.context.geometry = p.geometry;
-  req.context.deadline = deadline;
-  req.context.threads = threads;
-  req.context.selection_cache = config.selection_cache.get();
   req.prefer = p.prefer;
   req.alternatives = p.alternatives;
   req.controls = p.controls;
@@ -110,25 +109,53 @@ Response respond(const PatchSolution& s, Format format) {
   return render(q, format, &extra);
 }
 
-// The name of a pattern's parameter `index` (the parser resolved names to indices).
-std::string variable_name(const ResultParams& p, int index) {
-  return find_pattern(static_cast<int>(p.sides.size()), p.pattern->id)->data.parameters[index];
-}
-
-// Solves `request` and renders the answer.
-Response solve_and_respond(const PatchRequest& request, Format format) {
+// Solves the request of `p` and renders the answer; a choice sent as `pattern` has its
+// errors named "pattern..." (the core names the explicit layout "layout...").
+Response solve_and_respond(const PatchRequest& request, const ResultParams& p, Format format) {
   auto s = solve(request);
-  if (!s) return from_error(s.error());
-  return respond(*s, format);
+  if (s) return respond(*s, format);
+  Error e = s.error();
+  if (p.layout_as_pattern && e.field.rfind("layout", 0) == 0) {
+    e.field = "pattern" + e.field.substr(6);
+  }
+  return from_error(e);
 }
 
 Response quadrangulate_json(const json& body, const ApiConfig& config, Format format,
                             const RequestContext& context) {
-  auto p = parse_quadrangulate(body, config);
+  auto p = parse_quadrangulate(body);
   if (!p) return from_error(p.error());
-  return solve_and_respond(patch_request(*p, config, effective_deadline(context, p->deadline_ms),
-                                         position_threads(context)),
-                           format);
+  return solve_and_respond(patch_request(*p, config, context), *p, format);
+}
+
+// The answer to one entry of a batch (already serialised): a quadrangulate body, on this
+// thread; a bug is reported for this entry without taking the batch down.
+std::string batch_entry(const json& entry, size_t i, const ApiConfig& config,
+                        const RequestContext& context) {
+  try {
+    if (!entry.is_object()) {
+      const std::string field = "requests[" + std::to_string(i) + "]";
+      return error_body(make_error(ErrorCode::kInvalidField, field + " must be an object", field));
+    }
+    return quadrangulate_json(entry, config, Format::kJson, context).body;
+  } catch (const std::exception&) {
+    return error_body(make_error(ErrorCode::kInternal, "internal error"));
+  }
+}
+
+// The batch body: the entries' answers, already serialised, spliced in order.
+std::string splice_results(const std::vector<std::string>& parts) {
+  size_t size = 16;
+  for (const auto& part : parts) size += part.size() + 1;
+  std::string out;
+  out.reserve(size);
+  out += "{\"results\":[";
+  for (size_t i = 0; i < parts.size(); ++i) {
+    if (i) out += ',';
+    out += parts[i];
+  }
+  out += "]}";
+  return out;
 }
 
 }  // namespace
@@ -155,11 +182,7 @@ Response handle_alternatives(std::string_view body, const ApiConfig& config,
                              const RequestContext& context) {
   auto p = decode(body, config, &parse_alternatives);
   if (!p) return from_error(p.error());
-  Context core_context;
-  core_context.limits = config.limits;
-  core_context.deadline = effective_deadline(context, p->deadline_ms);
-  core_context.threads = position_threads(context);
-  auto ranked = rank_alternatives(p->sides, core_context);
+  auto ranked = rank_alternatives(p->sides, core_context(config, context, p->deadline_ms));
   if (!ranked) return from_error(ranked.error());
   Response r;
   r.body =
@@ -172,26 +195,22 @@ Response handle_adjust(std::string_view body, const ApiConfig& config, Format fo
                        const RequestContext& context) {
   auto p = decode(body, config, &parse_adjust);
   if (!p) return from_error(p.error());
-  const ResultParams& q = p->result;
-  PatchRequest req = patch_request(q, config, effective_deadline(context, q.deadline_ms),
-                                   position_threads(context));
+  PatchRequest req = patch_request(p->result, config, context);
   req.edit.kind = Edit::Kind::kAdjust;
-  req.edit.variable = q.layout ? p->variable_name : variable_name(q, p->variable);
+  req.edit.variable = p->variable;
   req.edit.direction = p->direction;
-  return solve_and_respond(req, format);
+  return solve_and_respond(req, p->result, format);
 }
 
 Response handle_transfer(std::string_view body, const ApiConfig& config, Format format,
                          const RequestContext& context) {
   auto p = decode(body, config, &parse_transfer);
   if (!p) return from_error(p.error());
-  const ResultParams& q = p->result;
-  PatchRequest req = patch_request(q, config, effective_deadline(context, q.deadline_ms),
-                                   position_threads(context));
+  PatchRequest req = patch_request(p->result, config, context);
   req.edit.kind = Edit::Kind::kTransfer;
-  req.edit.from = q.layout ? p->from_name : variable_name(q, p->from);
-  req.edit.to = q.layout ? p->to_name : variable_name(q, p->to);
-  return solve_and_respond(req, format);
+  req.edit.from = p->from;
+  req.edit.to = p->to;
+  return solve_and_respond(req, p->result, format);
 }
 
 Response handle_batch(std::string_view body, const ApiConfig& config,
@@ -209,19 +228,7 @@ Response handle_batch(std::string_view body, const ApiConfig& config,
   std::atomic<size_t> next{0};
   const std::function<void()> work = [&] {
     for (size_t i = next++; i < reqs.size(); i = next++) {
-      const json& r = reqs[i];
-      try {
-        Response res =
-            r.is_object()
-                ? quadrangulate_json(r, config, Format::kJson, entry_context)
-                : from_error(make_error(ErrorCode::kInvalidField,
-                                        "requests[" + std::to_string(i) + "] must be an object",
-                                        "requests[" + std::to_string(i) + "]"));
-        parts[i] = std::move(res.body);
-      } catch (const std::exception&) {
-        // A bug, not an input error: report it for this entry without taking the batch down.
-        parts[i] = error_body(make_error(ErrorCode::kInternal, "internal error"));
-      }
+      parts[i] = batch_entry(reqs[i], i, config, entry_context);
     }
   };
   // This thread plus helpers from the shared pool: at most batch_threads, the granted cores
@@ -234,19 +241,8 @@ Response handle_batch(std::string_view body, const ApiConfig& config,
   } else {
     work();
   }
-  // Results are already serialised; splice them instead of re-parsing.
-  size_t size = 16;
-  for (const auto& part : parts) size += part.size() + 1;
-  std::string out;
-  out.reserve(size);
-  out += "{\"results\":[";
-  for (size_t i = 0; i < parts.size(); ++i) {
-    if (i) out += ',';
-    out += parts[i];
-  }
-  out += "]}";
   Response r;
-  r.body = std::move(out);
+  r.body = splice_results(parts);
   return r;
 }
 

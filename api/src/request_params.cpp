@@ -10,10 +10,6 @@
 #include <limits>
 #include <string>
 
-#include "qp/core/catalogue/catalogue.h"
-#include "qp/core/fill/fill_patch.h"
-#include "qp/core/select/select_pattern.h"
-
 namespace qp::api::detail {
 namespace {
 
@@ -116,10 +112,10 @@ class FieldReader {
     });
   }
 
-  /// `sides`: required array of edge counts, checked against the limits. With `odd` triangle
-  /// and an odd total, `out` becomes the extended sides and `fill` the plan (odd_loops.h).
-  FieldReader& sides(const ApiConfig& config, std::vector<int>& out, OddMode odd = OddMode::kError,
-                     std::optional<OddFill>* fill = nullptr) {
+  /// `sides`: required array of integers (the core checks their values: validate_sides).
+  /// Integers beyond int's range are saturated, which keeps their verdict (too_large,
+  /// side_too_small).
+  FieldReader& sides(std::vector<int>& out) {
     return step([&]() -> std::optional<Error> {
       const json* v = find("sides");
       if (!v) {
@@ -127,15 +123,6 @@ class FieldReader {
                           "sides");
       }
       if (!v->is_array()) return field_error("sides", "must be an array of integers");
-      const auto& limits = config.limits;
-      if (v->size() < static_cast<size_t>(limits.min_sides) ||
-          v->size() > static_cast<size_t>(limits.max_sides)) {
-        return make_error(ErrorCode::kUnsupportedSides,
-                          "a patch needs between " + std::to_string(limits.min_sides) + " and " +
-                              std::to_string(limits.max_sides) + " sides, got " +
-                              std::to_string(v->size()),
-                          "sides");
-      }
       out.clear();
       for (size_t i = 0; i < v->size(); ++i) {
         auto count = read_integer((*v)[i], "sides[" + std::to_string(i) + "]");
@@ -144,27 +131,10 @@ class FieldReader {
           e.field = "sides";
           return e;
         }
-        if (*count < 1) {
-          return make_error(ErrorCode::kSideTooSmall,
-                            "side " + std::to_string(i) + " has " + std::to_string(*count) +
-                                " edges; every side needs at least 1",
-                            "sides");
-        }
-        if (*count > limits.max_total) {
-          return make_error(ErrorCode::kTooLarge,
-                            "side " + std::to_string(i) + " alone is over the limit of " +
-                                std::to_string(limits.max_total) + " edges",
-                            "sides");
-        }
-        out.push_back(static_cast<int>(*count));
+        out.push_back(static_cast<int>(std::clamp<long long>(
+            *count, std::numeric_limits<int>::min(), std::numeric_limits<int>::max())));
       }
-      if (odd == OddMode::kTriangle && fill) {
-        if (auto plan = plan_odd_fill(out)) {
-          out = plan->extended;
-          *fill = std::move(plan);
-        }
-      }
-      return validate_sides(out, limits);
+      return std::nullopt;
     });
   }
 
@@ -218,12 +188,11 @@ class FieldReader {
     });
   }
 
-  /// `pattern` (a choice) or `layout` (a pattern or a decomposition), at most one of them; a
-  /// decomposed result's `pattern` ({"id": null, ..., "layout"}) sent back reads as its layout
-  /// (without one, as no pattern: the default selection).
-  FieldReader& choice_or_layout(const std::vector<int>& sides, const Limits& limits, bool required,
-                                std::optional<PatternChoice>& pattern,
-                                std::optional<DecompositionLayout>& layout) {
+  /// `pattern` (a choice) or `layout` (a pattern or a decomposition), at most one of them, as
+  /// written (the core resolves and checks them); a decomposed result's `pattern` ({"id": null,
+  /// ..., "layout"}) sent back reads as its layout (without one, as no pattern: the default
+  /// selection). `as_pattern` tells a choice read from `pattern`.
+  FieldReader& choice_or_layout(bool required, std::optional<NamedLayout>& out, bool& as_pattern) {
     return step([&]() -> std::optional<Error> {
       const json* pj = find("pattern");
       const json* lj = find("layout");
@@ -242,19 +211,16 @@ class FieldReader {
         return make_error(ErrorCode::kInvalidField, "give pattern or layout, not both", "layout");
       }
       if (pj) {
-        auto c = read_choice(*pj, sides, "pattern");
-        if (!c) return c.error();
-        pattern = *c;
+        NamedLayout layout;
+        if (auto err = read_choice(*pj, "pattern", layout.pattern)) return err;
+        out = std::move(layout);
+        as_pattern = true;
         return std::nullopt;
       }
       if (lj) {
-        auto l = read_layout(*lj, sides, limits, "layout");
+        auto l = read_layout(*lj);
         if (!l) return l.error();
-        if (l->decomposed) {
-          layout = std::move(l->decomposition);
-        } else {
-          pattern = l->pattern;
-        }
+        out = std::move(*l);
         return std::nullopt;
       }
       if (required) {
@@ -283,30 +249,12 @@ class FieldReader {
     });
   }
 
-  /// A variable name of a decomposition layout (checked when the layout is adjusted).
+  /// A variable name (the core looks it up in the layout it edits).
   FieldReader& variable_name(const char* name, std::string& out) {
     return step([&]() -> std::optional<Error> {
       const json* v = find(name);
       if (!v || !v->is_string()) return field_error(name, "must be a variable name");
       out = v->get<std::string>();
-      return std::nullopt;
-    });
-  }
-
-  /// A variable name of the (already read) pattern, as its parameter index.
-  FieldReader& variable(const char* name, const std::vector<int>& sides,
-                        const std::optional<PatternChoice>& choice, int& out) {
-    return step([&]() -> std::optional<Error> {
-      const json* v = find(name);
-      if (!v || !v->is_string()) return field_error(name, "must be a variable name");
-      const Pattern* p = find_pattern(static_cast<int>(sides.size()), choice->id);
-      const std::string& given = v->get_ref<const std::string&>();
-      const int j = p->parameter_index(given);
-      if (j < 0) {
-        return make_error(ErrorCode::kUnknownVariable,
-                          "pattern " + p->key() + " has no variable '" + given + "'", name);
-      }
-      out = j;
       return std::nullopt;
     });
   }
@@ -369,89 +317,41 @@ class FieldReader {
     return it == obj_.end() || it->is_null() ? nullptr : &*it;
   }
 
-  // {id, permutation, variables} for these sides, checked (core check_choice); fields are
-  // named from `prefix` ("pattern", "layout", "layout.parts[2]").
-  static Result<PatternChoice> read_choice(const json& pj, const std::vector<int>& sides,
-                                           const std::string& prefix) {
+  // {id, permutation, variables} as written (integers; variables by name); fields are named
+  // from `prefix` ("pattern", "layout", "layout.parts[2]").
+  static std::optional<Error> read_choice(const json& pj, const std::string& prefix,
+                                          NamedChoice& out) {
     if (!pj.is_object())
       return field_error(prefix, "must be an object {id, permutation, variables}");
     if (auto err = only_fields(
             pj, {"id", "permutation", "variables", "key", "irregular_vertices", "kind"}, prefix))
       return *err;
-    const int n = static_cast<int>(sides.size());
-    const std::string id_field = prefix + ".id", perm_field = prefix + ".permutation",
-                      vars_field = prefix + ".variables";
-    if (!pj.contains("id"))
-      return make_error(ErrorCode::kInvalidField, id_field + " is required", id_field);
-    auto id = read_integer(pj["id"], id_field);
+    auto id = read_int(pj, "id", prefix + ".id");
     if (!id) return id.error();
-    const Pattern* p = (*id >= 0 && *id < 64) ? find_pattern(n, static_cast<int>(*id)) : nullptr;
-    if (!p) {
-      return make_error(
-          ErrorCode::kInvalidField,
-          "there is no pattern " + std::to_string(*id) + " for " + std::to_string(n) + " sides",
-          id_field);
-    }
-    PatternChoice c;
-    c.id = p->id();
-    if (!pj.contains("permutation")) {
-      return make_error(ErrorCode::kInvalidField, perm_field + " is required", perm_field);
-    }
-    auto perm = read_integer(pj["permutation"], perm_field);
+    out.id = *id;
+    auto perm = read_int(pj, "permutation", prefix + ".permutation");
     if (!perm) return perm.error();
-    if (*perm < 0 || *perm >= 2 * n) {
-      return make_error(ErrorCode::kInvalidField,
-                        perm_field + " must be between 0 and " + std::to_string(2 * n - 1),
-                        perm_field);
-    }
-    c.permutation = static_cast<int>(*perm);
+    out.permutation = *perm;
+    const std::string vars_field = prefix + ".variables";
     if (!pj.contains("variables") || !pj["variables"].is_object()) {
-      return field_error(vars_field,
-                         "must be an object naming every variable of pattern " + p->key());
+      return field_error(vars_field, "must be an object naming every variable of the pattern");
     }
-    const json& vars = pj["variables"];
-    c.variables.assign(p->num_params, 0);
-    for (const auto& item : vars.items()) {
-      const int j = p->parameter_index(item.key());
-      const std::string field = vars_field + "." + item.key();
-      if (j < 0) {
-        std::string names;
-        for (const auto& nm : p->data.parameters) names += (names.empty() ? "" : ", ") + nm;
-        return make_error(
-            ErrorCode::kUnknownVariable,
-            "pattern " + p->key() + " has no variable '" + item.key() + "' (it has " + names + ")",
-            field);
-      }
-      auto v = read_integer(item.value(), field);
+    for (const auto& item : pj["variables"].items()) {
+      auto v = read_integer(item.value(), vars_field + "." + item.key());
       if (!v) return v.error();
-      if (*v < 0) return field_error(field, "must be a non-negative integer");
-      if (*v > 1'000'000'000) return field_error(field, "is out of range");
-      c.variables[j] = *v;
+      out.variables.emplace_back(item.key(), *v);
     }
-    for (const auto& nm : p->data.parameters) {
-      if (!vars.contains(nm)) {
-        return make_error(ErrorCode::kInvalidField, vars_field + " is missing " + nm,
-                          vars_field + "." + nm);
-      }
-    }
-    if (auto err = check_choice(sides, c)) {
-      Error e = *err;
-      if (e.field.rfind("pattern", 0) == 0) e.field = prefix + e.field.substr(7);
-      return e;
-    }
-    return c;
+    return std::nullopt;
   }
 
-  // An int field within [lo, hi].
-  static Result<int> read_int(const json& obj, const char* name, const std::string& field,
-                              long long lo, long long hi) {
+  // A required integer field that fits in an int (the core checks its value).
+  static Result<int> read_int(const json& obj, const char* name, const std::string& field) {
     auto it = obj.find(name);
     if (it == obj.end()) return make_error(ErrorCode::kInvalidField, field + " is required", field);
     auto v = read_integer(*it, field);
     if (!v) return v.error();
-    if (*v < lo || *v > hi) {
-      return field_error(field,
-                         "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+    if (*v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max()) {
+      return field_error(field, "is out of range");
     }
     return static_cast<int>(*v);
   }
@@ -463,14 +363,14 @@ class FieldReader {
     }
     if (v.contains("boundary")) {
       if (auto err = only_fields(v, {"boundary"}, field)) return *err;
-      auto p = read_int(v, "boundary", field + ".boundary", 0, std::numeric_limits<int>::max());
+      auto p = read_int(v, "boundary", field + ".boundary");
       if (!p) return p.error();
       return ChordEnd::boundary(*p);
     }
     if (auto err = only_fields(v, {"chord", "at", "side"}, field)) return *err;
-    auto c = read_int(v, "chord", field + ".chord", 0, std::numeric_limits<int>::max());
+    auto c = read_int(v, "chord", field + ".chord");
     if (!c) return c.error();
-    auto at = read_int(v, "at", field + ".at", 0, std::numeric_limits<int>::max());
+    auto at = read_int(v, "at", field + ".at");
     if (!at) return at.error();
     auto side = v.find("side");
     if (side == v.end() || !side->is_string() || (*side != "left" && *side != "right")) {
@@ -479,13 +379,35 @@ class FieldReader {
     return ChordEnd::on_chord(*c, *at, *side == "left");
   }
 
+  // {from, to, edges}.
+  static Result<LayoutChord> read_chord(const json& c, const std::string& field) {
+    if (!c.is_object()) return field_error(field, "must be an object {from, to, edges}");
+    if (auto err = only_fields(c, {"from", "to", "edges"}, field)) return *err;
+    LayoutChord chord;
+    for (bool from : {true, false}) {
+      const char* name = from ? "from" : "to";
+      auto it = c.find(name);
+      if (it == c.end()) {
+        return make_error(ErrorCode::kInvalidField, field + "." + name + " is required",
+                          field + "." + name);
+      }
+      auto e = read_end(*it, field + "." + name);
+      if (!e) return e.error();
+      (from ? chord.from : chord.to) = *e;
+    }
+    auto edges = read_int(c, "edges", field + ".edges");
+    if (!edges) return edges.error();
+    chord.edges = *edges;
+    return chord;
+  }
+
  public:
-  // A layout object for these sides: a pattern ({kind?, id, permutation, variables}) or a
-  // decomposition ({kind?, chords, parts}), checked; `prefix` names its fields.
-  static Result<Layout> read_layout(const json& v, const std::vector<int>& sides,
-                                    const Limits& limits, const std::string& prefix) {
+  // A layout object as written: a pattern ({kind?, id, permutation, variables}) or a
+  // decomposition ({kind?, chords, parts}); fields are named from "layout".
+  static Result<NamedLayout> read_layout(const json& v) {
+    const std::string prefix = "layout";
     if (!v.is_object()) return field_error(prefix, "must be a layout object");
-    Layout out;
+    NamedLayout out;
     auto kind = v.find("kind");
     if (kind != v.end() &&
         !(kind->is_string() && (*kind == "pattern" || *kind == "decomposition"))) {
@@ -494,9 +416,7 @@ class FieldReader {
     const bool decomposed =
         kind != v.end() ? *kind == "decomposition" : v.contains("chords") || v.contains("parts");
     if (!decomposed) {
-      auto c = read_choice(v, sides, prefix);
-      if (!c) return c.error();
-      out.pattern = *c;
+      if (auto err = read_choice(v, prefix, out.pattern)) return *err;
       return out;
     }
     if (auto err = only_fields(v, {"kind", "chords", "parts"}, prefix)) return *err;
@@ -505,56 +425,23 @@ class FieldReader {
     if (chords == v.end() || !chords->is_array()) {
       return field_error(prefix + ".chords", "must be an array of chords {from, to, edges}");
     }
-    if (chords->size() > 256) return field_error(prefix + ".chords", "holds at most 256 chords");
-    auto& layout = out.decomposition;
     for (size_t i = 0; i < chords->size(); ++i) {
-      const json& c = (*chords)[i];
-      const std::string field = prefix + ".chords[" + std::to_string(i) + "]";
-      if (!c.is_object()) return field_error(field, "must be an object {from, to, edges}");
-      if (auto err = only_fields(c, {"from", "to", "edges"}, field)) return *err;
-      LayoutChord chord;
-      for (bool from : {true, false}) {
-        const char* name = from ? "from" : "to";
-        auto it = c.find(name);
-        if (it == c.end()) {
-          return make_error(ErrorCode::kInvalidField, field + "." + name + " is required",
-                            field + "." + name);
-        }
-        auto e = read_end(*it, field + "." + name);
-        if (!e) return e.error();
-        (from ? chord.from : chord.to) = *e;
-      }
-      auto edges = read_int(c, "edges", field + ".edges", 1, std::numeric_limits<int>::max());
-      if (!edges) return edges.error();
-      chord.edges = *edges;
-      layout.chords.push_back(chord);
-    }
-    auto traced = trace_layout(sides, layout.chords, limits);
-    if (!traced) {
-      Error e = traced.error();
-      if (e.field.rfind("layout", 0) == 0) e.field = prefix + e.field.substr(6);
-      return e;
+      auto chord = read_chord((*chords)[i], prefix + ".chords[" + std::to_string(i) + "]");
+      if (!chord) return chord.error();
+      out.chords.push_back(*chord);
     }
     auto parts = v.find("parts");
     if (parts == v.end() || !parts->is_array()) {
       return field_error(prefix + ".parts", "must be an array with one choice per part");
     }
-    if (parts->size() != traced->parts.size()) {
-      return make_error(ErrorCode::kInvalidField,
-                        prefix +
-                            ".parts must hold one choice per part: the chords cut the patch "
-                            "into " +
-                            std::to_string(traced->parts.size()) + " parts, got " +
-                            std::to_string(parts->size()),
-                        prefix + ".parts");
-    }
     for (size_t i = 0; i < parts->size(); ++i) {
-      auto c = read_choice((*parts)[i], traced->parts[i].sides,
-                           prefix + ".parts[" + std::to_string(i) + "]");
-      if (!c) return c.error();
-      layout.parts.push_back(*c);
+      out.parts.emplace_back();
+      if (auto err = read_choice((*parts)[i], prefix + ".parts[" + std::to_string(i) + "]",
+                                 out.parts.back())) {
+        return *err;
+      }
     }
-    return out;  // building it (the mesh size cap) is left to the core
+    return out;
   }
 
  private:
@@ -580,43 +467,39 @@ Result<json> parse_body(std::string_view body, const ApiConfig& config) {
   return j;
 }
 
-Result<ResultParams> parse_quadrangulate(const json& body, const ApiConfig& config) {
+Result<ResultParams> parse_quadrangulate(const json& body) {
   ResultParams p;
   FieldReader r(body, {"sides", "pattern", "layout", "prefer", "boundary", "geometry",
                        "alternatives", "controls", "deadline_ms", "odd"});
   r.odd(p.odd)
-      .sides(config, p.sides, p.odd, &p.odd_fill)
+      .sides(p.sides)
       .boundary(p.boundary)
       .geometry(p.geometry)
       .flag("alternatives", p.alternatives)
       .flag("controls", p.controls)
       .deadline(p.deadline_ms)
       .prefer(p.prefer)
-      .choice_or_layout(p.sides, config.limits, false, p.pattern, p.layout);
+      .choice_or_layout(false, p.layout, p.layout_as_pattern);
   return r.finish(std::move(p));
 }
 
-Result<AlternativesParams> parse_alternatives(const json& body, const ApiConfig& config) {
+Result<AlternativesParams> parse_alternatives(const json& body) {
   AlternativesParams p;
   FieldReader r(body, {"sides", "deadline_ms"});
-  r.sides(config, p.sides).deadline(p.deadline_ms);
+  r.sides(p.sides).deadline(p.deadline_ms);
   return r.finish(std::move(p));
 }
 
-Result<AdjustParams> parse_adjust(const json& body, const ApiConfig& config) {
+Result<AdjustParams> parse_adjust(const json& body) {
   AdjustParams p;
   ResultParams& q = p.result;
   FieldReader r(body, {"sides", "pattern", "layout", "variable", "direction", "boundary",
                        "geometry", "controls", "alternatives", "deadline_ms", "odd"});
   r.odd(q.odd)
-      .sides(config, q.sides, q.odd, &q.odd_fill)
-      .choice_or_layout(q.sides, config.limits, true, q.pattern, q.layout);
-  if (q.layout) {
-    r.variable_name("variable", p.variable_name);
-  } else {
-    r.variable("variable", q.sides, q.pattern, p.variable);
-  }
-  r.direction(p.direction)
+      .sides(q.sides)
+      .choice_or_layout(true, q.layout, q.layout_as_pattern)
+      .variable_name("variable", p.variable)
+      .direction(p.direction)
       .boundary(q.boundary)
       .geometry(q.geometry)
       .flag("alternatives", q.alternatives)
@@ -625,20 +508,17 @@ Result<AdjustParams> parse_adjust(const json& body, const ApiConfig& config) {
   return r.finish(std::move(p));
 }
 
-Result<TransferParams> parse_transfer(const json& body, const ApiConfig& config) {
+Result<TransferParams> parse_transfer(const json& body) {
   TransferParams p;
   ResultParams& q = p.result;
   FieldReader r(body, {"sides", "pattern", "layout", "from", "to", "boundary", "geometry",
                        "controls", "alternatives", "deadline_ms", "odd"});
   r.odd(q.odd)
-      .sides(config, q.sides, q.odd, &q.odd_fill)
-      .choice_or_layout(q.sides, config.limits, true, q.pattern, q.layout);
-  if (q.layout) {
-    r.variable_name("from", p.from_name).variable_name("to", p.to_name);
-  } else {
-    r.variable("from", q.sides, q.pattern, p.from).variable("to", q.sides, q.pattern, p.to);
-  }
-  r.boundary(q.boundary)
+      .sides(q.sides)
+      .choice_or_layout(true, q.layout, q.layout_as_pattern)
+      .variable_name("from", p.from)
+      .variable_name("to", p.to)
+      .boundary(q.boundary)
       .geometry(q.geometry)
       .flag("alternatives", q.alternatives)
       .flag("controls", q.controls)

@@ -12,9 +12,7 @@
 
 #include "qp/api/handlers.h"
 #include "qp/core/explore/explore.h"
-#include "qp/core/fill/fill_patch.h"
-#include "qp/core/geometry/odd_loops.h"
-#include "qp/core/geometry/place_vertices.h"
+#include "qp/core/options.h"
 #include "qp/core/result.h"
 #include "qp/core/topology/layout.h"
 #include "qp/core/types.h"
@@ -22,17 +20,16 @@
 namespace qp::api::detail {
 
 /// What every result route reads: /v1/quadrangulate bodies (and /v1/batch entries), and the
-/// common part of /v1/adjust and /v1/transfer.
+/// common part of /v1/adjust and /v1/transfer. Values are as written: solve() checks them.
 struct ResultParams {
-  /// The sides to compute with: as given, or (odd_fill set) the extended sides of an odd loop.
-  std::vector<int> sides;
-  OddMode odd = OddMode::kError;         ///< `odd`: "error" (default) or "triangle"
-  std::optional<OddFill> odd_fill;       ///< set for "triangle" with an odd total
-  std::optional<PatternChoice> pattern;  ///< explicit choice, already checked against sides
-  /// An explicit decomposition layout (`layout`, or a decomposed result's `pattern` sent
-  /// back), its chords traced and its part choices checked; a pattern `layout` lands in
-  /// `pattern` instead.
-  std::optional<DecompositionLayout> layout;
+  std::vector<int> sides;         ///< as given (beyond int's range saturated)
+  OddMode odd = OddMode::kError;  ///< `odd`: "error" (default) or "triangle"
+  /// An explicit layout: `pattern`, `layout`, or a decomposed result's `pattern` sent back
+  /// (its layout).
+  std::optional<NamedLayout> layout;
+  /// The layout is a choice sent as `pattern`: the core's "layout..." error fields are named
+  /// "pattern..." in the answer.
+  bool layout_as_pattern = false;
   Prefer prefer = Prefer::kPaper;
   BoundarySpec boundary;
   /// `geometry`: "smooth" (default: fold-free, equal-edge default boundary) or "laplacian"
@@ -49,20 +46,17 @@ struct AlternativesParams {
   std::optional<long long> deadline_ms;
 };
 
-/// POST /v1/adjust: the result fields (pattern required) plus the variable and direction.
+/// POST /v1/adjust: the result fields (a layout required) plus the variable and direction.
 struct AdjustParams {
   ResultParams result;
-  int variable = 0;           ///< index into the pattern's parameters
-  std::string variable_name;  ///< with a decomposition layout: its variable's name
+  std::string variable;  ///< a pattern parameter's name or a decomposition layout's variable
   Direction direction = Direction::kIncrease;
 };
 
-/// POST /v1/transfer: the result fields (pattern required) plus both variables.
+/// POST /v1/transfer: the result fields (a layout required) plus both variables.
 struct TransferParams {
   ResultParams result;
-  int from = 0;
-  int to = 0;
-  std::string from_name, to_name;  ///< with a decomposition layout
+  std::string from, to;
 };
 
 /// POST /v1/batch: the entries stay JSON (each is decoded as a quadrangulate body when it
@@ -77,13 +71,13 @@ struct BatchParams {
 /// than config.max_depth; 400 invalid_field when it is not an object.
 Result<nlohmann::json> parse_body(std::string_view body, const ApiConfig& config);
 
-/// Field decoders of each route. Errors: invalid_field (unknown, missing or mistyped fields),
-/// the side checks of validate_sides (unsupported_sides, side_too_small, odd_total,
-/// too_few_edges, too_large), infeasible_choice and unknown_variable for explicit patterns.
-Result<ResultParams> parse_quadrangulate(const nlohmann::json& body, const ApiConfig& config);
-Result<AlternativesParams> parse_alternatives(const nlohmann::json& body, const ApiConfig& config);
-Result<AdjustParams> parse_adjust(const nlohmann::json& body, const ApiConfig& config);
-Result<TransferParams> parse_transfer(const nlohmann::json& body, const ApiConfig& config);
+/// Field decoders of each route: JSON types and shapes only. Errors: invalid_field (unknown,
+/// missing or mistyped fields, an integer that does not fit). The values (sides, the layout,
+/// variable names) are checked by the core when the request is solved.
+Result<ResultParams> parse_quadrangulate(const nlohmann::json& body);
+Result<AlternativesParams> parse_alternatives(const nlohmann::json& body);
+Result<AdjustParams> parse_adjust(const nlohmann::json& body);
+Result<TransferParams> parse_transfer(const nlohmann::json& body);
 /// Also too_large (413) for more than config.max_batch entries.
 Result<BatchParams> parse_batch(const nlohmann::json& body, const ApiConfig& config);
 

@@ -50,6 +50,43 @@ Result<Layout> apply_edit(const std::vector<int>& sides, Layout layout, const Ed
   return layout;
 }
 
+// The request's own layout (as written, or by name), checked once, edited, then filled: a
+// pattern by its equations (check_layout), a decomposition by building it (its parts'
+// equations and the mesh size); an edited decomposition is built again.
+Result<Quadrangulation> fill_explicit(const std::vector<int>& sides, const PatchRequest& request,
+                                      const FillOptions& fill) {
+  const Limits& limits = request.context.limits;
+  Layout layout;
+  if (request.named_layout) {
+    auto resolved = resolve_layout(sides, *request.named_layout, limits);
+    if (!resolved) return resolved.error();
+    layout = std::move(*resolved);
+  } else {
+    layout = *request.layout;
+  }
+  std::optional<Decomposition> built;
+  auto build = [&]() -> std::optional<Error> {
+    auto d = build_layout(sides, layout.decomposition, limits);
+    if (!d) return d.error();
+    built = std::move(*d);
+    return std::nullopt;
+  };
+  if (!layout.decomposed) {
+    if (auto err = check_layout(sides, layout, limits)) return *err;
+  } else if (auto err = build()) {
+    return *err;
+  }
+  if (request.edit.kind != Edit::Kind::kNone) {
+    auto edited = apply_edit(sides, std::move(layout), request.edit);
+    if (!edited) return edited.error();
+    layout = std::move(*edited);
+    if (layout.decomposed) {
+      if (auto err = build()) return *err;
+    }
+  }
+  return built ? fill_patch(sides, *built, fill) : fill_patch(sides, layout.pattern, fill);
+}
+
 // The ranking of the request's alternatives, computed once: `ranked` keeps it.
 std::optional<Error> rank_once(const std::vector<int>& sides, const Context& context,
                                std::optional<std::vector<RankedLayout>>& ranked) {
@@ -117,28 +154,27 @@ Result<Quadrangulation> decide_and_fill(const std::vector<int>& sides, const Pat
 
 Result<PatchSolution> solve(const PatchRequest& request) {
   const Context& context = request.context;
-  if (context.deadline.expired()) return deadline_error("the queue");
-  // The sides to compute with: an odd loop is filled as its extended sides.
+  // The sides to compute with: an odd loop is filled as its extended sides. Input errors come
+  // before a passed deadline.
   FillOptions fill{context, request.positions, std::nullopt};
   if (request.odd == OddMode::kTriangle) fill.odd_fill = plan_odd_fill(request.sides);
   const std::vector<int>& sides = fill.odd_fill ? fill.odd_fill->extended : request.sides;
   if (auto err = validate_sides(sides, context.limits)) return *err;
+  if (context.deadline.expired()) return deadline_error("the queue");
 
-  std::optional<Layout> layout = request.layout;
-  if (layout) {
-    if (auto err = check_layout(sides, *layout, context.limits)) return *err;
-    auto edited = apply_edit(sides, std::move(*layout), request.edit);
-    if (!edited) return edited.error();
-    layout = std::move(*edited);
-  } else if (request.edit.kind != Edit::Kind::kNone) {
+  const bool explicit_layout = request.layout || request.named_layout;
+  if (request.layout && request.named_layout) {
+    return make_error(ErrorCode::kInvalidField, "give pattern or layout, not both", "layout");
+  }
+  if (!explicit_layout && request.edit.kind != Edit::Kind::kNone) {
     return make_error(ErrorCode::kInvalidField,
                       "an adjust or transfer needs the layout it edits: send the result's layout",
                       "layout");
   }
 
   PatchSolution out;
-  auto q = layout ? fill_patch(sides, *layout, fill)
-                  : decide_and_fill(sides, request, fill, out.alternatives);
+  auto q = explicit_layout ? fill_explicit(sides, request, fill)
+                           : decide_and_fill(sides, request, fill, out.alternatives);
   if (!q) return q.error();
   out.patch = std::move(*q);
   if (request.alternatives) {

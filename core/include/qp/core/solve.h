@@ -39,7 +39,10 @@ struct PatchRequest {
   /// An explicit layout (checked against the sides); none: the preference decides. With an odd
   /// loop it is a layout of the extended sides (an odd-loop answer's `layout`).
   std::optional<Layout> layout;
-  /// Applied to `layout` before it is built; needs a layout.
+  /// The same as a client writes it (variables by name: resolve_layout); at most one of
+  /// `layout` and `named_layout`.
+  std::optional<NamedLayout> named_layout;
+  /// Applied to the explicit layout before it is built; needs one.
   Edit edit;
   Context context;
   Prefer prefer = Prefer::kPaper;
@@ -59,9 +62,11 @@ struct PatchSolution {
   std::optional<LayoutControls> layout_controls;
 };
 
-/// Solves one patch request. Errors: those of validate_sides (field "sides"), of check_layout
-/// (fields "layout..."), kUnknownVariable (fields "variable", "from", "to"),
-/// kAdjustmentInfeasible, kTransferInfeasible, kInvalidField for an edit without a layout,
+/// Solves one patch request. Errors: those of validate_sides (field "sides"), of
+/// resolve_layout, check_choice and build_layout (fields "layout..."), kUnknownVariable (fields
+/// "variable", "from", "to"),
+/// kAdjustmentInfeasible, kTransferInfeasible, kInvalidField for an edit without a layout or
+/// for both layout forms,
 /// those of boundary_positions and continue_surface (fields "boundary..."), kNoPattern (never
 /// for valid input), kDeadlineExceeded.
 Result<PatchSolution> solve(const PatchRequest& request);

@@ -17,6 +17,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "qp/core/result.h"
@@ -127,6 +128,33 @@ Result<LayoutParts> trace_layout(const std::vector<int>& sides,
 /// \pre sides valid.
 Result<Decomposition> build_layout(const std::vector<int>& sides, const DecompositionLayout& layout,
                                    const Limits& limits = {}, const PartChooser* chooser = nullptr);
+
+/// A catalogue choice as a client writes it: its variables by name, in the order given.
+/// resolve_layout turns it into a PatternChoice.
+struct NamedChoice {
+  int id = -1;
+  int permutation = 0;
+  std::vector<std::pair<std::string, long long>> variables;
+};
+
+/// A layout as a client writes it: one named catalogue choice, or chords and one named choice
+/// per part (in the canonical part order).
+struct NamedLayout {
+  bool decomposed = false;
+  NamedChoice pattern;              ///< when !decomposed
+  std::vector<LayoutChord> chords;  ///< when decomposed
+  std::vector<NamedChoice> parts;   ///< when decomposed
+};
+
+/// The layout `named` writes, its variables by position: the pattern of each choice is looked
+/// up (for a decomposition, on the parts the traced chords cut) and its variables are read by
+/// name. The choices' equations and the parts' shapes are left to check_choice and build_layout.
+/// Errors (fields "layout..."; a part's "layout.parts[i]..."): kInvalidField for no pattern of
+/// that id for the part's side count, a value out of 0..1e9, a missing variable or a number of
+/// parts that differs from what the chords cut; kUnknownVariable for a name the pattern does not
+/// have; those of trace_layout. \pre sides valid.
+Result<Layout> resolve_layout(const std::vector<int>& sides, const NamedLayout& named,
+                              const Limits& limits = {});
 
 /// Checks a layout for these sides: a pattern layout with check_choice (fields "layout.id",
 /// "layout.permutation", "layout.variables..."), a decomposition with build_layout.
