@@ -342,6 +342,108 @@ TEST(NetworkMesh, planar_grids_weld_into_one_conforming_mesh) {
   }
 }
 
+// A cage as a planar decimation leaves it: 2 x 2 blocks of a jittered grid kept as quads (some
+// split into triangles), merged into L-shaped octagons (non-convex, with two straight corners)
+// plus a quad, or into whole octagons, all lifted onto a wavy height field (non-planar faces).
+NetworkRequest decimated_like_cage(int blocks, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> coin(0, 1), jitter(-0.15, 0.15);
+  NetworkRequest r;
+  const int n = 2 * blocks;
+  const auto id = [&](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      const bool border = i == 0 || j == 0 || i == n || j == n;
+      const double x = i + (border ? 0 : jitter(rng)), y = j + (border ? 0 : jitter(rng));
+      r.vertices.push_back({x, y, 0.35 * std::sin(1.1 * x) * std::cos(0.8 * y)});
+    }
+  }
+  for (int bj = 0; bj < blocks; ++bj) {
+    for (int bi = 0; bi < blocks; ++bi) {
+      const int i = 2 * bi, j = 2 * bj;
+      const double u = coin(rng);
+      if (u < 0.3) {
+        r.patches.push_back({id(i, j), id(i + 1, j), id(i + 2, j), id(i + 2, j + 1),
+                             id(i + 1, j + 1), id(i + 1, j + 2), id(i, j + 2), id(i, j + 1)});
+        r.patches.push_back(
+            {id(i + 1, j + 1), id(i + 2, j + 1), id(i + 2, j + 2), id(i + 1, j + 2)});
+      } else if (u < 0.45) {
+        r.patches.push_back({id(i, j), id(i + 1, j), id(i + 2, j), id(i + 2, j + 1),
+                             id(i + 2, j + 2), id(i + 1, j + 2), id(i, j + 2), id(i, j + 1)});
+      } else {
+        for (int dj = 0; dj < 2; ++dj) {
+          for (int di = 0; di < 2; ++di) {
+            const int a = id(i + di, j + dj), b = id(i + di + 1, j + dj),
+                      c = id(i + di + 1, j + dj + 1), d = id(i + di, j + dj + 1);
+            if (coin(rng) < 0.2) {
+              r.patches.push_back({a, b, c});
+              r.patches.push_back({a, c, d});
+            } else {
+              r.patches.push_back({a, b, c, d});
+            }
+          }
+        }
+      }
+    }
+  }
+  return r;
+}
+
+// The welded valence of every vertex inside a curve is 3..5 (a border curve's counted one
+// more, as a side), every vertex inside a patch has valence at most 5, no quad folds.
+void expect_artist_valences(const NetworkRequest& r, const NetworkSolution& s,
+                            const std::string& name) {
+  const MeshFacts f = facts_of(s.mesh);
+  std::vector<int> on_curve(f.vertices, 0);  // 1 between two patches, 2 on the border
+  for (const auto& c : s.curves) {
+    for (int k = 0; k < c.count - 1; ++k) on_curve[c.first_vertex + k] = c.patches[1] >= 0 ? 1 : 2;
+  }
+  int curve_bad = 0, inner_bad = 0;
+  for (int v = static_cast<int>(r.vertices.size()); v < f.vertices; ++v) {
+    const int val = f.valence[v] + (on_curve[v] == 2 ? 1 : 0);
+    if (on_curve[v] != 0) {
+      curve_bad += val < 3 || val > 5;
+    } else {
+      inner_bad += val > 5;
+    }
+  }
+  EXPECT_EQ(curve_bad, 0) << name << ": curve vertices of valence 2 or above 5";
+  EXPECT_EQ(inner_bad, 0) << name << ": patch-interior vertices above valence 5";
+  ASSERT_TRUE(s.quality.has_value());
+  EXPECT_EQ(s.quality->inverted_quads, 0) << name;
+}
+
+TEST(NetworkMesh, curves_keep_valences_three_to_five_on_tilings_spheres_and_decimated_cages) {
+  // A tiling of about a thousand patches (quads, triangles, hexagons): rounding alone gives
+  // patches whose layouts put a singularity or a straight corner on a shared curve at the
+  // same vertex from both sides; the fill chooses their layouts together.
+  NetworkRequest tiling = grid_network(32, 32, 0.25, 7, 0.15, 0.1);
+  tiling.edge_length = 0.3;
+  auto t = solve_network(tiling);
+  ASSERT_TRUE(t.ok()) << t.error().message;
+  expect_conforming(tiling, *t);
+  expect_artist_valences(tiling, *t, "tiling");
+  // A cube's quads pushed onto a sphere (non-planar quads on a closed surface).
+  NetworkRequest sphere = cube_network(5);
+  for (auto& v : sphere.vertices) {
+    const double x = v[0] - 2.5, y = v[1] - 2.5, z = v[2] - 2.5;
+    const double len = std::sqrt(x * x + y * y + z * z);
+    v = {x / len, y / len, z / len};
+  }
+  sphere.edge_length = 0.11;
+  auto s = solve_network(sphere);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  expect_artist_valences(sphere, *s, "sphere");
+  for (unsigned seed = 0; seed < 3; ++seed) {
+    NetworkRequest cage = decimated_like_cage(6, seed);
+    cage.edge_length = 0.3 + 0.04 * seed;
+    auto d = solve_network(cage);
+    ASSERT_TRUE(d.ok()) << d.error().message;
+    expect_conforming(cage, *d);
+    expect_artist_valences(cage, *d, "decimated seed " + std::to_string(seed));
+  }
+}
+
 TEST(NetworkMesh, a_closed_cube_surface_is_a_closed_mesh_of_genus_zero) {
   NetworkRequest r = cube_network(2);
   r.edge_length = 0.3;

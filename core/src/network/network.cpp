@@ -9,6 +9,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "qp/core/choose/choose_layout.h"
 #include "qp/core/solve.h"
 
 namespace qp {
@@ -63,6 +64,38 @@ void sample(const std::vector<Vec3>& line, double length, int count, std::vector
 double expected_faces(int n, long long total) {
   return 0.25 * static_cast<double>(total) * static_cast<double>(total) /
          std::pow(static_cast<double>(n), 0.8);
+}
+
+// Per side, per vertex strictly inside the side: the faces there minus 2 (0 where the side
+// meets the patch's quads regularly; -1 a straight corner, +1 a singularity on the side).
+std::vector<std::vector<int>> side_defects(const QuadMesh& m) {
+  std::vector<int> faces(m.vertices.size(), 0);
+  for (const Quad& f : m.faces) {
+    for (int k = 0; k < face_size(f); ++k) ++faces[f[k]];
+  }
+  std::vector<std::vector<int>> out(m.sides.size());
+  for (std::size_t i = 0; i < m.sides.size(); ++i) {
+    const auto& ids = m.sides[i];
+    for (std::size_t k = 1; k + 1 < ids.size(); ++k) out[i].push_back(faces[ids[k]] - 2);
+  }
+  return out;
+}
+
+// The largest valence (faces) of a vertex off the patch's boundary.
+int interior_max_valence(const QuadMesh& m) {
+  std::vector<int> faces(m.vertices.size(), 0);
+  std::vector<char> boundary(m.vertices.size(), 0);
+  for (const auto& side : m.sides) {
+    for (int v : side) boundary[v] = 1;
+  }
+  for (const Quad& f : m.faces) {
+    for (int k = 0; k < face_size(f); ++k) ++faces[f[k]];
+  }
+  int most = 0;
+  for (std::size_t v = 0; v < faces.size(); ++v) {
+    if (!boundary[v]) most = std::max(most, faces[v]);
+  }
+  return most;
 }
 
 }  // namespace
@@ -266,6 +299,128 @@ Result<NetworkGraph> build_network(const NetworkRequest& request) {
   return g;
 }
 
+namespace {
+
+// Where a curve meets its two patches, the welded valence of a vertex inside it is 4 plus the
+// two patches' side defects there (side_defects); on a border curve 4 plus the one patch's.
+// After every patch got its preferred layout, the patches whose defects add up beyond one
+// at a curve vertex (a valence of 6 or 2 there), or that have an interior vertex of valence
+// above 5, take, one after another so that each sees its neighbours' final choice, the first
+// of their ranked alternatives (ranked_layouts, topology only) that score better than their
+// fill: curve vertices left at valence 6 or 2 first, interior vertices above valence 5, then
+// the sum of |defect| on its sides; of those the best three are solved with positions in that
+// order and the first that folds no more quads than the current fill is taken. The rest keep
+// their fill.
+std::optional<Error> coordinate_sides(const NetworkRequest& request, const NetworkGraph& g,
+                                      const std::vector<std::vector<Vec3>>& samples,
+                                      std::vector<std::optional<PatchSolution>>& solved) {
+  if (!request.fill) return std::nullopt;
+  const int num_patches = static_cast<int>(g.sides.size());
+  const int base = static_cast<int>(request.vertices.size());
+  int slots = 0;
+  for (const auto& c : g.curves) slots = std::max(slots, c.first_vertex + c.count - 1 - base);
+  // sum[i]: the defects of the curve-interior vertex base + i over the patches counted in.
+  std::vector<int> sum(slots, 0);
+  const auto slot = [&](int p, std::size_t side, std::size_t k) {
+    const auto [c, forward] = g.sides[p][side];
+    const NetworkCurveInfo& info = g.curves[c];
+    const int along = forward ? static_cast<int>(k) + 1 : info.count - 1 - static_cast<int>(k);
+    return info.first_vertex + along - 1 - base;
+  };
+  const auto add = [&](int p, const std::vector<std::vector<int>>& d, int sign) {
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      for (std::size_t k = 0; k < d[i].size(); ++k) sum[slot(p, i, k)] += sign * d[i][k];
+    }
+  };
+  std::vector<std::vector<std::vector<int>>> defects(num_patches);
+  for (int p = 0; p < num_patches; ++p) {
+    defects[p] = side_defects(solved[p]->patch.mesh);
+    add(p, defects[p], 1);
+  }
+  // Score of a fill for patch p with its own defects taken out of `sum`.
+  const auto score = [&](int p, const QuadMesh& m) {
+    const auto d = side_defects(m);
+    long long bad = 0, off = 0;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      for (std::size_t k = 0; k < d[i].size(); ++k) {
+        if (std::abs(sum[slot(p, i, k)] + d[i][k]) > 1) ++bad;
+        off += std::abs(d[i][k]);
+      }
+    }
+    const int inner = std::max(0, interior_max_valence(m) - 5);
+    return (bad * 64 + inner) * 4096 + off;
+  };
+  for (int p = 0; p < num_patches; ++p) {
+    const QuadMesh& mesh = solved[p]->patch.mesh;
+    bool needs = interior_max_valence(mesh) > 5;
+    for (std::size_t i = 0; i < defects[p].size() && !needs; ++i) {
+      for (std::size_t k = 0; k < defects[p][i].size() && !needs; ++k) {
+        needs = std::abs(sum[slot(p, i, k)]) > 1;
+      }
+    }
+    if (!needs) continue;
+    if (request.context.deadline.expired()) return deadline_error("the patches' sides");
+    add(p, defects[p], -1);
+    const Quadrangulation& now = solved[p]->patch;
+    const std::vector<int>& sides = now.sides;
+    const long long current = score(p, mesh);
+    std::vector<std::pair<long long, Layout>> better;  // (score, layout), better than current
+    QuadrangulateOptions topology;
+    topology.limits = request.context.limits;
+    topology.positions = false;
+    topology.deadline = request.context.deadline;
+    RankOptions ranking;
+    ranking.limits = request.context.limits;
+    ranking.measured = 0;
+    ranking.deadline = request.context.deadline;
+    if (auto list = ranked_layouts(sides, ranking)) {
+      int tried = 0;
+      for (const RankedLayout& r : *list) {
+        if (++tried > 48) break;
+        if (r.layout == now.layout) continue;
+        auto q = realise(sides, r.layout, topology);
+        if (!q) continue;
+        const long long v = score(p, q->mesh);
+        if (v < current) better.push_back({v, r.layout});
+      }
+    }
+    std::stable_sort(better.begin(), better.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    // The best few with positions: the first that folds no more than the current fill.
+    const int folds = now.quality ? now.quality->inverted_quads : 0;
+    for (std::size_t b = 0; b < better.size() && b < 3; ++b) {
+      PatchRequest pr;
+      pr.context = request.context;
+      pr.context.boundary.kind = BoundarySpec::Kind::kPoints;
+      pr.context.boundary.points.clear();
+      pr.context.boundary.ring.clear();
+      pr.context.threads = 1;
+      pr.prefer = request.prefer;
+      pr.positions = request.positions;
+      pr.sides = sides;
+      pr.layout = better[b].second;
+      for (const auto& [c, forward] : g.sides[p]) {
+        const auto& pts = samples[c];
+        const int count = g.curves[c].count;
+        for (int k = 0; k < count; ++k) {
+          pr.context.boundary.points.push_back(forward ? pts[k] : pts[count - k]);
+        }
+      }
+      auto again = solve(pr);
+      if (!again) continue;
+      const int now_folds = again->patch.quality ? again->patch.quality->inverted_quads : 0;
+      if (now_folds > folds) continue;
+      solved[p] = std::move(*again);
+      defects[p] = side_defects(solved[p]->patch.mesh);
+      break;
+    }
+    add(p, defects[p], 1);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 Result<NetworkSolution> solve_network(const NetworkRequest& request) {
   if (request.context.deadline.expired()) return deadline_error("the queue");
   auto built = build_network(request);
@@ -361,6 +516,7 @@ Result<NetworkSolution> solve_network(const NetworkRequest& request) {
     return e;
   }
   if (failed.load()) return deadline_error("the patches");
+  if (auto err = coordinate_sides(request, g, samples, solved)) return *err;
 
   // Weld: network vertices, curve interiors, then patch interiors.
   std::size_t faces_total = 0, interior_total = 0;
