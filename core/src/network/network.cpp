@@ -304,13 +304,14 @@ namespace {
 // Where a curve meets its two patches, the welded valence of a vertex inside it is 4 plus the
 // two patches' side defects there (side_defects); on a border curve 4 plus the one patch's.
 // After every patch got its preferred layout, the patches whose defects add up beyond one
-// at a curve vertex (a valence of 6 or 2 there), or that have an interior vertex of valence
-// above 5, take, one after another so that each sees its neighbours' final choice, the first
-// of their ranked alternatives (ranked_layouts, topology only) that score better than their
-// fill: curve vertices left at valence 6 or 2 first, interior vertices above valence 5, then
-// the sum of |defect| on its sides; of those the best three are solved with positions in that
-// order and the first that folds no more quads than the current fill is taken. The rest keep
-// their fill.
+// at a curve vertex (a valence of 6 or 2 there), that have an interior vertex of valence
+// above 5, or whose positions fold, take, one after another so that each sees its neighbours' final
+// choice, the first of their ranked alternatives (ranked_layouts, topology only) that score better
+// than their fill: curve vertices left at valence 6 or 2 first, interior vertices above valence 5,
+// then the sum of |defect| on its sides; of those the best three are solved with positions in that
+// order and the first that folds no more quads than the current fill is taken (a folding
+// patch also takes an alternative of the same score that folds fewer). The rest keep their
+// fill.
 std::optional<Error> coordinate_sides(const NetworkRequest& request, const NetworkGraph& g,
                                       const std::vector<std::vector<Vec3>>& samples,
                                       std::vector<std::optional<PatchSolution>>& solved) {
@@ -352,7 +353,8 @@ std::optional<Error> coordinate_sides(const NetworkRequest& request, const Netwo
   };
   for (int p = 0; p < num_patches; ++p) {
     const QuadMesh& mesh = solved[p]->patch.mesh;
-    bool needs = interior_max_valence(mesh) > 5;
+    const int folds = solved[p]->patch.quality ? solved[p]->patch.quality->inverted_quads : 0;
+    bool needs = folds > 0 || interior_max_valence(mesh) > 5;
     for (std::size_t i = 0; i < defects[p].size() && !needs; ++i) {
       for (std::size_t k = 0; k < defects[p][i].size() && !needs; ++k) {
         needs = std::abs(sum[slot(p, i, k)]) > 1;
@@ -381,14 +383,14 @@ std::optional<Error> coordinate_sides(const NetworkRequest& request, const Netwo
         auto q = realise(sides, r.layout, topology);
         if (!q) continue;
         const long long v = score(p, q->mesh);
-        if (v < current) better.push_back({v, r.layout});
+        if (v < current || (folds > 0 && v == current)) better.push_back({v, r.layout});
       }
     }
     std::stable_sort(better.begin(), better.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
-    // The best few with positions: the first that folds no more than the current fill.
-    const int folds = now.quality ? now.quality->inverted_quads : 0;
-    for (std::size_t b = 0; b < better.size() && b < 3; ++b) {
+    // The best few with positions: the first that folds no more than the current fill (fewer,
+    // when it scores the same).
+    for (std::size_t b = 0; b < better.size() && b < 4; ++b) {
       PatchRequest pr;
       pr.context = request.context;
       pr.context.boundary.kind = BoundarySpec::Kind::kPoints;
@@ -409,7 +411,7 @@ std::optional<Error> coordinate_sides(const NetworkRequest& request, const Netwo
       auto again = solve(pr);
       if (!again) continue;
       const int now_folds = again->patch.quality ? again->patch.quality->inverted_quads : 0;
-      if (now_folds > folds) continue;
+      if (now_folds > folds || (better[b].first == current && now_folds == folds)) continue;
       solved[p] = std::move(*again);
       defects[p] = side_defects(solved[p]->patch.mesh);
       break;
