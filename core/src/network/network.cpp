@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <string>
 #include <unordered_map>
@@ -338,9 +339,9 @@ std::optional<Error> coordinate_sides(const NetworkRequest& request, const Netwo
     defects[p] = side_defects(solved[p]->patch.mesh);
     add(p, defects[p], 1);
   }
-  // Score of a fill for patch p with its own defects taken out of `sum`.
-  const auto score = [&](int p, const QuadMesh& m) {
-    const auto d = side_defects(m);
+  // Score of a fill (its side defects, its largest interior valence) for patch p with p's own
+  // defects taken out of `sum`.
+  const auto score = [&](int p, const std::vector<std::vector<int>>& d, int inner_valence) {
     long long bad = 0, off = 0;
     for (std::size_t i = 0; i < d.size(); ++i) {
       for (std::size_t k = 0; k < d[i].size(); ++k) {
@@ -348,8 +349,37 @@ std::optional<Error> coordinate_sides(const NetworkRequest& request, const Netwo
         off += std::abs(d[i][k]);
       }
     }
-    const int inner = std::max(0, interior_max_valence(m) - 5);
+    const int inner = std::max(0, inner_valence - 5);
     return (bad * 64 + inner) * 4096 + off;
+  };
+  // The alternatives of a side vector, topology only (patches often share one).
+  struct Candidate {
+    Layout layout;
+    std::vector<std::vector<int>> defects;
+    int inner_valence = 0;
+  };
+  std::map<std::vector<int>, std::vector<Candidate>> alternatives;
+  QuadrangulateOptions topology;
+  topology.limits = request.context.limits;
+  topology.positions = false;
+  topology.deadline = request.context.deadline;
+  RankOptions ranking;
+  ranking.limits = request.context.limits;
+  ranking.measured = 0;
+  ranking.deadline = request.context.deadline;
+  const auto candidates_of = [&](const std::vector<int>& sides) -> const std::vector<Candidate>& {
+    auto it = alternatives.find(sides);
+    if (it != alternatives.end()) return it->second;
+    std::vector<Candidate> list;
+    if (auto ranked = ranked_layouts(sides, ranking)) {
+      for (const RankedLayout& r : *ranked) {
+        if (list.size() >= 48) break;
+        auto q = realise(sides, r.layout, topology);
+        if (!q) continue;
+        list.push_back({r.layout, side_defects(q->mesh), interior_max_valence(q->mesh)});
+      }
+    }
+    return alternatives.emplace(sides, std::move(list)).first->second;
   };
   for (int p = 0; p < num_patches; ++p) {
     const QuadMesh& mesh = solved[p]->patch.mesh;
@@ -365,26 +395,12 @@ std::optional<Error> coordinate_sides(const NetworkRequest& request, const Netwo
     add(p, defects[p], -1);
     const Quadrangulation& now = solved[p]->patch;
     const std::vector<int>& sides = now.sides;
-    const long long current = score(p, mesh);
+    const long long current = score(p, defects[p], interior_max_valence(mesh));
     std::vector<std::pair<long long, Layout>> better;  // (score, layout), better than current
-    QuadrangulateOptions topology;
-    topology.limits = request.context.limits;
-    topology.positions = false;
-    topology.deadline = request.context.deadline;
-    RankOptions ranking;
-    ranking.limits = request.context.limits;
-    ranking.measured = 0;
-    ranking.deadline = request.context.deadline;
-    if (auto list = ranked_layouts(sides, ranking)) {
-      int tried = 0;
-      for (const RankedLayout& r : *list) {
-        if (++tried > 48) break;
-        if (r.layout == now.layout) continue;
-        auto q = realise(sides, r.layout, topology);
-        if (!q) continue;
-        const long long v = score(p, q->mesh);
-        if (v < current || (folds > 0 && v == current)) better.push_back({v, r.layout});
-      }
+    for (const Candidate& c : candidates_of(sides)) {
+      if (c.layout == now.layout) continue;
+      const long long v = score(p, c.defects, c.inner_valence);
+      if (v < current || (folds > 0 && v == current)) better.push_back({v, c.layout});
     }
     std::stable_sort(better.begin(), better.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
