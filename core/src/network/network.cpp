@@ -359,14 +359,14 @@ std::optional<Error> coordinate_sides(const NetworkRequest& request, const Netwo
     int inner_valence = 0;
   };
   std::map<std::vector<int>, std::vector<Candidate>> alternatives;
-  QuadrangulateOptions topology;
-  topology.limits = request.context.limits;
+  FillOptions topology;
+  topology.context.limits = request.context.limits;
+  topology.context.deadline = request.context.deadline;
   topology.positions = false;
-  topology.deadline = request.context.deadline;
   RankOptions ranking;
-  ranking.limits = request.context.limits;
+  ranking.context.limits = request.context.limits;
+  ranking.context.deadline = request.context.deadline;
   ranking.measured = 0;
-  ranking.deadline = request.context.deadline;
   const auto candidates_of = [&](const std::vector<int>& sides) -> const std::vector<Candidate>& {
     auto it = alternatives.find(sides);
     if (it != alternatives.end()) return it->second;
@@ -374,7 +374,7 @@ std::optional<Error> coordinate_sides(const NetworkRequest& request, const Netwo
     if (auto ranked = ranked_layouts(sides, ranking)) {
       for (const RankedLayout& r : *ranked) {
         if (list.size() >= 48) break;
-        auto q = realise(sides, r.layout, topology);
+        auto q = fill_patch(sides, r.layout, topology);
         if (!q) continue;
         list.push_back({r.layout, side_defects(q->mesh), interior_max_valence(q->mesh)});
       }
