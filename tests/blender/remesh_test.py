@@ -7,7 +7,7 @@ Every remesh: the new faces are quads and only they are selected, the mesh is ed
 with one orientation, V - E + F is kept, no loose edge, every vertex of the selection stays
 where it was, the faces outside the selection are kept (Border 'KEEP') or only gain the
 border's new vertices ('SUBDIVIDE'). No new vertex of valence above 5 or of valence 2 is held
-on the bevelled cube; on the sphere and Suzanne the server still makes some, so there their
+on the bevelled cube and Suzanne; on the UV sphere the server still makes some, so there their
 numbers are printed on every run (FIGURE lines) instead. One undo step; errors change
 nothing.
 """
@@ -267,7 +267,7 @@ def upper_half(obj):
 
 def test_cages(check, figure):
     case("decimated Suzanne", decimated_suzanne, everything, check, figure, expect_sides=(3, 14),
-         view="suzanne")
+         view="suzanne", strict_valence=True)
     case("UV sphere", uv_sphere, everything, check, figure, expect_sides=(3, 4), view="sphere")
     case("bevelled cube", bevelled_cube, everything, check, figure, view="cube",
          strict_valence=True)
@@ -278,7 +278,7 @@ def test_cages(check, figure):
         case(f"bevelled cube, upper half, border {border}", bevelled_cube, upper_half, check,
              figure, border=border, view=f"cube-half-{low}", strict_valence=True)
         case(f"decimated Suzanne, upper half, border {border}", decimated_suzanne, upper_half,
-             check, figure, border=border, view=f"suzanne-half-{low}")
+             check, figure, border=border, view=f"suzanne-half-{low}", strict_valence=True)
 
 
 def test_edge_length(check, figure):
