@@ -35,7 +35,7 @@ void run(benchmark::State& state, int max_side, int count) {
   for (const auto& l : set) {
     const auto all = qp::decomposition_candidates(l);
     optimised += all.front().irregular_count;
-    plain += qp::plain_decomposition(l).irregular_count;
+    plain += qp::corner_fan_decomposition(l).irregular_count;
   }
   size_t i = 0;
   for (auto _ : state) {

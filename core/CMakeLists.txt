@@ -24,6 +24,7 @@ add_library(qp_core
   src/fill/fill_patch.cpp
   src/explore/explore.cpp
   src/decompose/decompose.cpp
+  src/decompose/chain_search.cpp
   src/topology/layout.cpp
   src/topology/resolve_layout.cpp
   src/decompose/chord_search.cpp

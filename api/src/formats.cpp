@@ -128,7 +128,7 @@ nlohmann::ordered_json decomposition_alternative_json(const Decomposition& d) {
   j["faces"] = d.topology.faces.size();
   j["vertices"] = d.topology.num_vertices;
   j["relaxed"] = false;
-  j["plain"] = d.plain;
+  j["plain"] = d.corner_fan;
   j["decomposition"] = decomposition_json(d.parts);
   j["chords"] = chords_json(d.chords);
   j["layout"] = layout;

@@ -74,7 +74,7 @@ std::pair<bool, int> check_input(const std::vector<int>& sides) {
   EXPECT_TRUE(ranked.ok() && !ranked->empty()) << ::testing::PrintToString(sides);
   if (!ranked.ok() || ranked->empty()) return {false, 0};
   const auto& best = ranked->front().decomposition;
-  const qp::Decomposition plain = qp::plain_decomposition(sides);
+  const qp::Decomposition plain = qp::corner_fan_decomposition(sides);
   EXPECT_EQ(check(sides, best), "") << ::testing::PrintToString(sides);
   EXPECT_EQ(check(sides, plain), "") << "plain " << ::testing::PrintToString(sides);
   EXPECT_LE(valences(best.topology), valences(plain.topology)) << ::testing::PrintToString(sides);
@@ -215,8 +215,8 @@ TEST(Decompose, invalid_inputs_get_their_codes) {
 
 TEST(Decompose, plain_fan_cuts_four_gons_from_corner_zero) {
   const std::vector<int> l = {3, 4, 3, 2, 5, 2, 3, 2};  // N = 8: a 4-gon and a 6-gon
-  auto d = qp::plain_decomposition(l);
-  EXPECT_TRUE(d.plain);
+  auto d = qp::corner_fan_decomposition(l);
+  EXPECT_TRUE(d.corner_fan);
   ASSERT_EQ(d.chords.size(), 1u);
   EXPECT_EQ(d.chords[0].from, 0);
   EXPECT_EQ(d.chords[0].to, 3 + 4 + 3);  // corner 3
@@ -227,7 +227,7 @@ TEST(Decompose, plain_fan_cuts_four_gons_from_corner_zero) {
   EXPECT_EQ(sizes, (std::vector<size_t>{4, 6}));
   EXPECT_EQ(check(l, d), "");
   // N = 16 leaves 4-gons until six sides remain: five chords, all from corner 0.
-  auto big = qp::plain_decomposition(std::vector<int>(16, 3));
+  auto big = qp::corner_fan_decomposition(std::vector<int>(16, 3));
   EXPECT_EQ(big.chords.size(), 5u);
   for (const auto& ch : big.chords) EXPECT_EQ(ch.from, 0);
   EXPECT_EQ(check(std::vector<int>(16, 3), big), "");

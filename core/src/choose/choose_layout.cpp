@@ -109,6 +109,10 @@ int straight_corners(const Topology& t) {
   return count;
 }
 
+bool rank_entries_before(const RankedLayout& a, const RankedLayout& b) {
+  return rank_before(a.rank, b.rank);
+}
+
 }  // namespace
 
 const std::vector<int>& pattern_valences(const Pattern& pattern) { return facts(pattern).valences; }
@@ -126,88 +130,106 @@ RankKey pattern_rank_key(int num_sides, const PatternChoice& choice) {
   return k;
 }
 
-Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
-                                                 const RankOptions& options) {
-  const Context& context = options.context;
+namespace {
+
+// The catalogue layouts of list_alternatives, as ranked entries (not yet sorted).
+std::vector<RankedLayout> catalogue_entries(const std::vector<int>& sides) {
   const int n = static_cast<int>(sides.size());
   std::vector<RankedLayout> out;
-  DecomposeOptions dopts;
-  dopts.context = context;
-  // Above six sides the decompositions are ranked (and measured) by ranked_decompositions;
-  // below, they are measured with the patterns.
-  const bool above = patterns_for(n).empty();
-  dopts.measured = above ? options.measured : 0;
-  if (!above) {
-    for (const auto& a : list_alternatives(sides)) {
-      RankedLayout r;
-      r.layout.pattern = a.choice;
-      r.rank = pattern_rank_key(n, a.choice);
-      r.face_count = a.face_count;
-      r.vertex_count = a.vertex_count;
-      r.relaxed = a.relaxed;
-      out.push_back(std::move(r));
-    }
+  for (const auto& a : list_alternatives(sides)) {
+    RankedLayout r;
+    r.layout.pattern = a.choice;
+    r.rank = pattern_rank_key(n, a.choice);
+    r.face_count = a.face_count;
+    r.vertex_count = a.vertex_count;
+    r.relaxed = a.relaxed;
+    out.push_back(std::move(r));
   }
-  if (n >= 3) {
-    auto decs = ranked_decompositions(sides, dopts);
-    if (!decs) return decs.error();
-    std::optional<RankKey> best_pattern;
-    for (const auto& r : out) {
-      if (!best_pattern || rank_before(r.rank, *best_pattern)) best_pattern = r.rank;
-    }
-    for (auto& d : *decs) {
-      if (best_pattern &&
-          !(rank_before(d.rank, *best_pattern) && !same_valences(d.rank, *best_pattern))) {
-        continue;
-      }
-      RankedLayout r;
-      r.layout.decomposed = true;
-      r.layout.decomposition = d.decomposition.layout;
-      r.rank = d.rank;
-      r.quality = d.quality;
-      r.face_count = static_cast<int>(d.decomposition.topology.faces.size());
-      r.vertex_count = d.decomposition.topology.num_vertices;
-      r.plain = d.decomposition.plain;
-      r.decomposition = std::move(d.decomposition);
-      out.push_back(std::move(r));
-    }
+  return out;
+}
+
+// Appends the decompositions of ranked_decompositions to `out`: beside catalogue entries only
+// those that rank strictly better by valences than the best of them.
+std::optional<Error> add_decompositions(const std::vector<int>& sides,
+                                        const DecomposeOptions& options,
+                                        std::vector<RankedLayout>& out) {
+  auto decs = ranked_decompositions(sides, options);
+  if (!decs) return decs.error();
+  std::optional<RankKey> best_pattern;
+  for (const auto& r : out) {
+    if (!best_pattern || rank_before(r.rank, *best_pattern)) best_pattern = r.rank;
   }
-  auto by_rank = [](const RankedLayout& a, const RankedLayout& b) {
-    return rank_before(a.rank, b.rank);
-  };
-  if (above) return out;  // in ranked_decompositions' order (fold-free first where it matters)
-  std::stable_sort(out.begin(), out.end(), by_rank);
-  long long budget = 60000;  // quads: positions of large patches cost time (as decompose.cpp)
-  // Positions on the requested boundary; none are measured when it does not fit the sides.
+  for (auto& d : *decs) {
+    if (best_pattern &&
+        !(rank_before(d.rank, *best_pattern) && !same_valences(d.rank, *best_pattern))) {
+      continue;
+    }
+    RankedLayout r;
+    r.layout.decomposed = true;
+    r.layout.decomposition = d.decomposition.layout;
+    r.rank = d.rank;
+    r.quality = d.quality;
+    r.face_count = static_cast<int>(d.decomposition.topology.faces.size());
+    r.vertex_count = d.decomposition.topology.num_vertices;
+    r.corner_fan = d.decomposition.corner_fan;
+    r.decomposition = std::move(d.decomposition);
+    out.push_back(std::move(r));
+  }
+  return std::nullopt;
+}
+
+// The quality criterion for N <= 6: positions for at most `measured` entries tied with the
+// best by valences (on the requested boundary; none when it does not fit the sides), then
+// sorted again, then the first fold-free entry first when the best folds.
+std::optional<Error> measure_ties(const std::vector<int>& sides, const Context& context,
+                                  int measured, std::vector<RankedLayout>& out) {
+  const int n = static_cast<int>(sides.size());
   const auto boundary = boundary_positions(sides, context.boundary, context.geometry);
-  const PositionOptions positions{context};
+  const std::vector<Vec3> no_boundary;
+  TieMeasure tie(boundary ? *boundary : no_boundary, context);
   // Places positions for entry k (if the budget allows); false when it cannot be measured.
   auto measure_entry = [&](size_t k) {
-    budget -= out[k].face_count;
-    if (!boundary || budget < 0) return false;
+    if (!boundary || !tie.spend(out[k].face_count)) return false;
     Topology built;
     const auto& c = out[k].layout.pattern;
     const Topology& topology =
         out[k].decomposition
             ? out[k].decomposition->topology
             : (built = build_topology(*find_pattern(n, c.id), c.variables, c.permutation));
-    auto q = measure_layout(topology, *boundary, positions);
-    if (!q) return false;
-    out[k].quality = *q;
-    out[k].rank.min_scaled_jacobian = q->min_scaled_jacobian;
-    out[k].rank.mean_scaled_jacobian = q->mean_scaled_jacobian;
-    return true;
+    return tie.measure(topology, out[k].quality, out[k].rank);
   };
-  for (size_t k = 0; k < out.size() && static_cast<int>(k) < options.measured; ++k) {
+  for (size_t k = 0; k < out.size() && static_cast<int>(k) < measured; ++k) {
     if (!same_valences(out[k].rank, out[0].rank)) break;
     if (context.deadline.expired()) return deadline_error("ranking the alternatives");
-    const bool measured = measure_entry(k);
+    const bool done = measure_entry(k);
     if (context.deadline.expired()) return deadline_error("ranking the alternatives");
-    if (!measured) break;
+    if (!done) break;
   }
-  std::stable_sort(out.begin(), out.end(), by_rank);
+  std::stable_sort(out.begin(), out.end(), rank_entries_before);
   move_first_fold_free_to_front(out, measure_entry);
   if (context.deadline.expired()) return deadline_error("ranking the alternatives");
+  return std::nullopt;
+}
+
+}  // namespace
+
+Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
+                                                 const RankOptions& options) {
+  const int n = static_cast<int>(sides.size());
+  // Above six sides the decompositions come ranked (and measured) by ranked_decompositions,
+  // fold-free first where it matters; below, they are measured with the patterns.
+  const bool above = patterns_for(n).empty();
+  DecomposeOptions decompose;
+  decompose.context = options.context;
+  decompose.measured = above ? options.measured : 0;
+  std::vector<RankedLayout> out;
+  if (!above) out = catalogue_entries(sides);
+  if (n >= 3) {
+    if (auto err = add_decompositions(sides, decompose, out)) return *err;
+  }
+  if (above) return out;
+  std::stable_sort(out.begin(), out.end(), rank_entries_before);
+  if (auto err = measure_ties(sides, options.context, options.measured, out)) return *err;
   return out;
 }
 

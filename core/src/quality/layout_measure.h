@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <optional>
 #include <utility>
 #include <vector>
 
 #include "qp/core/geometry/place_vertices.h"
 #include "qp/core/quality/quality.h"
+#include "qp/core/quality/rank.h"
 #include "qp/core/result.h"
 #include "qp/core/types.h"
 
@@ -26,6 +28,41 @@ inline Result<QualityReport> measure_layout(const Topology& t, const std::vector
   if (!pos) return pos.error();
   return measure_quality(QuadMesh{std::move(*pos), t.faces, t.corners, t.sides});
 }
+
+/// Positions for the ranking's quality criterion, placed while a budget of quads lasts
+/// (positions cost time on large patches; beyond it the fixed order decides).
+class TieMeasure {
+ public:
+  /// Quads measured at most, over all the layouts of one ranking.
+  static constexpr long long kBudget = 60000;
+
+  /// `boundary`: the requested boundary's positions (kept by reference); `context`: the
+  /// request's (geometry, threads, deadline).
+  TieMeasure(const std::vector<Vec3>& boundary, const Context& context)
+      : boundary_(boundary), positions_{context} {}
+
+  /// Takes `faces` quads from the budget; false once it is spent.
+  bool spend(long long faces) {
+    budget_ -= faces;
+    return budget_ >= 0;
+  }
+
+  /// Measures `t` into `quality` and the quality fields of `rank`; false when the positions
+  /// stopped at the deadline.
+  bool measure(const Topology& t, std::optional<QualityReport>& quality, RankKey& rank) const {
+    auto q = measure_layout(t, boundary_, positions_);
+    if (!q) return false;
+    quality = *q;
+    rank.min_scaled_jacobian = q->min_scaled_jacobian;
+    rank.mean_scaled_jacobian = q->mean_scaled_jacobian;
+    return true;
+  }
+
+ private:
+  const std::vector<Vec3>& boundary_;
+  PositionOptions positions_;
+  long long budget_ = kBudget;
+};
 
 /// No fold where a layout avoids it: when `ranked[0]` was measured and folds (a chord or edge
 /// across a notch of a non-convex boundary), the first entry down the list whose positions do

@@ -23,8 +23,8 @@ struct RankedLayout {
   std::optional<QualityReport> quality;  ///< when positions were placed to rank it
   int face_count = 0;
   int vertex_count = 0;
-  bool relaxed = false;  ///< a pattern whose recipe had to drop its extra constraints to fit
-  bool plain = false;    ///< the plain corner-to-corner fan
+  bool relaxed = false;     ///< a pattern whose recipe had to drop its extra constraints to fit
+  bool corner_fan = false;  ///< the fan of chords from corner 0 (corner_fan_decomposition)
   std::optional<Decomposition> decomposition;  ///< decomposed entries
 };
 

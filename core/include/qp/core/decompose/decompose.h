@@ -8,8 +8,8 @@
 //    inside sides and from points on earlier chords, counts from one integer program per
 //    layout so that every part takes its minimal pattern; it reaches the index bound of
 //    N - 4 valence-5 vertices on most inputs;
-//  - the chain search (chords between corners and side midpoints, fans
-//    around corners, scored by a fast estimate) and the plain corner-to-corner fan; they run
+//  - the chain search (chain_search.cpp: chords between corners and side midpoints, fans
+//    around corners, scored by a fast estimate) and the corner fan from corner 0; they run
 //    when the chord search found nothing at the bound, and keep every valid N <= 16 input
 //    fillable.
 // The pool is ranked by rank.h (valences, then the quality of positions for the few best).
@@ -33,7 +33,7 @@ struct DecomposeOptions {
   /// best (those the result will have); deadline (checked between templates, chains and
   /// position solves).
   Context context;
-  int candidates = 6;  ///< chains built per run of the chain search (besides the plain fan)
+  int candidates = 6;  ///< chains built per run of the chain search (besides the corner fan)
   int measured = 5;    ///< positions placed for at most this many layouts tied with the best
   /// The chain search alone, in its own order (irregular count, faces, evenness of quad
   /// areas), without the chord search: for comparison benchmarks and tests.
@@ -47,13 +47,13 @@ struct RankedDecomposition {
   std::optional<QualityReport> quality;
 };
 
-/// The plain decomposition: chords from corner 0 to corners 3, 5, 7, ... cut off 4-gons until
+/// The corner fan: chords from corner 0 to corners 3, 5, 7, ... cut off 4-gons until
 /// at most six sides remain; each chord's count is the side opposite it in its 4-gon (plus one
 /// for parity). For N <= 6 there is no chord (one region). \pre sides valid (validate_sides).
-Decomposition plain_decomposition(const std::vector<int>& sides);
+Decomposition corner_fan_decomposition(const std::vector<int>& sides);
 
 /// Every decomposition found, best first by rank.h; distinct meshes only. For N >= 7 it holds
-/// the plain fan or the chains, so it is never empty. For N <= 6 only cut patches (possibly
+/// the corner fan or the chains, so it is never empty. For N <= 6 only cut patches (possibly
 /// none, always none for N < 3). \pre sides valid (validate_sides). Errors: kDeadlineExceeded
 /// ("decomposition search").
 Result<std::vector<RankedDecomposition>> ranked_decompositions(

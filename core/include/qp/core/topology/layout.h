@@ -88,7 +88,7 @@ struct Decomposition {
   std::vector<SubPatch> parts;
   Topology topology;        ///< merged, welded; singularities recomputed from connectivity
   int irregular_count = 0;  ///< topology.singularities.size()
-  bool plain = false;       ///< the corner-to-corner fan from corner 0
+  bool corner_fan = false;  ///< the fan of chords from corner 0 (corner_fan_decomposition)
 };
 
 /// The structure of a decomposition layout before any part is filled: the arrangement's
