@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fair admission benchmark (issue 15), loopback only, bounded in time:
+# Fair admission benchmark, loopback only, bounded in time:
 #  1. unloaded latency of every route (wrk, 1 connection, ROUTE_SECONDS each), this build and,
 #     when given, a baseline build alternately, in the same run;
 #  2. heavy clients alone: 16 connections flooding the 16-sided patch with sides of 125;

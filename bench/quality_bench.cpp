@@ -1,14 +1,15 @@
-// qp_quality_bench: how good the positions are, per mode, over fixed input sets (issue 11).
+// qp_quality_bench: how good the positions are, per mode, over fixed input sets.
 //
 //   qp_quality_bench [--modes smooth,laplacian] [--sets random5000,random200,large20,sweep,
 //                    nonconvex,3d] [--list] [--svg DIR [--only NAME]]
 //
-// Sets: slivers (issue 11's sliver examples and (8,6,4,10)), random5000 (N 3..6, sides 1..12, even
-// total, std::mt19937 seed 11), random200 and large20 (bench_inputs.txt), sweep (the exhaustive
-// sweep's box where it places positions: N = 2..6 up to 40/20/12/8/6 per side, total <= 40),
-// nonconvex (issue 11's three, seven more, 120 random star-shaped and 120 random-walk polygons with
-// N 3..6 and counts 1..12, 40 random-walk polygons with N 7..10), 3d (every nonconvex shape lifted
-// by a bump and a random rotation, saddles, loops on a sphere, a strip wrapped round a cylinder).
+// Sets: slivers ((1,10,3), (3,3,3,1,10), (2,4,10,2,4), (20,1,1) and (8,6,4,10)), random5000
+// (N 3..6, sides 1..12, even total, std::mt19937 seed 11), random200 and large20
+// (bench_inputs.txt), sweep (the exhaustive sweep's box where it places positions: N = 2..6 up
+// to 40/20/12/8/6 per side, total <= 40), nonconvex (the three notched shapes, seven more, 120
+// random star-shaped and 120 random-walk polygons with N 3..6 and counts 1..12, 40 random-walk
+// polygons with N 7..10), 3d (every nonconvex shape lifted by a bump and a random rotation,
+// saddles, loops on a sphere, a strip wrapped round a cylinder).
 // A mode is a geometry ("smooth" or "laplacian"), optionally with how the layout is chosen
 // (the request's prefer: "smooth/quality", "smooth/fewest_singularities"; default paper). The
 // layout is the one the service answers with for that shape and prefer.
@@ -135,7 +136,7 @@ std::vector<Shape> sweep_set() {
 }
 
 std::vector<Shape> nonconvex_set() {
-  std::vector<Shape> out = qp::testing::issue_shapes();
+  std::vector<Shape> out = qp::testing::notched_shapes();
   for (auto& s : qp::testing::more_nonconvex_shapes()) out.push_back(s);
   std::mt19937 rng(1101);
   for (auto& s : qp::testing::random_simple_shapes(rng, 120, 120, 40)) out.push_back(s);

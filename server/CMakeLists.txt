@@ -10,7 +10,7 @@ add_library(qp_server STATIC src/admission.cpp src/compression.cpp src/config.cp
 target_include_directories(qp_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(qp_server PUBLIC qp::api PRIVATE PkgConfig::HTTPLIB spdlog::spdlog
   ZLIB::ZLIB Threads::Threads qp_flags)
-# The web editor (issue 5) lives in the source tree's web/; --static-dir overrides it.
+# The web editor lives in the source tree's web/; --static-dir overrides it.
 target_compile_definitions(qp_server PRIVATE QP_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
 
 add_executable(quadpatch-server src/main.cpp)

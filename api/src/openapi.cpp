@@ -120,31 +120,65 @@ ojson get_op(const std::string& summary, ojson content, bool format_query = fals
   return op;
 }
 
-ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
-  const ojson int_array = array_of(kInteger);
-  const ojson point = {{"type", "array"}, {"items", kNumber}, {"minItems", 2}, {"maxItems", 3}};
-  const ojson point3 = {{"type", "array"}, {"items", kNumber}, {"minItems", 3}, {"maxItems", 3}};
-  const ojson sides = {{"type", "array"},
-                       {"description", "edges per side; GET /v1/limits gives the caps"},
-                       {"items", {{"type", "integer"}, {"minimum", 1}}},
-                       {"minItems", config.limits.min_sides},
-                       {"maxItems", config.limits.max_sides},
-                       {"example", {8, 6, 4, 10}}};
-  const ojson variables = {{"type", "object"},
-                           {"additionalProperties", {{"type", "integer"}, {"minimum", 0}}}};
-  const ojson nullable_integer = {{"type", "integer"}, {"nullable", true}};
-  const ojson deadline_ms = {
+// Schema fragments that several schemas share.
+struct Fields {
+  ojson int_array, point, point3, sides, variables, nullable_integer, deadline_ms, nullable_number,
+      odd, prefer, geometry, ends;
+};
+
+Fields common_fields(const ApiConfig& config) {
+  Fields f;
+  f.int_array = array_of(kInteger);
+  f.point = {{"type", "array"}, {"items", kNumber}, {"minItems", 2}, {"maxItems", 3}};
+  f.point3 = {{"type", "array"}, {"items", kNumber}, {"minItems", 3}, {"maxItems", 3}};
+  f.sides = {{"type", "array"},
+             {"description", "edges per side; GET /v1/limits gives the caps"},
+             {"items", {{"type", "integer"}, {"minimum", 1}}},
+             {"minItems", config.limits.min_sides},
+             {"maxItems", config.limits.max_sides},
+             {"example", {8, 6, 4, 10}}};
+  f.variables = {{"type", "object"},
+                 {"additionalProperties", {{"type", "integer"}, {"minimum", 0}}}};
+  f.nullable_integer = {{"type", "integer"}, {"nullable", true}};
+  f.deadline_ms = {
       {"type", "integer"},
       {"minimum", 1},
       {"description",
        "milliseconds from the request's arrival within which it must be answered, else 503 "
        "deadline_exceeded; may only shorten the server's deadline (GET /v1/limits)"}};
-  const ojson nullable_number = {{"type", "number"}, {"nullable", true}};
-  ojson s = ojson::object();
-  s["Error"] = error_schema({});
-  for (int status : kErrorStatuses) s[error_schema_name(status)] = error_schema(codes_of(status));
+  f.nullable_number = {{"type", "number"}, {"nullable", true}};
+  f.odd = {{"type", "string"},
+           {"enum", {"error", "triangle"}},
+           {"description",
+            "an odd edge total: error (odd_total, the default) or triangle (quads and "
+            "one triangle; pattern, alternatives and controls are then those of "
+            "extended_sides)"}};
+  f.prefer = {
+      {"type", "string"},
+      {"enum", {"paper", "fewest_singularities", "quality"}},
+      {"default", "paper"},
+      {"description",
+       "N <= 6: paper (the paper's default), fewest_singularities (the best-ranked layout), "
+       "quality (fewest irregular vertices, no straight corner if possible, best minimum "
+       "scaled Jacobian); above six sides the best-ranked decomposition whatever the value"}};
+  f.geometry = {
+      {"type", "string"},
+      {"enum", {"smooth", "laplacian"}},
+      {"default", "smooth"},
+      {"description",
+       "how positions are computed: smooth (the default: a default boundary with equal edges "
+       "where the counts allow, then fold-free positions on any simple boundary the topology "
+       "admits, with fewer slivers than the Laplacian) or laplacian (the paper's Eq. 1-2 "
+       "positions on the regular N-gon, exactly)"}};
+  f.ends = {{"type", "array"},
+            {"items", {{"type", "integer"}, {"minimum", 0}}},
+            {"minItems", 2},
+            {"maxItems", 2}};
+  return f;
+}
 
-  // Layouts (requests and answers).
+// Layouts (requests and answers), the pattern choice and the boundary of a request.
+void add_layout_schemas(ojson& s, const Fields& f) {
   s["ChordEnd"] = object(
       {{"boundary", {{"type", "integer"}, {"minimum", 0}}},
        {"chord", {{"type", "integer"}, {"minimum", 0}}},
@@ -156,7 +190,7 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       "it");
   const ojson part_choice = object({{"id", {{"type", "integer"}, {"minimum", 0}}},
                                     {"permutation", {{"type", "integer"}, {"minimum", 0}}},
-                                    {"variables", variables}},
+                                    {"variables", f.variables}},
                                    {"id", "permutation", "variables"});
   ojson chords = array_of(object({{"from", schema_ref("ChordEnd")},
                                   {"to", schema_ref("ChordEnd")},
@@ -167,7 +201,7 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       {{"kind", {{"type", "string"}, {"enum", {"pattern", "decomposition"}}}},
        {"id", {{"type", "integer"}, {"minimum", 0}}},
        {"permutation", {{"type", "integer"}, {"minimum", 0}}},
-       {"variables", variables},
+       {"variables", f.variables},
        {"chords", chords},
        {"parts", array_of(part_choice)}},
       {"kind"},
@@ -180,7 +214,7 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       object({{"id", {{"type", "integer"}, {"minimum", 0}, {"nullable", true}}},
               {"key", kString},
               {"permutation", {{"type", "integer"}, {"minimum", 0}, {"nullable", true}}},
-              {"variables", variables},
+              {"variables", f.variables},
               {"irregular_vertices", kInteger},
               {"layout", schema_ref("Layout")}},
              {"id", "permutation", "variables"},
@@ -189,7 +223,8 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
              "null, rebuilds its decomposition from its layout)");
   // Exactly one of corners or points, and ring optionally.
   ojson boundary = object(
-      {{"corners", array_of(point)}, {"points", array_of(point)}, {"ring", array_of(point)}}, {},
+      {{"corners", array_of(f.point)}, {"points", array_of(f.point)}, {"ring", array_of(f.point)}},
+      {},
       "exactly one of corners (N points) or points (every boundary vertex); optionally ring: "
       "one point per boundary vertex, in order from corner 0, the surface just outside the "
       "boundary, which the interior then continues with matching tangents");
@@ -197,97 +232,51 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       ojson::array({{{"required", {"corners"}}, {"not", {{"required", {"points"}}}}},
                     {{"required", {"points"}}, {"not", {{"required", {"corners"}}}}}});
   s["Boundary"] = boundary;
-  const ojson odd = {{"type", "string"},
-                     {"enum", {"error", "triangle"}},
-                     {"description",
-                      "an odd edge total: error (odd_total, the default) or triangle (quads and "
-                      "one triangle; pattern, alternatives and controls are then those of "
-                      "extended_sides)"}};
-  const ojson prefer = {
-      {"type", "string"},
-      {"enum", {"paper", "fewest_singularities", "quality"}},
-      {"default", "paper"},
-      {"description",
-       "N <= 6: paper (the paper's default), fewest_singularities (the best-ranked layout), "
-       "quality (fewest irregular vertices, no straight corner if possible, best minimum "
-       "scaled Jacobian); above six sides the best-ranked decomposition whatever the value"}};
-  const ojson geometry = {
-      {"type", "string"},
-      {"enum", {"smooth", "laplacian"}},
-      {"default", "smooth"},
-      {"description",
-       "how positions are computed: smooth (the default: a default boundary with equal edges "
-       "where the counts allow, then fold-free positions on any simple boundary the topology "
-       "admits, with fewer slivers than the Laplacian) or laplacian (the paper's Eq. 1-2 "
-       "positions on the regular N-gon, exactly)"}};
+}
+
+// The request bodies of the result routes, the alternatives and the batch.
+void add_request_schemas(ojson& s, const Fields& f, const ApiConfig& config) {
   // The fields every result route takes (ResultParams), with the route's own in front.
   const auto result_request = [&](ojson own) {
     for (auto& [name, schema] : std::initializer_list<std::pair<const char*, ojson>>{
              {"pattern", schema_ref("PatternChoice")},
              {"layout", schema_ref("Layout")},
              {"boundary", schema_ref("Boundary")},
-             {"geometry", geometry},
+             {"geometry", f.geometry},
              {"alternatives", kBoolean},
              {"controls", kBoolean},
-             {"odd", odd},
-             {"deadline_ms", deadline_ms}}) {
+             {"odd", f.odd},
+             {"deadline_ms", f.deadline_ms}}) {
       own[name] = schema;
     }
     return own;
   };
   s["QuadrangulateRequest"] =
-      object(result_request({{"sides", sides}, {"prefer", prefer}}), {"sides"});
-  s["AlternativesRequest"] = object({{"sides", sides}, {"deadline_ms", deadline_ms}}, {"sides"});
+      object(result_request({{"sides", f.sides}, {"prefer", f.prefer}}), {"sides"});
+  s["AlternativesRequest"] =
+      object({{"sides", f.sides}, {"deadline_ms", f.deadline_ms}}, {"sides"});
   s["AdjustRequest"] = object(
-      result_request({{"sides", sides},
+      result_request({{"sides", f.sides},
                       {"variable", kString},
                       {"direction", {{"type", "string"}, {"enum", {"increase", "decrease"}}}}}),
       {"sides", "variable", "direction"}, "pattern or layout is required");
   s["TransferRequest"] =
-      object(result_request({{"sides", sides}, {"from", kString}, {"to", kString}}),
+      object(result_request({{"sides", f.sides}, {"from", kString}, {"to", kString}}),
              {"sides", "from", "to"}, "pattern or layout is required");
   ojson requests = array_of(schema_ref("QuadrangulateRequest"));
   requests["maxItems"] = config.max_batch;
-  s["BatchRequest"] = object({{"requests", requests}, {"deadline_ms", deadline_ms}}, {"requests"});
+  s["BatchRequest"] =
+      object({{"requests", requests}, {"deadline_ms", f.deadline_ms}}, {"requests"});
+}
 
-  // Answers.
-  s["ChosenPattern"] = object({{"id", kInteger},
-                               {"key", kString},
-                               {"permutation", kInteger},
-                               {"variables", variables},
-                               {"irregular_vertices", kInteger}},
-                              {"id", "key", "permutation", "variables", "irregular_vertices"});
-  s["ResultPattern"] = object(
-      {{"id", nullable_integer},
-       {"key", kString},
-       {"permutation", nullable_integer},
-       {"variables", variables},
-       {"irregular_vertices", kInteger},
-       {"layout", schema_ref("Layout")}},
-      {"id", "key", "permutation", "variables", "irregular_vertices"},
-      "the pattern used; for a decomposition {id: null, key: \"decomposition\", permutation: "
-      "null, variables: {}, layout} and the result carries decomposition and chords");
-  s["SubPatch"] = object(
-      {{"sides", int_array}, {"corners", int_array}, {"pattern", schema_ref("ChosenPattern")}},
-      {"sides", "corners", "pattern"});
-  s["Chord"] =
-      object({{"from", kInteger}, {"to", kInteger}, {"edges", kInteger}}, {"from", "to", "edges"});
-  s["Mesh"] = object(
-      {{"vertices", array_of(point3)},
-       {"faces",
-        {{"type", "array"},
-         {"description", "quads (4 ids), and the one triangle (3 ids) of an odd fill"},
-         {"items", {{"type", "array"}, {"items", kInteger}, {"minItems", 3}, {"maxItems", 4}}}}},
-       {"corners", int_array},
-       {"sides", array_of(int_array)}},
-      {"vertices", "faces", "corners", "sides"});
-  s["Singularity"] = object({{"vertex", kInteger}, {"valence", kInteger}}, {"vertex", "valence"});
+// How good the positions are.
+ojson quality_schema(const Fields& f) {
   const auto count = [](const char* what) {
     return ojson{{"type", "integer"}, {"minimum", 0}, {"description", what}};
   };
-  ojson min_sj = nullable_number;
+  ojson min_sj = f.nullable_number;
   min_sj["description"] = "smallest corner value over all quads (1: squares)";
-  ojson mean_sj = nullable_number;
+  ojson mean_sj = f.nullable_number;
   mean_sj["description"] = "mean over the quads of their quality";
   ojson poor_faces = array_of(kInteger);
   poor_faces["description"] = "face ids of the poor quads, ascending";
@@ -295,7 +284,7 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
   inverted_faces["description"] = "face ids of the inverted quads (folds), ascending";
   ojson forced_faces = array_of(kInteger);
   forced_faces["description"] = "face ids of the forced non-convex quads, ascending";
-  s["Quality"] = object(
+  return object(
       {{"min_scaled_jacobian", min_sj},
        {"mean_scaled_jacobian", mean_sj},
        {"poor_quads", count("quads with quality below 0.2")},
@@ -328,11 +317,47 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       "scaled Jacobian is sin of its angle, signed: cross(e1, e2) . n / (|e1| |e2|), e1 and e2 "
       "the two edges leaving it, n the quad's own unit Newell normal oriented with the patch; a "
       "quad's quality is its smallest corner value");
+}
+
+// A result and its parts.
+void add_result_schemas(ojson& s, const Fields& f) {
+  s["ChosenPattern"] = object({{"id", kInteger},
+                               {"key", kString},
+                               {"permutation", kInteger},
+                               {"variables", f.variables},
+                               {"irregular_vertices", kInteger}},
+                              {"id", "key", "permutation", "variables", "irregular_vertices"});
+  s["ResultPattern"] = object(
+      {{"id", f.nullable_integer},
+       {"key", kString},
+       {"permutation", f.nullable_integer},
+       {"variables", f.variables},
+       {"irregular_vertices", kInteger},
+       {"layout", schema_ref("Layout")}},
+      {"id", "key", "permutation", "variables", "irregular_vertices"},
+      "the pattern used; for a decomposition {id: null, key: \"decomposition\", permutation: "
+      "null, variables: {}, layout} and the result carries decomposition and chords");
+  s["SubPatch"] = object(
+      {{"sides", f.int_array}, {"corners", f.int_array}, {"pattern", schema_ref("ChosenPattern")}},
+      {"sides", "corners", "pattern"});
+  s["Chord"] =
+      object({{"from", kInteger}, {"to", kInteger}, {"edges", kInteger}}, {"from", "to", "edges"});
+  s["Mesh"] = object(
+      {{"vertices", array_of(f.point3)},
+       {"faces",
+        {{"type", "array"},
+         {"description", "quads (4 ids), and the one triangle (3 ids) of an odd fill"},
+         {"items", {{"type", "array"}, {"items", kInteger}, {"minItems", 3}, {"maxItems", 4}}}}},
+       {"corners", f.int_array},
+       {"sides", array_of(f.int_array)}},
+      {"vertices", "faces", "corners", "sides"});
+  s["Singularity"] = object({{"vertex", kInteger}, {"valence", kInteger}}, {"vertex", "valence"});
+  s["Quality"] = quality_schema(f);
   s["Alternative"] =
-      object({{"id", nullable_integer},
+      object({{"id", f.nullable_integer},
               {"key", kString},
-              {"permutation", nullable_integer},
-              {"variables", variables},
+              {"permutation", f.nullable_integer},
+              {"variables", f.variables},
               {"irregular_vertices", kInteger},
               {"faces", kInteger},
               {"vertices", kInteger},
@@ -360,7 +385,7 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       {"variables", "transfers"},
       "what may change: for a pattern its variables, for a decomposition the names part<i>.<v>, "
       "chord<c>, chord<c>.from, chord<c>.to, each with its value");
-  s["Result"] = object({{"sides", int_array},
+  s["Result"] = object({{"sides", f.int_array},
                         {"pattern", schema_ref("ResultPattern")},
                         {"decomposition", array_of(schema_ref("SubPatch"))},
                         {"chords", array_of(schema_ref("Chord"))},
@@ -379,17 +404,16 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                         {"alternatives", array_of(schema_ref("Alternative"))},
                         {"controls", schema_ref("Controls")}},
                        {"sides", "pattern", "mesh", "singularities"});
-  // Networks.
-  const ojson ends = {{"type", "array"},
-                      {"items", {{"type", "integer"}, {"minimum", 0}}},
-                      {"minItems", 2},
-                      {"maxItems", 2}};
+}
+
+// A network's request.
+void add_network_request_schemas(ojson& s, const Fields& f, const ApiConfig& config) {
   const ojson curve_count =
-      object({{"ends", ends},
+      object({{"ends", f.ends},
               {"curve", {{"type", "integer"}, {"minimum", 0}}},
               {"count", {{"type", "integer"}, {"minimum", 1}}},
               {"target", kNumber},
-              {"patches", int_array},
+              {"patches", f.int_array},
               {"first_vertex", kInteger}},
              {"count"},
              "a curve's count, the curve named by its ends (or, where two curves share ends, by "
@@ -410,10 +434,10 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
   patches["minItems"] = 1;
   patches["maxItems"] = config.max_patches;
   s["NetworkRequest"] = object(
-      {{"vertices", array_of(point)},
+      {{"vertices", array_of(f.point)},
        {"patches", patches},
        {"curves",
-        array_of(object({{"ends", ends}, {"points", array_of(point)}}, {"ends"},
+        array_of(object({{"ends", f.ends}, {"points", array_of(f.point)}}, {"ends"},
                         "a curve that is not straight: its polyline's points between its ends"))},
        {"edge_length",
         {{"type", "number"},
@@ -430,13 +454,17 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
          {"description",
           "weight of the regularity term (docs/network.md) against one edge of "
           "deviation; 0: the exact minimum of the deviation alone"}}},
-       {"geometry", geometry},
-       {"prefer", prefer},
-       {"deadline_ms", deadline_ms},
+       {"geometry", f.geometry},
+       {"prefer", f.prefer},
+       {"deadline_ms", f.deadline_ms},
        {"fill", {{"type", "boolean"}, {"default", true}, {"description", "false: counts only"}}}},
       {"vertices", "patches", "edge_length"});
-  ojson patch_quality = object({{"min_scaled_jacobian", nullable_number},
-                                {"mean_scaled_jacobian", nullable_number},
+}
+
+// A network's answer.
+void add_network_response_schemas(ojson& s, const Fields& f) {
+  ojson patch_quality = object({{"min_scaled_jacobian", f.nullable_number},
+                                {"mean_scaled_jacobian", f.nullable_number},
                                 {"poor_quads", kInteger},
                                 {"inverted_quads", kInteger},
                                 {"max_valence", kInteger}},
@@ -444,10 +472,10 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                                 "inverted_quads", "max_valence"});
   s["NetworkResponse"] = object(
       {{"counts",
-        array_of(object({{"ends", ends},
+        array_of(object({{"ends", f.ends},
                          {"count", kInteger},
                          {"target", kNumber},
-                         {"patches", int_array},
+                         {"patches", f.int_array},
                          {"first_vertex", kInteger}},
                         {"ends", "count", "target", "patches", "first_vertex"},
                         "one per curve: explicit curves first, then by first use; its interior "
@@ -466,14 +494,14 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                               {"time_limit_ms", kInteger}},
                              {"weight", "irregularity", "gap", "time_limit_ms"})},
        {"mesh",
-        object({{"vertices", array_of(point3)},
+        object({{"vertices", array_of(f.point3)},
                 {"faces",
                  array_of(
                      {{"type", "array"}, {"items", kInteger}, {"minItems", 4}, {"maxItems", 4}})}},
                {"vertices", "faces"},
                "one welded mesh: vertex i < len(request vertices) is network vertex i, then "
                "each curve's interior vertices, then each patch's own")},
-       {"patches", array_of(object({{"sides", int_array},
+       {"patches", array_of(object({{"sides", f.int_array},
                                     {"layout", schema_ref("Layout")},
                                     {"irregular_vertices", kInteger},
                                     {"faces",
@@ -484,20 +512,25 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                                       {"description", "[first face, number of faces]"}}},
                                     {"quality", patch_quality}},
                                    {"sides", "layout", "irregular_vertices", "faces"}))},
-       {"quality", object({{"min_scaled_jacobian", nullable_number},
-                           {"mean_scaled_jacobian", nullable_number},
+       {"quality", object({{"min_scaled_jacobian", f.nullable_number},
+                           {"mean_scaled_jacobian", f.nullable_number},
                            {"poor_quads", kInteger},
                            {"inverted_quads", kInteger},
                            {"irregular_vertices", kInteger},
                            {"max_valence", kInteger},
-                           {"valences", int_array}},
+                           {"valences", f.int_array}},
                           {"min_scaled_jacobian", "mean_scaled_jacobian", "poor_quads",
                            "inverted_quads", "irregular_vertices", "max_valence", "valences"},
                           "the whole mesh; valences count vertices other than network vertices by "
                           "valence (on a border curve: edges + 1), so 4 is regular everywhere")}},
       {"counts", "deviation", "optimal"});
+}
+
+// The other answers: alternatives, batch, patterns, limits, health.
+void add_service_schemas(ojson& s, const Fields& f, const ApiConfig& config,
+                         const RouteLimits& limits) {
   s["AlternativesResponse"] =
-      object({{"sides", int_array}, {"alternatives", array_of(schema_ref("Alternative"))}},
+      object({{"sides", f.int_array}, {"alternatives", array_of(schema_ref("Alternative"))}},
              {"sides", "alternatives"});
   s["BatchResponse"] =
       object({{"results",
@@ -508,10 +541,10 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                                             {"sides", kInteger},
                                             {"id", kInteger},
                                             {"variables", array_of(kString)},
-                                            {"columns", array_of(int_array)},
-                                            {"constant", int_array},
+                                            {"columns", array_of(f.int_array)},
+                                            {"constant", f.int_array},
                                             {"irregular_vertices", kInteger},
-                                            {"default_order", nullable_integer}},
+                                            {"default_order", f.nullable_integer}},
                                            {"key", "sides", "id", "variables", "columns",
                                             "constant", "irregular_vertices", "default_order"}))}},
              {"patterns"});
@@ -535,6 +568,20 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
   s["Health"] =
       object({{"status", {{"type", "string"}, {"enum", {"ok"}}}}, {"limits", schema_ref("Limits")}},
              {"status", "limits"});
+}
+
+ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
+  const Fields f = common_fields(config);
+  ojson s = ojson::object();
+  s["Error"] = error_schema({});
+  for (int status : kErrorStatuses) s[error_schema_name(status)] = error_schema(codes_of(status));
+
+  add_layout_schemas(s, f);
+  add_request_schemas(s, f, config);
+  add_result_schemas(s, f);
+  add_network_request_schemas(s, f, config);
+  add_network_response_schemas(s, f);
+  add_service_schemas(s, f, config, limits);
   return s;
 }
 

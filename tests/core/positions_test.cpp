@@ -1,7 +1,7 @@
-// Positions. The paper's geometry: the uniform Laplacian and the regular N-gon, bit for bit as
-// before; the two solver backends agree on real patch meshes. The default geometry: a boundary
+// Positions. The paper's geometry: the uniform Laplacian and the regular N-gon, bit for bit;
+// the two solver backends agree on real patch meshes. The default geometry: a boundary
 // with equal edges where the counts allow, and fold-free positions on non-convex and 3D
-// boundaries (issue 11's shapes, hand-made ones, random simple polygons, lifted ones),
+// boundaries (the notched examples, hand-made ones, random simple polygons, lifted ones),
 // deterministic for any thread count, stopped by a deadline.
 #include <gtest/gtest.h>
 
@@ -377,8 +377,8 @@ void expect_fold_free(const Shape& s, Tally& t) {
   t.laplacian_inverted += paper->quality->inverted_quads;
 }
 
-TEST(SmoothPositions, issue_shapes_are_fold_free_where_the_topology_admits_it) {
-  const auto shapes = qp::testing::issue_shapes();
+TEST(SmoothPositions, notched_shapes_are_fold_free_where_the_topology_admits_it) {
+  const auto shapes = qp::testing::notched_shapes();
   for (int i = 0; i < 2; ++i) {  // arrow, thin star
     auto q = fill(shapes[i], Geometry::kSmooth);
     ASSERT_TRUE(q.ok());
@@ -496,7 +496,7 @@ TEST(SmoothPositions, a_boundary_without_a_simple_projection_goes_round_the_cyli
   EXPECT_TRUE(inward == 0 || outward == 0);
 }
 
-TEST(SmoothPositions, the_issues_slivers_are_gone) {
+TEST(SmoothPositions, the_sliver_examples_are_gone) {
   for (const std::vector<int>& sides :
        std::vector<std::vector<int>>{{1, 10, 3}, {3, 3, 3, 1, 10}, {2, 4, 10, 2, 4}, {20, 1, 1}}) {
     auto smooth = fill(sides, Geometry::kSmooth);
@@ -511,7 +511,7 @@ TEST(SmoothPositions, the_issues_slivers_are_gone) {
 TEST(SmoothPositions, are_deterministic_for_any_thread_count) {
   // Large patches (two-thread Laplacian from 2,048 interior vertices), one that the optimiser
   // works on, and non-convex ones.
-  std::vector<Shape> shapes = qp::testing::issue_shapes();
+  std::vector<Shape> shapes = qp::testing::notched_shapes();
   for (const std::vector<int>& l : std::vector<std::vector<int>>{
            {60, 40, 80, 20}, {120, 40, 41, 119}, {68, 44, 83, 68, 112, 117}, {1, 10, 3}})
     shapes.push_back(Shape{"", l, {}});
@@ -542,7 +542,7 @@ TEST(SmoothPositions, are_deterministic_for_any_thread_count) {
 }
 
 TEST(SmoothPositions, a_passed_deadline_stops_the_optimiser) {
-  const qp::BoundarySpec arrow = qp::testing::issue_shapes()[0].boundary;  // needs untangling
+  const qp::BoundarySpec arrow = qp::testing::notched_shapes()[0].boundary;  // needs untangling
   const std::vector<int> sides = {4, 4, 4, 4, 4};
   qp::PositionOptions late;
   late.context.deadline = qp::Deadline(qp::Deadline::Clock::now() - std::chrono::seconds(1));

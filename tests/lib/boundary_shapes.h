@@ -1,9 +1,9 @@
 #pragma once
-// Custom boundaries shared by the positions tests and the quality benchmark: the non-convex
-// examples of issue 11, more non-convex polygons, random simple polygons (star-shaped, and
-// random walks checked for self-intersection) and 3D loops (lifted polygons, a saddle, a loop
-// on a sphere, a strip wrapped round a cylinder). Everything is generated from fixed seeds
-// with std::mt19937, whose output the standard fixes, so every platform sees the same shapes.
+// Custom boundaries shared by the positions tests and the quality benchmark: three notched
+// examples (an arrow, a thin star, a C), more non-convex polygons, random simple polygons
+// (star-shaped, and random walks checked for self-intersection) and 3D loops (lifted polygons, a
+// saddle, a loop on a sphere, a strip wrapped round a cylinder). Everything is generated from fixed
+// seeds with std::mt19937, whose output the standard fixes, so every platform sees the same shapes.
 
 #include <algorithm>
 #include <cmath>
@@ -31,8 +31,8 @@ inline Shape corners_shape(std::string name, std::vector<int> sides, std::vector
   return s;
 }
 
-/// The three non-convex boundaries of issue 11 (arrow, thin star, C).
-inline std::vector<Shape> issue_shapes() {
+/// Three notched boundaries whose paper positions fold or sliver: an arrow, a thin star, a C.
+inline std::vector<Shape> notched_shapes() {
   return {
       corners_shape("arrow", {4, 4, 4, 4, 4},
                     {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {1, 0.6, 0}, {0, 2, 0}}),

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fair admission under heavy load (issue 15): 16 connections flood POST /v1/quadrangulate with
+# Fair admission under heavy load: 16 connections flood POST /v1/quadrangulate with
 # the 16-sided patch with sides of 125 (2,000 edges, the most --max-total allows) while 4
 # connections send (8,6,4,10). Fails if a small request's p99 latency is over 250 ms, or if
 # any answer is a 5xx other than the documented 503 deadline_exceeded with Retry-After, or on

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <tuple>
+#include <utility>
 
 #include "qp/core/catalogue/catalogue.h"
 #include "qp/core/explore/explore.h"
@@ -40,18 +41,21 @@ std::vector<BaseSingularity> base_singularities(const Pattern& p) {
   return out;
 }
 
-struct PatternFacts {
+// A pattern's irregular vertices, the same for every parameter value: their valences
+// (ascending) and where they sit on the base mesh.
+struct PatternSingularities {
   std::vector<int> valences;
-  std::vector<BaseSingularity> singular;
+  std::vector<BaseSingularity> on_base;
 };
 
-const PatternFacts& facts(const Pattern& p) {
-  static const std::vector<PatternFacts> all = [] {
-    std::vector<PatternFacts> out;
+// Derived once for every catalogue pattern (thread-safe static initialisation).
+const PatternSingularities& singularities_of(const Pattern& p) {
+  static const std::vector<PatternSingularities> all = [] {
+    std::vector<PatternSingularities> out;
     for (const Pattern& q : patterns()) {
-      PatternFacts f;
-      f.singular = base_singularities(q);
-      for (const auto& s : f.singular) f.valences.push_back(s.valence);
+      PatternSingularities f;
+      f.on_base = base_singularities(q);
+      for (const auto& s : f.on_base) f.valences.push_back(s.valence);
       std::sort(f.valences.begin(), f.valences.end());
       out.push_back(std::move(f));
     }
@@ -115,7 +119,9 @@ bool rank_entries_before(const RankedLayout& a, const RankedLayout& b) {
 
 }  // namespace
 
-const std::vector<int>& pattern_valences(const Pattern& pattern) { return facts(pattern).valences; }
+const std::vector<int>& pattern_valences(const Pattern& pattern) {
+  return singularities_of(pattern).valences;
+}
 
 RankKey pattern_rank_key(int num_sides, const PatternChoice& choice) {
   RankKey k;
@@ -233,7 +239,31 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
   return out;
 }
 
-Result<PatternChoice> quality_layout(const std::vector<int>& sides, const Context& context) {
+namespace {
+
+// Paddings that take every singular vertex of `p` (first set), or every valence-3 one
+// (second), off the boundary: a vertex inside side s moves in with p_s, a corner C_i with
+// p_{i-1} and p_i.
+std::pair<std::set<int>, std::set<int>> inward_paddings(const Pattern& p) {
+  const int n = p.num_sides;
+  std::set<int> all_in, straight_in;
+  for (const auto& s : singularities_of(p).on_base) {
+    if (s.side >= 0) {
+      all_in.insert(s.side);
+      if (s.valence == 3) straight_in.insert(s.side);
+    } else if (s.corner >= 0) {
+      all_in.insert(s.corner);
+      all_in.insert((s.corner + n - 1) % n);
+    }
+  }
+  return {std::move(all_in), std::move(straight_in)};
+}
+
+// The quality search's candidates: the alternatives with the fewest irregular vertices, then
+// every pattern and permutation with that count whose integer programs keep the singular
+// vertices (or the valence-3 ones) off the boundary; each once, in that order.
+Result<std::vector<PatternChoice>> quality_candidates(const std::vector<int>& sides,
+                                                      const Context& context) {
   const int n = static_cast<int>(sides.size());
   const auto alts = list_alternatives(sides);
   if (alts.empty()) {
@@ -241,44 +271,25 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides, const Contex
   }
   int fewest = alts.front().irregular_count;
   for (const auto& a : alts) fewest = std::min(fewest, a.irregular_count);
-  std::vector<PatternChoice> candidates;
+  std::vector<PatternChoice> out;
   auto add = [&](const PatternChoice& c) {
-    if (std::find(candidates.begin(), candidates.end(), c) == candidates.end()) {
-      candidates.push_back(c);
-    }
+    if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
   };
   for (const auto& a : alts) {
     if (a.irregular_count == fewest) add(a.choice);
   }
   for (const Pattern* p : patterns_for(n)) {
     if (p->irregular_count() != fewest) continue;
-    const auto& singular = facts(*p).singular;
-    // Paddings that take every singular vertex (first set), or every valence-3 one (second),
-    // off the boundary: a vertex inside side s moves in with p_s, a corner C_i with p_{i-1}
-    // and p_i.
-    std::set<int> all_in, straight_in;
-    for (const auto& s : singular) {
-      if (s.side >= 0) {
-        all_in.insert(s.side);
-        if (s.valence == 3) straight_in.insert(s.side);
-      } else if (s.corner >= 0) {
-        all_in.insert(s.corner);
-        all_in.insert((s.corner + n - 1) % n);
-      }
-    }
+    const auto [all_in, straight_in] = inward_paddings(*p);
     std::vector<std::vector<int>> seen;
     for (int r = 0; r < 2 * n; ++r) {
       if (context.deadline.expired()) return deadline_error("the quality search");
       auto permuted = permute_sides(sides, r);
       if (std::find(seen.begin(), seen.end(), permuted) != seen.end()) continue;
       seen.push_back(permuted);
-      if (equalities_surely_infeasible(*p, [&] {
-            std::vector<long long> b(n);
-            for (int s = 0; s < n; ++s) b[s] = permuted[s] - p->constant[s];
-            return b;
-          }())) {
-        continue;
-      }
+      std::vector<long long> b(n);
+      for (int s = 0; s < n; ++s) b[s] = permuted[s] - p->constant[s];
+      if (equalities_surely_infeasible(*p, b)) continue;
       for (const auto* pad : {&all_in, &straight_in}) {
         if (auto v = padded_values(*p, permuted, *pad)) {
           // Equal permuted presentations give the same values: record every permutation.
@@ -289,41 +300,44 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides, const Contex
       }
     }
   }
-  struct Scored {
-    int folded;  // inverted quads on this boundary
-    int straight;
-    long long quality;  // min scaled Jacobian * 1e6
-    int id, permutation, index;
-  };
-  std::optional<Scored> best;
-  int best_index = -1;
+  return out;
+}
+
+}  // namespace
+
+Result<PatternChoice> quality_layout(const std::vector<int>& sides, const Context& context) {
+  const int n = static_cast<int>(sides.size());
+  auto candidates = quality_candidates(sides, context);
+  if (!candidates) return candidates.error();
   // Positions on the requested boundary; on the default one when that does not fit these sides
   // (an odd loop's extended sides).
   auto boundary = boundary_positions(sides, context.boundary, context.geometry);
   if (!boundary) boundary = boundary_positions(sides, BoundarySpec{}, context.geometry);
   if (!boundary) return boundary.error();
   const PositionOptions positions{context};
-  for (size_t k = 0; k < candidates.size(); ++k) {
+  // Fold-free first, then no straight corner, then the larger min scaled Jacobian (1e-6
+  // steps), then pattern id, permutation and search order.
+  using Score = std::tuple<int, int, long long, int, int, size_t>;
+  std::optional<Score> best;
+  size_t best_index = 0;
+  for (size_t k = 0; k < candidates->size(); ++k) {
     if (context.deadline.expired()) return deadline_error("the quality search");
-    const auto& c = candidates[k];
+    const auto& c = (*candidates)[k];
     const Topology t = build_topology(*find_pattern(n, c.id), c.variables, c.permutation);
     auto q = measure_layout(t, *boundary, positions);
     if (!q) return q.error();
-    Scored s{q->inverted_quads > 0 ? 1 : 0,
-             straight_corners(t) > 0 ? 1 : 0,
-             std::llround(q->min_scaled_jacobian * 1e6),
-             c.id,
-             c.permutation,
-             static_cast<int>(k)};
-    auto key = [](const Scored& x) {
-      return std::make_tuple(x.folded, x.straight, -x.quality, x.id, x.permutation, x.index);
-    };
-    if (!best || key(s) < key(*best)) {
-      best = s;
-      best_index = static_cast<int>(k);
+    const Score score{q->inverted_quads > 0 ? 1 : 0,
+                      straight_corners(t) > 0 ? 1 : 0,
+                      -std::llround(q->min_scaled_jacobian * 1e6),
+                      c.id,
+                      c.permutation,
+                      k};
+    if (!best || score < *best) {
+      best = score;
+      best_index = k;
     }
   }
-  return candidates[best_index];
+  return (*candidates)[best_index];
 }
 
 }  // namespace qp

@@ -1,5 +1,5 @@
 #pragma once
-// Threads shared by every /v1/batch of a process (issue 14 item 5): a batch computes on its
+// Threads shared by every /v1/batch of a process: a batch computes on its
 // own thread plus up to a few helpers from here, so the threads a server starts for batches
 // are bounded by the pool, not by the number of batches.
 

@@ -1,5 +1,5 @@
 #pragma once
-// Admission of compute requests (issue 15): who may compute now, counted in cores.
+// Admission of compute requests: who may compute now, counted in cores.
 //
 // Every /v1 POST is priced before it runs (api::request_cost: expected work and the threads it
 // uses) and waits in one of two lanes:
