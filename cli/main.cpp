@@ -3,6 +3,8 @@
 //   quadpatch batch                                side lists on stdin, one JSON line each
 //   quadpatch alternatives 3 5 2 4                 feasible layouts
 //   quadpatch quadrangulate|adjust|transfer        JSON request on stdin
+//   quadpatch loop [--corners 0,8] [--num-sides 4] a closed loop's points on stdin; the
+//                                                  server chooses the corners
 // Invalid input: the JSON error on stderr and exit status 2.
 #include <fstream>
 #include <iostream>
@@ -10,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "qp/api/errors.h"
@@ -26,14 +29,19 @@ constexpr const char* kUsage = R"(usage:
   quadpatch quadrangulate [--obj F] [--svg F]     JSON request on stdin (see README)
   quadpatch adjust                                JSON request on stdin
   quadpatch transfer                              JSON request on stdin
+  quadpatch loop [--obj F] [--svg F]              a closed loop on stdin (one point a line,
+                                                  "x y" or "x y z", or a JSON array of
+                                                  points): the corners are chosen for it
 options:
+  --corners I,J,..  loop: these loop indices are the corners (with --num-sides: among them)
+  --num-sides N,..  loop: the allowed numbers of sides
   --max-total N   cap on the sum of the sides (default 2000)
   --odd MODE      an odd total: error (default, odd_total) or triangle (quads and one
-                  triangle on the longest side); for the side-count and batch forms
+                  triangle on the longest side); for the side-count, batch and loop forms
   --geometry G    positions: smooth (default; fold-free, equal-edge default boundary) or
                   laplacian (the paper's Eq. 1-2 on the regular N-gon); every form (a JSON
                   body's own "geometry" wins)
-  --prefer P      paper (default), fewest_singularities or quality (positional and batch)
+  --prefer P      paper (default), fewest_singularities or quality (positional, batch, loop)
 a JSON request may hold "layout" (from a result or an alternative) to rebuild that mesh
 )";
 
@@ -103,6 +111,39 @@ std::string with_geometry(std::string body, const std::string& geometry) {
   return j.dump();
 }
 
+// The points of a loop from `text`: a JSON array of points, or one point a line ("x y" or
+// "x y z", spaces or commas; blank lines and lines starting with # skipped). nullopt and
+// `why` set when a line is not a point.
+std::optional<nlohmann::json> parse_loop(const std::string& text, std::string& why) {
+  const auto start = text.find_first_not_of(" \t\r\n");
+  if (start != std::string::npos && text[start] == '[') {
+    auto j = nlohmann::json::parse(text, nullptr, false);
+    if (j.is_discarded()) {
+      why = "the loop is not a valid JSON array of points";
+      return std::nullopt;
+    }
+    return j;  // its points are checked by the request decoding
+  }
+  nlohmann::json points = nlohmann::json::array();
+  std::istringstream in(text);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const auto tokens = split_line(line);
+    if (tokens.empty() || tokens[0].rfind("#", 0) == 0) continue;
+    nlohmann::json point = nlohmann::json::array();
+    for (const auto& t : tokens) {
+      auto v = nlohmann::json::parse(t, nullptr, false);
+      if (v.is_discarded() || !v.is_number()) {
+        why = "line " + std::to_string(number) + " is not a point (x y or x y z)";
+        return std::nullopt;
+      }
+      point.push_back(v);
+    }
+    points.push_back(point);
+  }
+  return points;
+}
+
 // Writes the OBJ and SVG renderings of a successful result when asked; false when a file
 // cannot be written.
 template <class Handler>
@@ -118,7 +159,7 @@ bool write_renderings(const Handler& handler, const std::string& obj_path,
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   qp::api::ApiConfig config;
-  std::string obj_path, svg_path, odd, prefer, geometry;
+  std::string obj_path, svg_path, odd, prefer, geometry, corners, num_sides;
   std::vector<std::string> positional;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -127,9 +168,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if ((a == "--obj" || a == "--svg" || a == "--max-total" || a == "--odd" || a == "--prefer" ||
-         a == "--geometry") &&
+         a == "--geometry" || a == "--corners" || a == "--num-sides") &&
         i + 1 < args.size()) {
       const std::string value = args[++i];
+      if (a == "--corners") corners = value;
+      if (a == "--num-sides") num_sides = value;
       if (a == "--obj") obj_path = value;
       if (a == "--svg") svg_path = value;
       if (a == "--prefer") prefer = value;
@@ -166,6 +209,30 @@ int main(int argc, char** argv) {
     Response r = qp::api::handle_quadrangulate(body, config);
     const auto render = [&](qp::api::Format f) {
       return qp::api::handle_quadrangulate(body, config, f);
+    };
+    if (r.status < 400 && !write_renderings(render, obj_path, svg_path))
+      return usage_error("cannot write " + (obj_path.empty() ? svg_path : obj_path));
+    return emit(r);
+  }
+  if (command == "loop") {
+    std::string why;
+    auto points = parse_loop(read_stdin(), why);
+    if (!points) return usage_error(why);
+    nlohmann::json body{{"boundary", {{"loop", *points}}}};
+    if (!odd.empty()) body["odd"] = odd;
+    if (!prefer.empty()) body["prefer"] = prefer;
+    if (!geometry.empty()) body["geometry"] = geometry;
+    for (const auto& [flag, text, field] : {std::tuple{"--corners", corners, "corners"},
+                                            std::tuple{"--num-sides", num_sides, "num_sides"}}) {
+      if (text.empty()) continue;
+      auto values = parse_side_tokens(split_line(text));
+      if (!values) return usage_error(std::string(flag) + " needs integers, e.g. 0,8,16");
+      body[field] = *values;
+    }
+    const std::string text = body.dump();
+    Response r = qp::api::handle_quadrangulate(text, config);
+    const auto render = [&](qp::api::Format f) {
+      return qp::api::handle_quadrangulate(text, config, f);
     };
     if (r.status < 400 && !write_renderings(render, obj_path, svg_path))
       return usage_error("cannot write " + (obj_path.empty() ? svg_path : obj_path));

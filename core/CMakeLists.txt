@@ -32,6 +32,7 @@ add_library(qp_core
   src/quality/quality.cpp
   src/geometry/continue_surface.cpp
   src/geometry/odd_loops.cpp
+  src/corners/corners.cpp
   src/solve/solve.cpp
   ${QP_CATALOGUE_CPP})
 add_library(qp::core ALIAS qp_core)

@@ -168,6 +168,38 @@ nlohmann::ordered_json result_json(const Quadrangulation& q) {
   return out;
 }
 
+nlohmann::ordered_json corner_score_json(const CornerScore& score) {
+  auto number = [](const std::optional<double>& v) {
+    return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+  };
+  return {{"irregular", score.irregular},
+          {"interior_irregular", score.interior_irregular},
+          {"loop_irregular", score.loop_irregular},
+          {"min_scaled_jacobian", number(score.min_scaled_jacobian)},
+          {"mean_scaled_jacobian", number(score.mean_scaled_jacobian)}};
+}
+
+nlohmann::ordered_json corner_choice_json(const CornerChoice& choice, const QuadMesh& mesh) {
+  auto set_json = [](const CornerSet& c) {
+    return nlohmann::ordered_json{
+        {"corners", c.corners}, {"sides", c.sides}, {"score", corner_score_json(c.score)}};
+  };
+  nlohmann::ordered_json out = set_json(choice.chosen);
+  // The mesh vertex of every loop point: the boundary runs from loop point corners[0] on.
+  std::vector<int> boundary;
+  for (const auto& side : mesh.sides) boundary.insert(boundary.end(), side.begin(), side.end() - 1);
+  std::vector<int> vertices(boundary.size(), -1);
+  const size_t first = choice.chosen.corners.empty() ? 0 : choice.chosen.corners[0];
+  for (size_t p = 0; p < boundary.size(); ++p) {
+    vertices[(first + p) % boundary.size()] = boundary[p];
+  }
+  out["vertices"] = vertices;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const auto& a : choice.alternatives) list.push_back(set_json(a));
+  out["alternatives"] = list;
+  return out;
+}
+
 nlohmann::ordered_json quality_json(const QualityReport& r) {
   return {{"min_scaled_jacobian", r.min_scaled_jacobian},
           {"mean_scaled_jacobian", r.mean_scaled_jacobian},

@@ -86,6 +86,10 @@ PatchRequest patch_request(const ResultParams& p, const ApiConfig& config, const
                            int threads) {
   PatchRequest req;
   req.sides = p.odd_fill ? p.odd_fill->sides : p.sides;
+  if (p.loop) {
+    req.loop = p.loop;
+    req.sides.clear();
+  }
   req.odd = p.odd;
   if (p.layout) {
     req.layout = Layout{true, {}, *p.layout};
@@ -109,6 +113,7 @@ Response respond(const PatchSolution& s, Format format) {
   const Quadrangulation& q = s.patch;
   ojson extra = ojson::object();
   const int n = static_cast<int>(q.sides.size());
+  if (s.corners) extra["loop"] = corner_choice_json(*s.corners, q.mesh);
   if (s.alternatives) extra["alternatives"] = alternatives_json(n, *s.alternatives);
   if (s.layout_controls) extra["controls"] = layout_controls_json(*s.layout_controls);
   if (s.pattern_controls) extra["controls"] = controls_json(n, q.choice, *s.pattern_controls);

@@ -187,15 +187,22 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
              "a catalogue pattern, its permutation (0..2N-1) and every variable (the pattern of a "
              "result can be sent back as it is; a decomposed result's pattern, id and permutation "
              "null, rebuilds its decomposition from its layout)");
-  // Exactly one of corners or points, and ring optionally.
+  // Exactly one of corners, points or loop, and ring optionally.
   ojson boundary = object(
-      {{"corners", array_of(point)}, {"points", array_of(point)}, {"ring", array_of(point)}}, {},
-      "exactly one of corners (N points) or points (every boundary vertex); optionally ring: "
-      "one point per boundary vertex, in order from corner 0, the surface just outside the "
-      "boundary, which the interior then continues with matching tangents");
-  boundary["oneOf"] =
-      ojson::array({{{"required", {"corners"}}, {"not", {{"required", {"points"}}}}},
-                    {{"required", {"points"}}, {"not", {{"required", {"corners"}}}}}});
+      {{"corners", array_of(point)},
+       {"points", array_of(point)},
+       {"loop", array_of(point)},
+       {"ring", array_of(point)}},
+      {},
+      "exactly one of corners (N points), points (every boundary vertex, from corner 0) or loop "
+      "(a closed polyline, 2D or 3D, without sides: the server chooses the corners, so N and "
+      "the sides; see corners and num_sides, and the answer's loop); optionally ring: one point "
+      "per boundary vertex (per loop point, in loop order, with loop), the surface just outside "
+      "the boundary, which the interior then continues with matching tangents");
+  boundary["oneOf"] = ojson::array(
+      {{{"required", {"corners"}}, {"not", {{"anyOf", {{{"required", {"points"}}}, {{"required", {"loop"}}}}}}}},
+       {{"required", {"points"}}, {"not", {{"anyOf", {{{"required", {"corners"}}}, {{"required", {"loop"}}}}}}}},
+       {{"required", {"loop"}}, {"not", {{"anyOf", {{{"required", {"corners"}}}, {{"required", {"points"}}}}}}}}});
   s["Boundary"] = boundary;
   const ojson odd = {{"type", "string"},
                      {"enum", {"error", "triangle"}},
@@ -220,6 +227,20 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
        "where the counts allow, then fold-free positions on any simple boundary the topology "
        "admits, with fewer slivers than the Laplacian) or laplacian (the paper's Eq. 1-2 "
        "positions on the regular N-gon, exactly)"}};
+  const ojson loop_corners = {
+      {"type", "array"},
+      {"items", {{"type", "integer"}, {"minimum", 0}}},
+      {"description",
+       "with boundary.loop: loop indices that must be corners; without num_sides exactly these "
+       "(an answer's loop.corners or an alternative's corners sent back gives that fill)"}};
+  const ojson num_sides = {
+      {"oneOf", ojson::array({{{"type", "integer"}, {"minimum", 2}},
+                              {{"type", "array"},
+                               {"items", {{"type", "integer"}, {"minimum", 2}}},
+                               {"minItems", 1}}})},
+      {"description",
+       "with boundary.loop: the allowed numbers of sides (default: any, or with corners their "
+       "count)"}};
   // The fields every result route takes (ResultParams), with the route's own in front.
   const auto result_request = [&](ojson own) {
     for (auto& [name, schema] : std::initializer_list<std::pair<const char*, ojson>>{
@@ -230,22 +251,35 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
              {"alternatives", kBoolean},
              {"controls", kBoolean},
              {"odd", odd},
+             {"corners", loop_corners},
+             {"num_sides", num_sides},
              {"deadline_ms", deadline_ms}}) {
       own[name] = schema;
     }
     return own;
   };
-  s["QuadrangulateRequest"] =
-      object(result_request({{"sides", sides}, {"prefer", prefer}}), {"sides"});
+  // sides, or boundary.loop (whose corners the server chooses) instead.
+  const ojson sides_or_loop = ojson::array(
+      {{{"required", {"sides"}}},
+       {{"required", {"boundary"}},
+        {"properties", {{"boundary", {{"required", {"loop"}}}}}},
+        {"not", {{"required", {"sides"}}}}}});
+  s["QuadrangulateRequest"] = object(result_request({{"sides", sides}, {"prefer", prefer}}), {},
+                                     "sides, or boundary.loop without sides");
+  s["QuadrangulateRequest"]["oneOf"] = sides_or_loop;
   s["AlternativesRequest"] = object({{"sides", sides}, {"deadline_ms", deadline_ms}}, {"sides"});
   s["AdjustRequest"] = object(
       result_request({{"sides", sides},
                       {"variable", kString},
                       {"direction", {{"type", "string"}, {"enum", {"increase", "decrease"}}}}}),
-      {"sides", "variable", "direction"}, "pattern or layout is required");
+      {"variable", "direction"},
+      "pattern or layout is required; sides, or boundary.loop with its corners fixed");
+  s["AdjustRequest"]["oneOf"] = sides_or_loop;
   s["TransferRequest"] =
       object(result_request({{"sides", sides}, {"from", kString}, {"to", kString}}),
-             {"sides", "from", "to"}, "pattern or layout is required");
+             {"from", "to"},
+             "pattern or layout is required; sides, or boundary.loop with its corners fixed");
+  s["TransferRequest"]["oneOf"] = sides_or_loop;
   ojson requests = array_of(schema_ref("QuadrangulateRequest"));
   requests["maxItems"] = config.max_batch;
   s["BatchRequest"] = object({{"requests", requests}, {"deadline_ms", deadline_ms}}, {"requests"});
@@ -350,6 +384,35 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
              "irregular count, quality, fixed order): a pattern layout, or (key decomposition, "
              "id null) a decomposition with its parts and chords; quality where positions were "
              "placed to rank it");
+  ojson score_number = nullable_number;
+  score_number["description"] = "null when the candidate was ranked by its topology only";
+  s["CornerScore"] = object(
+      {{"irregular", count("interior_irregular + loop_irregular: irregular as the hole sees them")},
+       {"interior_irregular", count("new interior vertices of valence other than 4")},
+       {"loop_irregular",
+        count("loop vertices whose new faces split the hole's angle badly (no face, or |angle / "
+              "faces - 90 degrees| > 45, in the loop's best-fit plane)")},
+       {"min_scaled_jacobian", score_number},
+       {"mean_scaled_jacobian", score_number}},
+      {"irregular", "interior_irregular", "loop_irregular", "min_scaled_jacobian",
+       "mean_scaled_jacobian"},
+      "how good a corner set's fill is: fewer irregular first, then the smallest scaled Jacobian "
+      "over the quad corners the fill sets (within 0.05 of the best counts as equal), then "
+      "fewer interior irregular, then the mean (docs/corners.md)");
+  const ojson corner_set = object({{"corners", int_array},
+                                   {"sides", int_array},
+                                   {"score", schema_ref("CornerScore")}},
+                                  {"corners", "sides", "score"});
+  s["CornerSet"] = corner_set;
+  ojson loop_answer = corner_set;
+  loop_answer["description"] =
+      "the corners the server chose (loop indices, ascending; the mesh's corner 0 is loop point "
+      "corners[0]), the sides between them, the score, the mesh vertex of every loop point, "
+      "and the other corner sets compared, best first (each corners sendable back as corners)";
+  loop_answer["required"] = {"corners", "sides", "score", "vertices", "alternatives"};
+  loop_answer["properties"]["vertices"] = int_array;
+  loop_answer["properties"]["alternatives"] = array_of(schema_ref("CornerSet"));
+  s["LoopCorners"] = loop_answer;
   s["Controls"] = object(
       {{"variables",
         {{"type", "object"},
@@ -376,6 +439,7 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                           {"description", "with odd: triangle, the even sides the layout is for"},
                           {"items", kInteger}}},
                         {"quality", schema_ref("Quality")},
+                        {"loop", schema_ref("LoopCorners")},
                         {"alternatives", array_of(schema_ref("Alternative"))},
                         {"controls", schema_ref("Controls")}},
                        {"sides", "pattern", "mesh", "singularities"});

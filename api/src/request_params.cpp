@@ -192,30 +192,118 @@ class FieldReader {
     });
   }
 
-  /// Optional `boundary`: {"corners": [...]} or {"points": [...]}, either with an optional
-  /// "ring" (one point per boundary vertex; the count is checked by the core).
-  FieldReader& boundary(BoundarySpec& out) {
+  /// Optional `boundary`: {"corners": [...]}, {"points": [...]} or (with `loop` given)
+  /// {"loop": [...]}, each with an optional "ring" (one point per boundary vertex; the count is
+  /// checked by the core).
+  FieldReader& boundary(BoundarySpec& out, std::optional<Loop>* loop = nullptr) {
     return step([&]() -> std::optional<Error> {
+      if (read_boundary_) return std::nullopt;
+      read_boundary_ = true;
       const json* v = find("boundary");
       if (!v) return std::nullopt;
       if (!v->is_object())
-        return field_error("boundary", "must be {\"corners\": [...]} or {\"points\": [...]}");
-      if (auto err = only_fields(*v, {"corners", "points", "ring"}, "boundary")) return err;
-      const bool has_corners = v->contains("corners"), has_points = v->contains("points");
-      if (has_corners == has_points)
-        return field_error("boundary", "needs exactly one of corners or points");
-      const char* name = has_corners ? "corners" : "points";
-      out.kind = has_corners ? BoundarySpec::Kind::kCorners : BoundarySpec::Kind::kPoints;
-      const json& list = v->at(name);
+        return field_error("boundary",
+                           "must be {\"corners\": [...]}, {\"points\": [...]} or {\"loop\": "
+                           "[...]}");
+      if (auto err = only_fields(*v, {"corners", "points", "loop", "ring"}, "boundary")) return err;
+      const int given = static_cast<int>(v->contains("corners")) + v->contains("points") +
+                        v->contains("loop");
+      if (given != 1) return field_error("boundary", "needs exactly one of corners, points or loop");
+      const char* name = v->contains("corners") ? "corners" : v->contains("points") ? "points" : "loop";
       const std::string field = std::string("boundary.") + name;
+      const json& list = v->at(name);
       if (!list.is_array()) return field_error(field, "must be an array of points");
-      if (auto err = read_points(list, field, out.points)) return err;
+      if (std::string(name) == "loop") {
+        if (!loop) return field_error(field, "is not taken by this route");
+        loop->emplace();
+        if (auto err = read_points(list, field, (*loop)->points)) return err;
+      } else {
+        out.kind = v->contains("corners") ? BoundarySpec::Kind::kCorners
+                                          : BoundarySpec::Kind::kPoints;
+        if (auto err = read_points(list, field, out.points)) return err;
+      }
       if (const auto ring = v->find("ring"); ring != v->end() && !ring->is_null()) {
         if (!ring->is_array()) return field_error("boundary.ring", "must be an array of points");
         if (auto err = read_points(*ring, "boundary.ring", out.ring)) return err;
       }
       return std::nullopt;
     });
+  }
+
+  /// A field that must not be given here (`why` completes the message).
+  FieldReader& absent(const char* name, const char* why) {
+    return step([&]() -> std::optional<Error> {
+      if (!find(name)) return std::nullopt;
+      return field_error(name, why);
+    });
+  }
+
+  /// With `boundary.loop` (read by boundary()): the optional `corners` (loop indices) and
+  /// `num_sides` (an integer or an array of them), checked by the core's validate_loop. Fixed
+  /// corners (no num_sides) give `sides` (extended for an odd loop with "triangle"), which a
+  /// pattern or layout is then checked against; a pattern or layout needs them fixed.
+  FieldReader& loop_fields(const ApiConfig& config, ResultParams& p) {
+    return step([&]() -> std::optional<Error> {
+      Loop& loop = *p.loop;
+      if (const json* v = find("corners")) {
+        if (!v->is_array()) return field_error("corners", "must be an array of loop indices");
+        for (size_t k = 0; k < v->size(); ++k) {
+          auto c = read_integer((*v)[k], "corners[" + std::to_string(k) + "]");
+          if (!c) return c.error();
+          loop.corners.push_back(*c < 0 || *c > std::numeric_limits<int>::max() ? -1
+                                                                                : static_cast<int>(*c));
+        }
+      }
+      if (const json* v = find("num_sides")) {
+        const bool list = v->is_array();
+        if (list && v->empty()) return field_error("num_sides", "must not be empty");
+        for (size_t k = 0; k < (list ? v->size() : 1); ++k) {
+          auto n = read_integer(list ? (*v)[k] : *v, "num_sides");
+          if (!n) return field_error("num_sides", "must be an integer or an array of integers");
+          loop.num_sides.push_back(static_cast<int>(std::clamp<long long>(*n, -1, 1 << 20)));
+        }
+      }
+      if (auto err = validate_loop(loop, config.limits, p.odd, p.boundary)) return err;
+      const bool fixed = !loop.corners.empty() && loop.num_sides.empty();
+      if (!fixed) {
+        if (find("pattern") || find("layout")) {
+          return make_error(ErrorCode::kInvalidField,
+                            "a pattern or layout of a loop needs its corners: send the answer's "
+                            "loop.corners as corners",
+                            find("layout") ? "layout" : "pattern");
+        }
+        return std::nullopt;
+      }
+      std::vector<int> pins = loop.corners;
+      std::sort(pins.begin(), pins.end());
+      p.sides = sides_of(pins, static_cast<int>(loop.points.size()));
+      if (p.odd == OddMode::kTriangle) {
+        if (auto plan = plan_odd_fill(p.sides)) {
+          p.sides = plan->extended;
+          p.odd_fill = std::move(plan);
+        }
+      }
+      if (auto err = validate_sides(p.sides, config.limits)) {
+        Error e = *err;
+        e.field = "corners";
+        return e;
+      }
+      return std::nullopt;
+    });
+  }
+
+  /// `sides`, or with `boundary.loop` the loop's fields (then `sides` must be absent).
+  FieldReader& sides_or_loop(const ApiConfig& config, ResultParams& p) {
+    const json* b = find("boundary");
+    const bool loop = b && b->is_object() && b->contains("loop") && !(*b)["loop"].is_null();
+    if (!loop) {
+      return sides(config, p.sides, p.odd, &p.odd_fill)
+          .absent("corners", "needs boundary.loop (corners of a loop, as loop indices)")
+          .absent("num_sides", "needs boundary.loop");
+    }
+    return absent("sides", "give sides or boundary.loop, not both")
+        .boundary(p.boundary, &p.loop)
+        .loop_fields(config, p);
   }
 
   /// `pattern` (a choice) or `layout` (a pattern or a decomposition), at most one of them; a
@@ -560,6 +648,7 @@ class FieldReader {
  private:
   const json& obj_;
   std::optional<Error> error_;
+  bool read_boundary_ = false;
 };
 
 }  // namespace
@@ -583,9 +672,9 @@ Result<json> parse_body(std::string_view body, const ApiConfig& config) {
 Result<ResultParams> parse_quadrangulate(const json& body, const ApiConfig& config) {
   ResultParams p;
   FieldReader r(body, {"sides", "pattern", "layout", "prefer", "boundary", "geometry",
-                       "alternatives", "controls", "deadline_ms", "odd"});
+                       "alternatives", "controls", "deadline_ms", "odd", "corners", "num_sides"});
   r.odd(p.odd)
-      .sides(config, p.sides, p.odd, &p.odd_fill)
+      .sides_or_loop(config, p)
       .boundary(p.boundary)
       .geometry(p.geometry)
       .flag("alternatives", p.alternatives)
@@ -607,9 +696,10 @@ Result<AdjustParams> parse_adjust(const json& body, const ApiConfig& config) {
   AdjustParams p;
   ResultParams& q = p.result;
   FieldReader r(body, {"sides", "pattern", "layout", "variable", "direction", "boundary",
-                       "geometry", "controls", "alternatives", "deadline_ms", "odd"});
+                       "geometry", "controls", "alternatives", "deadline_ms", "odd", "corners",
+                       "num_sides"});
   r.odd(q.odd)
-      .sides(config, q.sides, q.odd, &q.odd_fill)
+      .sides_or_loop(config, q)
       .choice_or_layout(q.sides, config.limits, true, q.pattern, q.layout);
   if (q.layout) {
     r.variable_name("variable", p.variable_name);
@@ -629,9 +719,9 @@ Result<TransferParams> parse_transfer(const json& body, const ApiConfig& config)
   TransferParams p;
   ResultParams& q = p.result;
   FieldReader r(body, {"sides", "pattern", "layout", "from", "to", "boundary", "geometry",
-                       "controls", "alternatives", "deadline_ms", "odd"});
+                       "controls", "alternatives", "deadline_ms", "odd", "corners", "num_sides"});
   r.odd(q.odd)
-      .sides(config, q.sides, q.odd, &q.odd_fill)
+      .sides_or_loop(config, q)
       .choice_or_layout(q.sides, config.limits, true, q.pattern, q.layout);
   if (q.layout) {
     r.variable_name("from", p.from_name).variable_name("to", p.to_name);

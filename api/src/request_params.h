@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "qp/api/handlers.h"
+#include "qp/core/corners/corners.h"
 #include "qp/core/explore/explore.h"
 #include "qp/core/fill/quadrangulate.h"
 #include "qp/core/geometry/odd_loops.h"
@@ -25,7 +26,10 @@ namespace qp::api::detail {
 /// common part of /v1/adjust and /v1/transfer.
 struct ResultParams {
   /// The sides to compute with: as given, or (odd_fill set) the extended sides of an odd loop.
+  /// With a loop: the sides of its pinned corners when they are fixed, else empty.
   std::vector<int> sides;
+  /// `boundary.loop` with the top-level `corners` and `num_sides` (instead of `sides`).
+  std::optional<Loop> loop;
   OddMode odd = OddMode::kError;         ///< `odd`: "error" (default) or "triangle"
   std::optional<OddFill> odd_fill;       ///< set for "triangle" with an odd total
   std::optional<PatternChoice> pattern;  ///< explicit choice, already checked against sides

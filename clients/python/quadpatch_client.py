@@ -17,6 +17,8 @@ Usage::
     import quadpatch_client as qp
     result = qp.quadrangulate([8, 6, 4, 10])
     result["mesh"]["faces"]
+    filled = qp.loop(points)            # a closed loop: the server chooses the corners
+    filled["loop"]["corners"], filled["loop"]["alternatives"]
     try:
         qp.quadrangulate([3, 5, 2, 3])
     except qp.QuadpatchError as e:
@@ -41,6 +43,7 @@ __all__ = [
     "Client",
     "default_url",
     "quadrangulate",
+    "loop",
     "alternatives",
     "adjust",
     "transfer",
@@ -212,6 +215,30 @@ class Client:
         _add_choice(body, pattern, boundary, alternatives, controls)
         return self._result("/v1/quadrangulate", body, format)
 
+    def loop(self, points, corners=None, num_sides=None, ring=None, alternatives=False,
+             controls=False, format="json", **fields):
+        """POST /v1/quadrangulate with ``boundary.loop``: fills the closed loop ``points``
+        (``[x, y]`` or ``[x, y, z]`` each, in order) with the corners the server chooses.
+
+        ``corners``: loop indices that must be corners (alone: exactly these; an answer's
+        ``loop["corners"]`` or an alternative's sent back gives that fill); ``num_sides``: an
+        int or a list of the allowed numbers of sides; ``ring``: one point per loop point, the
+        surface just outside. The answer's ``loop`` holds the chosen ``corners``, ``sides``,
+        ``score``, the mesh vertex of every loop point (``vertices``) and the other corner
+        sets (``alternatives``, best first). Other keyword arguments (``odd``, ``prefer``,
+        ``layout``, ...) are sent as request fields.
+        """
+        boundary = {"loop": [list(p) for p in points]}
+        if ring is not None:
+            boundary["ring"] = [list(p) for p in ring]
+        body = {"boundary": boundary, **fields}
+        if corners is not None:
+            body["corners"] = list(corners)
+        if num_sides is not None:
+            body["num_sides"] = num_sides if isinstance(num_sides, int) else list(num_sides)
+        _add_choice(body, None, None, alternatives, controls)
+        return self._result("/v1/quadrangulate", body, format)
+
     def alternatives(self, sides, **fields):
         """POST /v1/alternatives: ``{"sides", "alternatives": [...]}``, best first."""
         return self._call("POST", "/v1/alternatives", {"sides": list(sides), **fields})
@@ -259,6 +286,13 @@ def quadrangulate(sides, pattern=None, boundary=None, alternatives=False, contro
     """POST /v1/quadrangulate (see :meth:`Client.quadrangulate`)."""
     return _client(url, timeout).quadrangulate(sides, pattern, boundary, alternatives, controls,
                                                format, **fields)
+
+
+def loop(points, corners=None, num_sides=None, ring=None, alternatives=False, controls=False,
+         format="json", url=None, timeout=None, **fields):
+    """POST /v1/quadrangulate with boundary.loop (see :meth:`Client.loop`)."""
+    return _client(url, timeout).loop(points, corners, num_sides, ring, alternatives, controls,
+                                      format, **fields)
 
 
 def alternatives(sides, url=None, timeout=None, **fields):

@@ -49,6 +49,32 @@ class Routes(unittest.TestCase):
         self.assertIn("alternatives", r)
         self.assertIn("controls", r)
 
+    def test_loop_chooses_the_corners(self):
+        # A regular octagon, two edges a side: four of its eight corners, a plain grid.
+        import math
+        points = []
+        for k in range(8):
+            a, b = 2 * math.pi * k / 8, 2 * math.pi * (k + 1) / 8
+            for j in range(2):
+                t = j / 2
+                points.append([math.cos(a) + (math.cos(b) - math.cos(a)) * t,
+                               math.sin(a) + (math.sin(b) - math.sin(a)) * t])
+        r = qp.loop(points)
+        self.assertEqual(len(r["loop"]["corners"]), 4)
+        self.assertEqual(r["sides"], [4, 4, 4, 4])
+        self.assertEqual(r["singularities"], [])
+        self.assertEqual(len(r["loop"]["vertices"]), 16)
+        alt = r["loop"]["alternatives"][0]
+        back = qp.loop(points, corners=alt["corners"])
+        self.assertEqual(back["loop"]["corners"], alt["corners"])
+        self.assertEqual(len(qp.loop(points, num_sides=3)["loop"]["corners"]), 3)
+        self.assertEqual(len(qp.loop(points, num_sides=[5, 6], corners=[2])["loop"]["corners"]) in
+                         (5, 6), True)
+        self.assertIn("<svg", qp.loop(points, format="svg"))
+        with self.assertRaises(qp.QuadpatchError) as e:
+            qp.loop(points[:-1])
+        self.assertEqual((e.exception.code, e.exception.field), ("odd_total", "boundary.loop"))
+
     def test_obj_and_svg(self):
         obj = qp.quadrangulate([3, 5, 2, 4], format="obj")
         self.assertTrue(obj.startswith("# quadpatch"))

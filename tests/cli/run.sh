@@ -54,6 +54,31 @@ check "adjust answers a result or adjustment_infeasible" test $code -eq 0 -o "$(
 echo 'not json' | "$bin" transfer >/dev/null 2>"$tmp/err"
 check "transfer with a bad body: malformed_json" test "$(jq -r .error.code "$tmp/err")" = "malformed_json"
 
+# A loop on stdin: the corners are chosen (four of the octagon's eight), or given.
+octagon=$(python3 -c 'import math
+for k in range(8):
+    a, b = 2 * math.pi * k / 8, 2 * math.pi * (k + 1) / 8
+    for j in range(2):
+        t = j / 2
+        print(math.cos(a) + (math.cos(b) - math.cos(a)) * t, math.sin(a) + (math.sin(b) - math.sin(a)) * t)')
+echo "$octagon" | "$bin" loop --svg "$tmp/loop.svg" >"$tmp/loop.json" 2>"$tmp/err"
+check "loop exit 0" test $? -eq 0
+check "loop gets four corners" test "$(jq -c '[(.loop.corners | length), .sides]' "$tmp/loop.json")" = '[4,[4,4,4,4]]'
+check "loop svg written" grep -q '<svg' "$tmp/loop.svg"
+echo "$octagon" | "$bin" loop --corners 0,4,8 >"$tmp/loop.json" 2>/dev/null
+check "loop --corners kept" test "$(jq -c .loop.corners "$tmp/loop.json")" = '[0,4,8]'
+echo "$octagon" | "$bin" loop --num-sides 5,6 >"$tmp/loop.json" 2>/dev/null
+check "loop --num-sides" test "$(jq '.loop.corners | length >= 5' "$tmp/loop.json")" = true
+echo "$octagon" | python3 -c 'import sys, json; print(json.dumps([[float(v) for v in l.split()] for l in sys.stdin]))' \
+  | "$bin" loop >"$tmp/loop.json" 2>/dev/null
+check "loop as a JSON array" test "$(jq '.loop.corners | length' "$tmp/loop.json")" = 4
+printf '0 0\n1 0\nx 1\n' | "$bin" loop >/dev/null 2>"$tmp/err"
+check "loop with a bad line: invalid_field" test "$(jq -r .error.code "$tmp/err")" = "invalid_field"
+printf '0 0\n1 0\n1 1\n' | "$bin" loop >/dev/null 2>"$tmp/err"
+check "odd loop: odd_total" test "$(jq -r .error.code "$tmp/err")" = "odd_total"
+printf '0 0\n1 0\n1 1\n' | "$bin" loop --odd triangle >"$tmp/loop.json" 2>/dev/null
+check "odd loop with --odd triangle" test "$(jq '.triangles | length' "$tmp/loop.json")" = 1
+
 # Beyond six sides: one welded mesh from a decomposition into catalogue sub-patches.
 "$bin" 3 5 2 4 6 3 1 >"$tmp/seven.json" 2>/dev/null
 check "seven sides exit 0" test $? -eq 0

@@ -15,7 +15,8 @@ add_executable(qp_core_tests
   prefer_test.cpp
   quality_test.cpp
   odd_loops_test.cpp
-  continue_surface_test.cpp)
+  continue_surface_test.cpp
+  corners_test.cpp)
 target_link_libraries(qp_core_tests PRIVATE qp::core nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads qp_flags)
 target_compile_definitions(qp_core_tests PRIVATE
   QP_PROJECT_CATALOGUE="${PROJECT_SOURCE_DIR}/core/data/catalogue.json"

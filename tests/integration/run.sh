@@ -154,6 +154,21 @@ req POST /v1/quadrangulate '{"sides":[2,2,2,1],"odd":"triangle","boundary":{"poi
 check "boundary points with a ring 200" test "$status" = 200
 req POST /v1/quadrangulate '{"sides":[2,2,2,2],"boundary":{"corners":[[0,0],[2,0],[2,2],[0,2]]},"controls":true}'
 check "boundary corners 200" test "$status" = 200
+# A loop without sides: the server chooses the corners (four of the octagon's eight).
+octagon='[[1.0,0.0],[0.853553,0.353553],[0.707107,0.707107],[0.353553,0.853553],[0.0,1.0],[-0.353553,0.853553],[-0.707107,0.707107],[-0.853553,0.353553],[-1.0,0.0],[-0.853553,-0.353553],[-0.707107,-0.707107],[-0.353553,-0.853553],[-0.0,-1.0],[0.353553,-0.853553],[0.707107,-0.707107],[0.853553,-0.353553]]'
+req POST /v1/quadrangulate '{"boundary":{"loop":'"$octagon"'},"alternatives":true}'
+check "loop 200" test "$status" = 200
+check "loop gets four corners" test "$(jq -c '[(.loop.corners | length), .sides]' "$tmp/body")" = '[4,[4,4,4,4]]'
+check "loop alternatives listed" test "$(jq '.loop.alternatives | length > 0' "$tmp/body")" = true
+req POST /v1/quadrangulate '{"boundary":{"loop":'"$octagon"'},"corners":[0,2,4,6,8,10,12,14]}'
+check "loop with pinned corners 200" test "$status" = 200
+check "pinned corners kept" test "$(jq -c .loop.corners "$tmp/body")" = '[0,2,4,6,8,10,12,14]'
+req POST /v1/quadrangulate '{"boundary":{"loop":'"$octagon"'},"num_sides":[3]}'
+check "loop num_sides 200" test "$(jq '.loop.corners | length' "$tmp/body")" = 3
+req POST /v1/quadrangulate '{"boundary":{"loop":'"$octagon"'},"sides":[16]}'
+check "loop with sides 400" test "$status" = 400 -a "$(jq -r .error.field "$tmp/body")" = sides
+req POST '/v1/quadrangulate?format=svg' '{"boundary":{"loop":'"$octagon"'}}'
+check "loop svg 200" test "$status" = 200
 req POST /v1/quadrangulate '{"sides":[3,5,2,4,6,3,1],"alternatives":true,"controls":true}'
 check "decomposition with alternatives 200" test "$status" = 200
 check "decomposition has parts and chords" test "$(jq '(.decomposition | length) > 1 and (.chords | length) > 0' "$tmp/body")" = true

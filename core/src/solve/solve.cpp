@@ -120,9 +120,8 @@ Result<Quadrangulation> decide_and_realise(const std::vector<int>& sides,
   return realise_best(sides, *ranked, options);
 }
 
-}  // namespace
-
-Result<PatchSolution> solve(const PatchRequest& request) {
+// One patch of given sides (the whole request without a loop).
+Result<PatchSolution> solve_sides(const PatchRequest& request) {
   const Context& context = request.context;
   if (context.deadline.expired()) return deadline_error("the queue");
   std::optional<OddFill> odd_fill;
@@ -167,6 +166,75 @@ Result<PatchSolution> solve(const PatchRequest& request) {
   }
   if (context.deadline.expired()) return deadline_error("the result");
   return out;
+}
+
+// A loop: the corner search fills its candidates through solve_sides (the same decision as for
+// given sides), then the winner gets the alternatives and controls asked for.
+Result<PatchSolution> solve_loop(const PatchRequest& request) {
+  const Loop& loop = *request.loop;
+  const bool fixed = !loop.corners.empty() && loop.num_sides.empty();
+  if ((request.layout || request.edit.kind != Edit::Kind::kNone) && !fixed) {
+    return make_error(ErrorCode::kInvalidField,
+                      "a layout or an edit of a loop needs its corners: send the answer's "
+                      "loop.corners as corners",
+                      "layout");
+  }
+  const CornerFill fill = [&](const std::vector<int>& sides, const BoundarySpec& boundary,
+                              bool positions) -> Result<Quadrangulation> {
+    PatchRequest r = request;
+    r.loop.reset();
+    r.sides = sides;
+    r.context.boundary = boundary;
+    r.positions = positions && request.positions;
+    r.alternatives = false;
+    r.controls = false;
+    // The topology pass ranks by the paper's default layout (no positions needed).
+    if (!positions && !r.layout && sides.size() <= 6) r.prefer = Prefer::kPaper;
+    auto s = solve_sides(r);
+    if (!s) return s.error();
+    return std::move(s->patch);
+  };
+  auto search = search_corners(loop, request.context, request.odd, fill);
+  if (!search) return search.error();
+  PatchSolution out;
+  out.corners = std::move(search->choice);
+  if (request.alternatives || request.controls) {
+    // The winner again, with its layout (the same mesh), now with what was asked for.
+    const auto& chosen = out.corners->chosen;
+    PatchRequest r = request;
+    r.loop.reset();
+    r.sides = chosen.sides;
+    r.context.boundary.kind = BoundarySpec::Kind::kPoints;
+    r.context.boundary.points.clear();
+    const int size = static_cast<int>(loop.points.size());
+    for (int p = 0; p < size; ++p) {
+      r.context.boundary.points.push_back(loop.points[(chosen.corners[0] + p) % size]);
+    }
+    if (!request.context.boundary.ring.empty()) {
+      r.context.boundary.ring.clear();
+      for (int p = 0; p < size; ++p) {
+        r.context.boundary.ring.push_back(
+            request.context.boundary.ring[(chosen.corners[0] + p) % size]);
+      }
+    }
+    r.layout = search->patch.layout;
+    r.edit = Edit{};
+    auto s = solve_sides(r);
+    if (!s) return s.error();
+    out.patch = std::move(s->patch);
+    out.alternatives = std::move(s->alternatives);
+    out.pattern_controls = std::move(s->pattern_controls);
+    out.layout_controls = std::move(s->layout_controls);
+  } else {
+    out.patch = std::move(search->patch);
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<PatchSolution> solve(const PatchRequest& request) {
+  return request.loop ? solve_loop(request) : solve_sides(request);
 }
 
 }  // namespace qp

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "qp/core/choose/choose_layout.h"
+#include "qp/core/corners/corners.h"
 #include "qp/core/decompose/decompose.h"
 #include "qp/core/explore/explore.h"
 #include "qp/core/fill/quadrangulate.h"
@@ -55,6 +56,15 @@ nlohmann::ordered_json quality_json(const QualityReport& quality);
 nlohmann::ordered_json alternative_json(int num_sides, const Alternative& a);
 /// `{"variables": {name: {"increase", "decrease"}}, "transfers": [{"from","to"}]}`.
 nlohmann::ordered_json controls_json(int num_sides, const PatternChoice& choice, const Controls& c);
+
+/// `{"irregular", "interior_irregular", "loop_irregular", "min_scaled_jacobian",
+/// "mean_scaled_jacobian"}`, the two scaled Jacobians null when the candidate was ranked by its
+/// topology only.
+nlohmann::ordered_json corner_score_json(const CornerScore& score);
+/// The loop block of a result: `{"corners", "sides", "score", "vertices", "alternatives":
+/// [{"corners", "sides", "score"}]}`; `vertices` holds the mesh vertex of each loop point of
+/// `mesh` (the chosen fill).
+nlohmann::ordered_json corner_choice_json(const CornerChoice& choice, const QuadMesh& mesh);
 
 /// Wavefront OBJ text (1-based indices, faces CCW).
 std::string to_obj(const QuadMesh& mesh);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "qp/core/choose/choose_layout.h"
+#include "qp/core/corners/corners.h"
 #include "qp/core/explore/explore.h"
 #include "qp/core/fill/quadrangulate.h"
 #include "qp/core/options.h"
@@ -33,8 +34,13 @@ struct Edit {
 
 /// What one patch request asks for.
 struct PatchRequest {
-  /// The edge counts as asked (an odd total is allowed with OddMode::kTriangle).
+  /// The edge counts as asked (an odd total is allowed with OddMode::kTriangle). Empty with a
+  /// loop.
   std::vector<int> sides;
+  /// A closed loop whose corners the corner search chooses (corners.h), instead of `sides` and
+  /// boundary points; `context.boundary` then holds at most a ring, in loop order. A layout or
+  /// an edit needs the corners fixed (pinned, without num_sides).
+  std::optional<Loop> loop;
   /// An explicit layout (checked against the sides); none: the preference decides. With an odd
   /// loop it is a layout of the extended sides (an odd-loop answer's `layout`).
   std::optional<Layout> layout;
@@ -51,6 +57,9 @@ struct PatchRequest {
 /// The answer to a PatchRequest.
 struct PatchSolution {
   Quadrangulation patch;
+  /// With a loop: the corners chosen (patch boundary vertex p is loop vertex
+  /// (corners[0] + p) mod L), the sides, the score and the other corner sets.
+  std::optional<CornerChoice> corners;
   /// Every alternative, best first (choose_layout.h), when asked for.
   std::optional<std::vector<RankedLayout>> alternatives;
   /// When asked for: the controls of the pattern, or of the decomposition layout.
@@ -62,7 +71,8 @@ struct PatchSolution {
 /// (fields "layout..."), kUnknownVariable (fields "variable", "from", "to"),
 /// kAdjustmentInfeasible, kTransferInfeasible, kInvalidField for an edit without a layout,
 /// those of boundary_positions and continue_surface (fields "boundary..."), kNoPattern (never
-/// for valid input), kDeadlineExceeded.
+/// for valid input), kDeadlineExceeded; with a loop, those of search_corners, and
+/// kInvalidField (field "layout") for a layout or edit whose corners are not fixed.
 Result<PatchSolution> solve(const PatchRequest& request);
 
 }  // namespace qp
