@@ -200,9 +200,12 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       "per boundary vertex (per loop point, in loop order, with loop), the surface just outside "
       "the boundary, which the interior then continues with matching tangents");
   boundary["oneOf"] = ojson::array(
-      {{{"required", {"corners"}}, {"not", {{"anyOf", {{{"required", {"points"}}}, {{"required", {"loop"}}}}}}}},
-       {{"required", {"points"}}, {"not", {{"anyOf", {{{"required", {"corners"}}}, {{"required", {"loop"}}}}}}}},
-       {{"required", {"loop"}}, {"not", {{"anyOf", {{{"required", {"corners"}}}, {{"required", {"points"}}}}}}}}});
+      {{{"required", {"corners"}},
+        {"not", {{"anyOf", {{{"required", {"points"}}}, {{"required", {"loop"}}}}}}}},
+       {{"required", {"points"}},
+        {"not", {{"anyOf", {{{"required", {"corners"}}}, {{"required", {"loop"}}}}}}}},
+       {{"required", {"loop"}},
+        {"not", {{"anyOf", {{{"required", {"corners"}}}, {{"required", {"points"}}}}}}}}});
   s["Boundary"] = boundary;
   const ojson odd = {{"type", "string"},
                      {"enum", {"error", "triangle"}},
@@ -259,11 +262,11 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
     return own;
   };
   // sides, or boundary.loop (whose corners the server chooses) instead.
-  const ojson sides_or_loop = ojson::array(
-      {{{"required", {"sides"}}},
-       {{"required", {"boundary"}},
-        {"properties", {{"boundary", {{"required", {"loop"}}}}}},
-        {"not", {{"required", {"sides"}}}}}});
+  const ojson sides_or_loop =
+      ojson::array({{{"required", {"sides"}}},
+                    {{"required", {"boundary"}},
+                     {"properties", {{"boundary", {{"required", {"loop"}}}}}},
+                     {"not", {{"required", {"sides"}}}}}});
   s["QuadrangulateRequest"] = object(result_request({{"sides", sides}, {"prefer", prefer}}), {},
                                      "sides, or boundary.loop without sides");
   s["QuadrangulateRequest"]["oneOf"] = sides_or_loop;
@@ -276,8 +279,7 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       "pattern or layout is required; sides, or boundary.loop with its corners fixed");
   s["AdjustRequest"]["oneOf"] = sides_or_loop;
   s["TransferRequest"] =
-      object(result_request({{"sides", sides}, {"from", kString}, {"to", kString}}),
-             {"from", "to"},
+      object(result_request({{"sides", sides}, {"from", kString}, {"to", kString}}), {"from", "to"},
              "pattern or layout is required; sides, or boundary.loop with its corners fixed");
   s["TransferRequest"]["oneOf"] = sides_or_loop;
   ojson requests = array_of(schema_ref("QuadrangulateRequest"));
@@ -399,10 +401,9 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
       "how good a corner set's fill is: fewer irregular first, then the smallest scaled Jacobian "
       "over the quad corners the fill sets (within 0.05 of the best counts as equal), then "
       "fewer interior irregular, then the mean (docs/corners.md)");
-  const ojson corner_set = object({{"corners", int_array},
-                                   {"sides", int_array},
-                                   {"score", schema_ref("CornerScore")}},
-                                  {"corners", "sides", "score"});
+  const ojson corner_set =
+      object({{"corners", int_array}, {"sides", int_array}, {"score", schema_ref("CornerScore")}},
+             {"corners", "sides", "score"});
   s["CornerSet"] = corner_set;
   ojson loop_answer = corner_set;
   loop_answer["description"] =

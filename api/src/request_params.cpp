@@ -206,10 +206,13 @@ class FieldReader {
                            "must be {\"corners\": [...]}, {\"points\": [...]} or {\"loop\": "
                            "[...]}");
       if (auto err = only_fields(*v, {"corners", "points", "loop", "ring"}, "boundary")) return err;
-      const int given = static_cast<int>(v->contains("corners")) + v->contains("points") +
-                        v->contains("loop");
-      if (given != 1) return field_error("boundary", "needs exactly one of corners, points or loop");
-      const char* name = v->contains("corners") ? "corners" : v->contains("points") ? "points" : "loop";
+      const int given =
+          static_cast<int>(v->contains("corners")) + v->contains("points") + v->contains("loop");
+      if (given != 1)
+        return field_error("boundary", "needs exactly one of corners, points or loop");
+      const char* name = v->contains("corners")  ? "corners"
+                         : v->contains("points") ? "points"
+                                                 : "loop";
       const std::string field = std::string("boundary.") + name;
       const json& list = v->at(name);
       if (!list.is_array()) return field_error(field, "must be an array of points");
@@ -218,8 +221,8 @@ class FieldReader {
         loop->emplace();
         if (auto err = read_points(list, field, (*loop)->points)) return err;
       } else {
-        out.kind = v->contains("corners") ? BoundarySpec::Kind::kCorners
-                                          : BoundarySpec::Kind::kPoints;
+        out.kind =
+            v->contains("corners") ? BoundarySpec::Kind::kCorners : BoundarySpec::Kind::kPoints;
         if (auto err = read_points(list, field, out.points)) return err;
       }
       if (const auto ring = v->find("ring"); ring != v->end() && !ring->is_null()) {
@@ -250,8 +253,8 @@ class FieldReader {
         for (size_t k = 0; k < v->size(); ++k) {
           auto c = read_integer((*v)[k], "corners[" + std::to_string(k) + "]");
           if (!c) return c.error();
-          loop.corners.push_back(*c < 0 || *c > std::numeric_limits<int>::max() ? -1
-                                                                                : static_cast<int>(*c));
+          loop.corners.push_back(
+              *c < 0 || *c > std::numeric_limits<int>::max() ? -1 : static_cast<int>(*c));
         }
       }
       if (const json* v = find("num_sides")) {
@@ -695,12 +698,11 @@ Result<AlternativesParams> parse_alternatives(const json& body, const ApiConfig&
 Result<AdjustParams> parse_adjust(const json& body, const ApiConfig& config) {
   AdjustParams p;
   ResultParams& q = p.result;
-  FieldReader r(body, {"sides", "pattern", "layout", "variable", "direction", "boundary",
-                       "geometry", "controls", "alternatives", "deadline_ms", "odd", "corners",
-                       "num_sides"});
-  r.odd(q.odd)
-      .sides_or_loop(config, q)
-      .choice_or_layout(q.sides, config.limits, true, q.pattern, q.layout);
+  FieldReader r(body,
+                {"sides", "pattern", "layout", "variable", "direction", "boundary", "geometry",
+                 "controls", "alternatives", "deadline_ms", "odd", "corners", "num_sides"});
+  r.odd(q.odd).sides_or_loop(config, q).choice_or_layout(q.sides, config.limits, true, q.pattern,
+                                                         q.layout);
   if (q.layout) {
     r.variable_name("variable", p.variable_name);
   } else {
@@ -720,9 +722,8 @@ Result<TransferParams> parse_transfer(const json& body, const ApiConfig& config)
   ResultParams& q = p.result;
   FieldReader r(body, {"sides", "pattern", "layout", "from", "to", "boundary", "geometry",
                        "controls", "alternatives", "deadline_ms", "odd", "corners", "num_sides"});
-  r.odd(q.odd)
-      .sides_or_loop(config, q)
-      .choice_or_layout(q.sides, config.limits, true, q.pattern, q.layout);
+  r.odd(q.odd).sides_or_loop(config, q).choice_or_layout(q.sides, config.limits, true, q.pattern,
+                                                         q.layout);
   if (q.layout) {
     r.variable_name("from", p.from_name).variable_name("to", p.to_name);
   } else {

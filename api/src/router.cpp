@@ -61,14 +61,16 @@ std::optional<Format> query_format(const HttpRequest& request, bool result_route
 
 // One SAX pass over a request body that collects what admission and the batch budget need,
 // without building a DOM (neither size nor nesting can hurt; anything odd stops the scan):
-// the top-level "sides", "alternatives" and "deadline_ms", and per entry of a top-level
-// "requests" array its "sides" and "alternatives". Side values are capped at `cap` (larger
+// the top-level "sides", "alternatives" and "deadline_ms", the number of points of a
+// top-level "boundary.loop", and per entry of a top-level "requests" array its "sides" and
+// "alternatives". Side values are capped at `cap` (larger
 // ones fail on their own, too_large, and cost little), negative ones count 0 and floats are
 // not counted (the handler rejects them).
 struct ScannedPatch {
   long long sides = 0;  // number of entries in the sides array
   long long total = 0;  // their sum, capped at the cap
   bool alternatives = false;
+  long long loop_points = 0;  // points of boundary.loop (the server chooses the corners)
 };
 
 class RequestScan : public nlohmann::json_sax<nlohmann::json> {
@@ -125,12 +127,15 @@ class RequestScan : public nlohmann::json_sax<nlohmann::json> {
     ++depth_;
     if (depth_ == 2 && key_[1] == "requests") in_requests_ = true;
     if (depth_ == 2 && key_[1] == "sides") in_top_sides_ = true;
+    if (depth_ == 3 && key_[1] == "boundary" && key_[2] == "loop") in_top_loop_ = true;
+    if (depth_ == 4 && in_top_loop_) top.loop_points = std::min(cap_, top.loop_points + 1);
     if (depth_ == 3 && in_requests_) entries.emplace_back();  // an entry that is no object
     if (depth_ == 4 && in_entry_ && key_[3] == "sides") in_entry_sides_ = true;
     return depth_ <= max_depth_;
   }
   bool end_array() override {
     if (depth_ == 4) in_entry_sides_ = false;
+    if (depth_ == 3) in_top_loop_ = false;
     if (depth_ == 2) in_requests_ = in_top_sides_ = false;
     --depth_;
     return true;
@@ -160,7 +165,8 @@ class RequestScan : public nlohmann::json_sax<nlohmann::json> {
   std::size_t max_depth_;
   std::size_t depth_ = 0;
   std::array<std::string, 4> key_;  // the last key read at depths 1..3
-  bool in_requests_ = false, in_entry_ = false, in_top_sides_ = false, in_entry_sides_ = false;
+  bool in_requests_ = false, in_entry_ = false, in_top_sides_ = false, in_entry_sides_ = false,
+       in_top_loop_ = false;
 };
 
 // Faces a patch of `n` sides and `total` edges is expected to have (fitted on the catalogue's
@@ -176,6 +182,13 @@ double expected_faces(long long n, long long total) {
 // pattern; the search plus a merged mesh for a decomposition (measured 3-5 us and 8-19 us a
 // face on this project's machine, the search about 10 ms).
 double patch_work(const ScannedPatch& p, int max_sides) {
+  if (p.loop_points > 0) {
+    // The corner search: about 32 topologies and 6 fills of a four-sided patch of the loop.
+    const double faces = expected_faces(4, p.loop_points);
+    double work = 32 * 30 + 6 * (30 + 3 * faces);
+    if (p.alternatives) work *= 2;
+    return work;
+  }
   const long long n = std::min<long long>(p.sides, max_sides);
   const double faces = expected_faces(n, p.total);
   double work = n >= 7 ? 10'000 + 12 * faces : 30 + 3 * faces;
@@ -215,7 +228,9 @@ RequestCost request_cost(std::string_view path, std::string_view body, const Api
   if (path == "/v1/alternatives") top.alternatives = false;  // the list is all it computes
   out.work_us = std::max(out.work_us, patch_work(top, max_sides));
   const long long n = std::min<long long>(top.sides, max_sides);
-  if (path != "/v1/alternatives" && expected_faces(n, top.total) >= 2048) out.threads = 2;
+  const double faces =
+      top.loop_points > 0 ? expected_faces(4, top.loop_points) : expected_faces(n, top.total);
+  if (path != "/v1/alternatives" && faces >= 2048) out.threads = 2;
   return out;
 }
 

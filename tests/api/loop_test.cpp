@@ -138,7 +138,8 @@ TEST(Loop, an_alternative_sent_back_as_corners_gives_that_fill) {
 TEST(Loop, layout_sent_back_with_the_corners_rebuilds_the_mesh_and_adjusts) {
   const auto loop = qp::testing::regular_loop(8, 3);
   const json r = call(loop_body(loop));
-  const json again = call(loop_body(loop, {{"corners", r["loop"]["corners"]}, {"layout", r["layout"]}}));
+  const json again =
+      call(loop_body(loop, {{"corners", r["loop"]["corners"]}, {"layout", r["layout"]}}));
   EXPECT_EQ(again["mesh"]["faces"], r["mesh"]["faces"]);
   // The adjust route takes the loop with fixed corners too.
   const std::string variable = r["pattern"]["variables"].items().begin().key();
@@ -148,7 +149,8 @@ TEST(Loop, layout_sent_back_with_the_corners_rebuilds_the_mesh_and_adjusts) {
                                  {"direction", "increase"}});
   Response a = qp::api::handle_adjust(adjust.dump(), kConfig);
   const json aj = json::parse(a.body);
-  EXPECT_TRUE(a.status == 200 || (aj.contains("error") && aj["error"]["code"] == "adjustment_infeasible"))
+  EXPECT_TRUE(a.status == 200 ||
+              (aj.contains("error") && aj["error"]["code"] == "adjustment_infeasible"))
       << a.body;
   if (a.status == 200) EXPECT_EQ(aj["sides"], r["sides"]);
 }
@@ -185,7 +187,8 @@ TEST(Loop, three_d_odd_ring_svg_and_batch) {
   EXPECT_EQ(svg.status, 200);
   EXPECT_EQ(svg.content_type, "image/svg+xml");
   EXPECT_NE(svg.body.find("<svg"), std::string::npos);
-  const json batch = {{"requests", {loop_body(qp::testing::regular_loop(8, 2)), {{"sides", {2, 2}}}}}};
+  const json batch = {
+      {"requests", {loop_body(qp::testing::regular_loop(8, 2)), {{"sides", {2, 2}}}}}};
   Response b = qp::api::handle_batch(batch.dump(), kConfig);
   const json bj = json::parse(b.body);
   ASSERT_EQ(bj["results"].size(), 2u);
@@ -228,9 +231,10 @@ TEST(Loop, bad_fields_are_typed_errors) {
   short_ring["boundary"]["ring"] = points_json(qp::testing::circle_loop(10));
   expect_error(short_ring, "invalid_field", "boundary.ring");
   // A pattern checked against the fixed corners' sides.
-  expect_error(loop_body(loop, {{"corners", {0, 3, 6, 9}},
-                                {"pattern", {{"id", 0}, {"permutation", 0}, {"variables", {{"x", 1}}}}}}),
-               "unknown_variable", "pattern.variables.x");
+  expect_error(
+      loop_body(loop, {{"corners", {0, 3, 6, 9}},
+                       {"pattern", {{"id", 0}, {"permutation", 0}, {"variables", {{"x", 1}}}}}}),
+      "unknown_variable", "pattern.variables.x");
 }
 
 }  // namespace

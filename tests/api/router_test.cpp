@@ -247,6 +247,17 @@ TEST(RequestCost, prices_patches_decompositions_alternatives_and_batches) {
   // Sides over the cap count at the cap.
   EXPECT_DOUBLE_EQ(cost("/v1/quadrangulate", R"({"sides":[99999999,1]})").work_us,
                    cost("/v1/quadrangulate", R"({"sides":[2000,1]})").work_us);
+  // A loop (the server chooses its corners) costs several fills of its points' patch, more
+  // with more points, and a large one runs on two threads.
+  std::string loop = R"({"boundary":{"loop":[)", big = loop;
+  for (int i = 0; i < 16; ++i) loop += std::string(i ? "," : "") + "[" + std::to_string(i) + ",0]";
+  for (int i = 0; i < 400; ++i) big += std::string(i ? "," : "") + "[" + std::to_string(i) + ",0]";
+  loop += "]}}";
+  big += "]}}";
+  const auto loop_cost = cost("/v1/quadrangulate", loop.c_str());
+  EXPECT_GT(loop_cost.work_us, small.work_us);
+  EXPECT_GT(cost("/v1/quadrangulate", big.c_str()).work_us, 10 * loop_cost.work_us);
+  EXPECT_EQ(cost("/v1/quadrangulate", big.c_str()).threads, 2u);
 }
 
 TEST(RequestCost, reads_a_positive_top_level_deadline_only) {

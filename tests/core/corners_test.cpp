@@ -309,8 +309,7 @@ TEST(CornerSearch, rank_orders_by_the_objective) {
       set(4, 2, 0.60, 0.96),  // best smallest of count 4, but two poles
       set(4, 1, 0.56, 0.97),  // within 0.05 of it, one pole: first
       set(4, 0, 0.20, 0.80),  // no pole, far below: after those within the band
-      set(4, 0, std::nullopt, 0),
-      set(2, 2, 0.10, 0.50),  // fewer irregular: before all
+      set(4, 0, std::nullopt, 0), set(2, 2, 0.10, 0.50),  // fewer irregular: before all
   };
   qp::rank_corner_sets(sets);
   EXPECT_EQ(sets[0].score.irregular, 2);

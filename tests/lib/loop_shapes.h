@@ -43,8 +43,8 @@ inline std::vector<Vec3> circle_loop(int count) {
 /// from the start of the first straight part.
 inline std::vector<Vec3> rounded_loop(int n, double radius, int count) {
   struct Piece {
-    double x0, y0, x1, y1;           // a straight part
-    double cx, cy, start, sweep;     // or an arc (sweep > 0)
+    double x0, y0, x1, y1;        // a straight part
+    double cx, cy, start, sweep;  // or an arc (sweep > 0)
     double length;
   };
   std::vector<Piece> pieces;
@@ -59,7 +59,14 @@ inline std::vector<Vec3> rounded_loop(int n, double radius, int count) {
     line.length = len - 2 * cut;
     pieces.push_back(line);
     const double cx = line.x1 - uy * radius, cy = line.y1 + ux * radius;
-    Piece arc{0, 0, 0, 0, cx, cy, std::atan2(line.y1 - cy, line.x1 - cx), 2 * std::numbers::pi / n,
+    Piece arc{0,
+              0,
+              0,
+              0,
+              cx,
+              cy,
+              std::atan2(line.y1 - cy, line.x1 - cx),
+              2 * std::numbers::pi / n,
               radius * 2 * std::numbers::pi / n};
     pieces.push_back(arc);
   }

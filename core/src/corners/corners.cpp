@@ -241,8 +241,8 @@ void rank_corner_sets(std::vector<CornerSet>& sets) {
 LoopGeometry loop_geometry(const std::vector<Vec3>& points) {
   LoopGeometry g;
   const int size = static_cast<int>(points.size());
-  g.normal = unit(vec3::newell([&](int i) -> const Vec3& { return points[i]; }, size),
-                  Vec3{0, 0, 1});
+  g.normal =
+      unit(vec3::newell([&](int i) -> const Vec3& { return points[i]; }, size), Vec3{0, 0, 1});
   const Vec3 helper = std::abs(g.normal[0]) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
   const Vec3 u = unit(cross(helper, g.normal), Vec3{1, 0, 0});
   const Vec3 v = cross(g.normal, u);
@@ -380,8 +380,8 @@ std::vector<std::vector<int>> corner_candidates(const Loop& loop, const LoopGeom
       for (int r = 0; r < m; ++r) {
         std::vector<int> c;
         for (int j = 0; j < k; ++j) {
-          c.push_back(s[(r + static_cast<int>(std::floor(static_cast<double>(j) * m / k + 0.5))) %
-                        m]);
+          c.push_back(
+              s[(r + static_cast<int>(std::floor(static_cast<double>(j) * m / k + 0.5))) % m]);
         }
         std::sort(c.begin(), c.end());
         c.erase(std::unique(c.begin(), c.end()), c.end());
@@ -486,8 +486,7 @@ std::optional<Error> validate_loop(const Loop& loop, const Limits& limits, OddMo
                       "boundary.loop");
   }
   if (size < 4 && odd != OddMode::kTriangle) {
-    return make_error(ErrorCode::kTooFewEdges, "a loop needs at least four edges",
-                      "boundary.loop");
+    return make_error(ErrorCode::kTooFewEdges, "a loop needs at least four edges", "boundary.loop");
   }
   if (!boundary.ring.empty() && static_cast<int>(boundary.ring.size()) != size) {
     return make_error(ErrorCode::kInvalidField,
@@ -527,10 +526,10 @@ std::optional<Error> validate_loop(const Loop& loop, const Limits& limits, OddMo
   }
   if (!loop.num_sides.empty() &&
       *std::max_element(loop.num_sides.begin(), loop.num_sides.end()) < pins) {
-    return make_error(ErrorCode::kInvalidField,
-                      "num_sides allows fewer sides than the " + std::to_string(pins) +
-                          " pinned corners",
-                      "num_sides");
+    return make_error(
+        ErrorCode::kInvalidField,
+        "num_sides allows fewer sides than the " + std::to_string(pins) + " pinned corners",
+        "num_sides");
   }
   return std::nullopt;
 }
@@ -595,14 +594,15 @@ Result<CornerSearch> search_corners(const Loop& loop, const Context& context, Od
       e.score = score_fill(q->mesh, g, e.corners[0], false);
       e.scored = true;
     }
-    small.erase(std::remove_if(small.begin(), small.end(),
-                               [](const Evaluated& e) { return !e.scored; }),
-                small.end());
+    small.erase(
+        std::remove_if(small.begin(), small.end(), [](const Evaluated& e) { return !e.scored; }),
+        small.end());
     std::stable_sort(small.begin(), small.end(), [](const Evaluated& a, const Evaluated& b) {
       return a.score.irregular < b.score.irregular;
     });
     // Phase 2: positions for the few best, and for the large candidates that might beat them.
-    const int best_count = small.empty() ? std::numeric_limits<int>::max() : small[0].score.irregular;
+    const int best_count =
+        small.empty() ? std::numeric_limits<int>::max() : small[0].score.irregular;
     // The best of each corner count first (counts often tie across N: a circle's 2, 3 and 4
     // corners all leave four irregular vertices; the positions decide), then the next best.
     std::vector<char> taken(small.size(), 0);
