@@ -30,3 +30,7 @@ endif()
 add_executable(qp_layout_bench layout_bench.cpp)
 target_link_libraries(qp_layout_bench PRIVATE qp::core qp_flags)
 target_compile_definitions(qp_layout_bench PRIVATE QP_BENCH_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bench_inputs.txt")
+# The corner search of 64-point loops (qp::solve with a loop).
+add_executable(qp_corners_bench corners_bench.cpp)
+target_link_libraries(qp_corners_bench PRIVATE qp::core benchmark::benchmark qp_flags)
+target_include_directories(qp_corners_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/lib)  # loop_shapes.h

@@ -7,6 +7,10 @@
 //   build/bin/qp_layout_bench --sides 4,4,4,4,4,4,4,4   one input, both searches
 //   build/bin/qp_layout_bench --prefer        N <= 6: straight corners and irregular counts
 //                                             per preference (random200, 5,000 random inputs)
+//   build/bin/qp_layout_bench --side-singularities [--per-input]
+//                                             the default layout of 300 random inputs (N =
+//                                             7..16, sides 2..8): singularities on a side,
+//                                             largest valence, irregular count, time
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -146,10 +150,61 @@ void prefer_table(const char* name, const std::vector<std::vector<int>>& set) {
   }
 }
 
+// Singularities on a side of the default layout over the 300 inputs: how many inputs have
+// one, how many of all singularities they are, with the largest valence and the irregular
+// count beside them (the figures of bench/README.md); one line per input with `per_input`.
+void side_singularity_table(bool per_input) {
+  const auto set = random_set(20240612, 300, 7, 16, 2, 8);
+  int with_side = 0, on_sides = 0, singular = 0;
+  std::map<int, int> max_valence, excess;
+  std::vector<double> ms;
+  for (const auto& l : set) {
+    const auto t0 = Clock::now();
+    auto q = qp::quadrangulate(l);
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    if (!q) {
+      std::printf("error: %s: %s\n", show(l).c_str(), q.error().message.c_str());
+      continue;
+    }
+    qp::Topology t;
+    t.num_vertices = static_cast<int>(q->mesh.vertices.size());
+    t.sides = q->mesh.sides;
+    t.corners = q->mesh.corners;
+    t.singularities = q->singularities;
+    const int side = qp::side_singularities(t);
+    const qp::RankKey key = qp::rank_key(q->singularities);
+    with_side += side > 0;
+    on_sides += side;
+    singular += key.irregular;
+    ++max_valence[key.max_valence];
+    ++excess[key.irregular - (static_cast<int>(l.size()) - 4)];
+    if (per_input) {
+      std::printf("%s: max %d irregular %d on sides %d\n", show(l).c_str(), key.max_valence,
+                  key.irregular, side);
+    }
+  }
+  const int total = static_cast<int>(set.size());
+  std::printf("%d inputs, N = 7..16, sides 2..8, seed 20240612 (the first 300 of the set)\n",
+              total);
+  std::printf("inputs with a singularity on a side: %d (%.1f %%)\n", with_side,
+              100.0 * with_side / total);
+  std::printf("singularities on a side: %d of %d (%.1f %%)\n", on_sides, singular,
+              100.0 * on_sides / singular);
+  histogram("largest valence:", max_valence, total);
+  histogram("irregular vertices - (N - 4):", excess, total);
+  std::printf("median ms per patch: %.2f\n", median(ms));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--side-singularities") {
+      bool per_input = false;
+      for (int j = 1; j < argc; ++j) per_input = per_input || std::string(argv[j]) == "--per-input";
+      side_singularity_table(per_input);
+      return 0;
+    }
     if (std::string(argv[i]) == "--prefer") {
       prefer_table("random200", random200());
       prefer_table("random 5000, N = 3..6, sides 1..12, seed 11",

@@ -113,6 +113,12 @@ Response respond(const PatchSolution& s, Format format) {
   const Quadrangulation& q = s.patch;
   ojson extra = ojson::object();
   const int n = static_cast<int>(q.sides.size());
+  if (s.side_singularities) {
+    extra["side_singularities"] = {{"count", s.side_singularities->count}};
+    if (s.side_singularities->forced) {
+      extra["side_singularities"]["forced"] = *s.side_singularities->forced;
+    }
+  }
   if (s.corners) extra["loop"] = corner_choice_json(*s.corners, q.mesh);
   if (s.alternatives) extra["alternatives"] = alternatives_json(n, *s.alternatives);
   if (s.layout_controls) extra["controls"] = layout_controls_json(*s.layout_controls);

@@ -440,6 +440,18 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
                           {"description", "with odd: triangle, the even sides the layout is for"},
                           {"items", kInteger}}},
                         {"quality", schema_ref("Quality")},
+                        {"side_singularities",
+                         object({{"count", count("singular vertices inside a side (not corners)")},
+                                 {"forced",
+                                  {{"type", "boolean"},
+                                   {"description",
+                                    "when the ranking chose the layout (above six sides, prefer "
+                                    "fewest_singularities): true when no layout it compared with "
+                                    "no worse valences has fewer, i.e. the counts leave no other "
+                                    "way the search found"}}}},
+                                {"count"},
+                                "present when a singularity lies on a side of the patch (a "
+                                "boundary vertex that is no corner, with other than two quads)")},
                         {"loop", schema_ref("LoopCorners")},
                         {"alternatives", array_of(schema_ref("Alternative"))},
                         {"controls", schema_ref("Controls")}},

@@ -88,7 +88,10 @@ TEST(LayoutApi, a_result_sent_back_gives_the_same_body) {
   for (const auto& sides : std::vector<std::vector<int>>{
            std::vector<int>{3, 5, 2, 4}, std::vector<int>{4, 4, 4, 4, 4, 4, 4, 4},
            std::vector<int>{5, 3, 6, 4, 5, 7, 3, 4, 6, 5, 2}}) {
-    const json first = quadrangulate({{"sides", sides}});
+    json first = quadrangulate({{"sides", sides}});
+    // Whether the ranking could have kept a singularity off the sides is a verdict on its
+    // choice; a layout sent back is the client's, so the answer has none.
+    if (first.contains("side_singularities")) first["side_singularities"].erase("forced");
     const json again = quadrangulate({{"sides", sides}, {"layout", first["layout"]}});
     EXPECT_EQ(first, again);
     // A decomposed result's `pattern` sent back (what the editor does) works too.

@@ -382,18 +382,22 @@ TEST(SmoothPositions, issue_shapes_are_fold_free_where_the_topology_admits_it) {
     EXPECT_EQ(q->quality->inverted_quads, 0) << shapes[i].name;
     EXPECT_GT(fill(shapes[i], Geometry::kLaplacian)->quality->inverted_quads, 0);
   }
-  // The C: its best-ranked decomposition joins two boundary vertices across the notch, so no
-  // positions can be fold-free with that topology; another candidate decomposition admits it,
-  // the default positions find a fold-free fill there, and the ranking puts that one first on
+  // The C: some of its candidate decompositions join two boundary vertices across the notch,
+  // so no positions can be fold-free with those topologies; another candidate admits it, the
+  // default positions find a fold-free fill there, and the ranking's answer is fold-free on
   // this boundary (the paper's positions of the same layout fold).
   const Shape& c = shapes[2];
   auto b = qp::boundary_positions(c.sides, c.boundary, Geometry::kSmooth);
-  qp::DecomposeOptions by_valences;  // no positions measured: the valence ranking alone
-  by_valences.boundary = c.boundary;
-  by_valences.measured = 0;
-  auto ranked = qp::ranked_decompositions(c.sides, {}, by_valences);
+  qp::DecomposeOptions by_counts;  // no positions measured: valences and sides alone
+  by_counts.boundary = c.boundary;
+  by_counts.measured = 0;
+  auto ranked = qp::ranked_decompositions(c.sides, {}, by_counts);
   ASSERT_TRUE(ranked.ok());
-  EXPECT_TRUE(qp::testing::chord_leaves_polygon(ranked->front().decomposition.topology, *b));
+  bool some_cross = false;
+  for (const auto& r : *ranked) {
+    some_cross = some_cross || qp::testing::chord_leaves_polygon(r.decomposition.topology, *b);
+  }
+  EXPECT_TRUE(some_cross);
   auto q = fill(c, Geometry::kSmooth);
   ASSERT_TRUE(q.ok());
   EXPECT_EQ(q->quality->inverted_quads, 0);

@@ -154,6 +154,8 @@ req POST /v1/quadrangulate '{"sides":[2,2,2,1],"odd":"triangle","boundary":{"poi
 check "boundary points with a ring 200" test "$status" = 200
 req POST /v1/quadrangulate '{"sides":[2,2,2,2],"boundary":{"corners":[[0,0],[2,0],[2,2],[0,2]]},"controls":true}'
 check "boundary corners 200" test "$status" = 200
+req POST /v1/quadrangulate '{"sides":[1,1,1,3],"prefer":"fewest_singularities"}'
+check "a forced singularity on a side is said" test "$(jq -c .side_singularities "$tmp/body")" = '{"count":1,"forced":true}'
 # A loop without sides: the server chooses the corners (four of the octagon's eight).
 octagon='[[1.0,0.0],[0.853553,0.353553],[0.707107,0.707107],[0.353553,0.853553],[0.0,1.0],[-0.353553,0.853553],[-0.707107,0.707107],[-0.853553,0.353553],[-1.0,0.0],[-0.853553,-0.353553],[-0.707107,-0.707107],[-0.353553,-0.853553],[-0.0,-1.0],[0.353553,-0.853553],[0.707107,-0.707107],[0.853553,-0.353553]]'
 req POST /v1/quadrangulate '{"boundary":{"loop":'"$octagon"'},"alternatives":true}'

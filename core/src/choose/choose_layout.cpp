@@ -113,6 +113,26 @@ int straight_corners(const Topology& t) {
 
 const std::vector<int>& pattern_valences(const Pattern& pattern) { return facts(pattern).valences; }
 
+int pattern_side_singularities(const Pattern& pattern, const std::vector<long long>& values) {
+  // Padding side s pushes everything on it inward; the corner C_i (the start of side i) then
+  // slides inside side i - 1 (side i padded) or side i (side i - 1 padded), and is inside the
+  // patch when both are.
+  const int n = pattern.num_sides;
+  std::vector<char> padded(n, 0);
+  for (int j = 0; j < pattern.num_params; ++j) {
+    if (pattern.padding_side[j] >= 0 && values[j] > 0) padded[pattern.padding_side[j]] = 1;
+  }
+  int count = 0;
+  for (const auto& s : facts(pattern).singular) {
+    if (s.side >= 0) {
+      count += !padded[s.side];
+    } else if (s.corner >= 0) {
+      count += padded[(s.corner + n - 1) % n] != padded[s.corner];
+    }
+  }
+  return count;
+}
+
 RankKey pattern_rank_key(int num_sides, const PatternChoice& choice) {
   RankKey k;
   const Pattern* p = find_pattern(num_sides, choice.id);
@@ -121,6 +141,7 @@ RankKey pattern_rank_key(int num_sides, const PatternChoice& choice) {
     k.valence_excess += std::abs(v - 4);
   }
   k.irregular = static_cast<int>(pattern_valences(*p).size());
+  k.side_singularities = pattern_side_singularities(*p, choice.variables);
   k.order0 = choice.id;
   k.order1 = choice.permutation;
   return k;
@@ -172,7 +193,7 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
     }
     for (auto& d : *decs) {
       if (best_pattern &&
-          !(rank_before(d.rank, *best_pattern) && !same_valences(d.rank, *best_pattern))) {
+          !(rank_before(d.rank, *best_pattern) && !same_counts(d.rank, *best_pattern))) {
         continue;
       }
       RankedLayout r;
@@ -214,7 +235,7 @@ Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
     return true;
   };
   for (size_t k = 0; k < out.size() && static_cast<int>(k) < options.measured; ++k) {
-    if (!same_valences(out[k].rank, out[0].rank)) break;
+    if (!same_counts(out[k].rank, out[0].rank)) break;
     if (options.deadline.expired()) return deadline_error("ranking the alternatives");
     const bool measured = measure_entry(k);
     if (options.deadline.expired()) return deadline_error("ranking the alternatives");
@@ -286,7 +307,8 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides,
     }
   }
   struct Scored {
-    int folded;  // inverted quads on this boundary
+    int folded;    // inverted quads on this boundary
+    int on_sides;  // singularities on a side
     int straight;
     long long quality;  // min scaled Jacobian * 1e6
     int id, permutation, index;
@@ -306,13 +328,15 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides,
         measure_layout(t, *boundary, options.geometry, options.position_threads, options.deadline);
     if (!q) return q.error();
     Scored s{q->inverted_quads > 0 ? 1 : 0,
+             side_singularities(t),
              straight_corners(t) > 0 ? 1 : 0,
              std::llround(q->min_scaled_jacobian * 1e6),
              c.id,
              c.permutation,
              static_cast<int>(k)};
     auto key = [](const Scored& x) {
-      return std::make_tuple(x.folded, x.straight, -x.quality, x.id, x.permutation, x.index);
+      return std::make_tuple(x.folded, x.on_sides, x.straight, -x.quality, x.id, x.permutation,
+                             x.index);
     };
     if (!best || key(s) < key(*best)) {
       best = s;

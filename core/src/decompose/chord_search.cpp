@@ -33,6 +33,7 @@
 #include "decompose/distinct_meshes.h"
 #include "qp/core/catalogue/catalogue.h"
 #include "qp/core/explore/explore.h"
+#include "qp/core/quality/rank.h"
 #include "qp/core/select/ilp.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/topology/build_topology.h"
@@ -817,11 +818,11 @@ Result<std::vector<Decomposition>> chord_search(const std::vector<int>& sides, c
     corner_pos[i] = total;
     total += sides[i];
   }
-  const auto templates = make_templates(sides, options.templates);
   DistinctMeshes distinct;
-  int optimal = 0;
-  for (const Template& t : templates) {
-    if (options.deadline.expired()) return deadline_error("decomposition search");
+  int at_bound = 0, off_sides = 0;
+  // Solves template t and adds its layout; false when the deadline passed.
+  auto run = [&](const Template& t) -> bool {
+    if (options.deadline.expired()) return false;
     // At most 250 ms per program, and never past the deadline.
     int budget_ms = 250;
     if (options.deadline.is_set()) {
@@ -831,7 +832,7 @@ Result<std::vector<Decomposition>> chord_search(const std::vector<int>& sides, c
       budget_ms = static_cast<int>(std::clamp<long long>(left, 1, budget_ms));
     }
     auto solved = solve_template(t, sides, budget_ms);
-    if (!solved) continue;
+    if (!solved) return true;
     // The layout: chord ends and counts from the program.
     std::vector<int> base(t.chords.size() + 1, total);
     for (size_t c = 0; c < t.chords.size(); ++c) {
@@ -886,17 +887,38 @@ Result<std::vector<Decomposition>> chord_search(const std::vector<int>& sides, c
       return fallback_choice(part_sides);
     };
     auto built = build_layout(sides, layout, limits, &chooser);
-    if (!built) continue;  // e.g. a mesh over the size cap
+    if (!built) return true;  // e.g. a mesh over the size cap
     const auto& topo = built->topology;
     if (!distinct.add(topo, static_cast<int>(out.size()),
                       [&](int id) -> const Topology& { return out[id].topology; })) {
-      continue;
+      return true;
     }
+    // At the index bound; off the sides too when no singularity lies on a side (rank.h ranks
+    // those first).
     int max_valence = 4;
     for (const auto& s : topo.singularities) max_valence = std::max(max_valence, s.valence);
-    if (max_valence <= 5 && built->irregular_count == n - 4) ++optimal;
+    if (max_valence <= 5 && built->irregular_count == n - 4) {
+      ++at_bound;
+      if (side_singularities(topo) == 0) ++off_sides;
+    }
     out.push_back(std::move(*built));
-    if (optimal >= options.wanted) break;
+    return true;
+  };
+  const auto templates = make_templates(sides, options.templates);
+  std::set<std::vector<double>> tried;
+  for (const Template& t : templates) {
+    if (!run(t)) return deadline_error("decomposition search");
+    tried.insert(signature(t));
+    if (at_bound >= options.wanted && off_sides > 0) break;
+  }
+  // Nothing at the bound kept every singularity off the sides: more templates (other first
+  // splits), until the first that does.
+  if (off_sides == 0 && options.more_templates > options.templates) {
+    for (const Template& t : make_templates(sides, options.more_templates)) {
+      if (tried.count(signature(t))) continue;
+      if (!run(t)) return deadline_error("decomposition search");
+      if (off_sides > 0) break;
+    }
   }
   return out;
 }

@@ -14,7 +14,12 @@ namespace qp::detail {
 /// How the search runs.
 struct ChordSearchOptions {
   int templates = 16;  ///< chord layouts (templates) solved at most
-  int wanted = 6;      ///< stop after this many layouts with N - 4 valence-5 vertices and no worse
+  /// When none of those reached the bound with every singularity off the sides: templates of
+  /// this larger set (other first splits) are solved too, until the first that does.
+  int more_templates = 128;
+  /// Stop after this many layouts with N - 4 valence-5 vertices, once one of them has none on a
+  /// side.
+  int wanted = 6;
   Deadline deadline;
 };
 

@@ -593,7 +593,7 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
   if (n < 3) return out;
   auto add = [&](Decomposition d) {
     RankedDecomposition r;
-    r.rank = rank_key(d.topology.singularities);
+    r.rank = rank_key(d.topology);
     r.rank.decomposed = true;
     r.rank.order0 = static_cast<int>(d.topology.faces.size());
     r.rank.order1 = static_cast<int>(out.size());
@@ -615,10 +615,14 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
     if (!found) return found.error();
     for (auto& d : *found) add(std::move(d));
   }
-  bool optimal = false;
-  for (const auto& r : out) optimal = optimal || index_optimal(r.rank, n);
-  if (!optimal) {
-    // Nothing reached N - 4 vertices of valence 5: the chains with corner chords may win.
+  bool optimal = false, off_sides = false;
+  for (const auto& r : out) {
+    optimal = optimal || index_optimal(r.rank, n);
+    off_sides = off_sides || (index_optimal(r.rank, n) && r.rank.side_singularities == 0);
+  }
+  if (!optimal || !off_sides) {
+    // Nothing reached N - 4 vertices of valence 5 with every one off the sides: the chains
+    // with corner chords may win.
     for (auto& d : chain_candidates(sides, options.candidates, options.deadline, expired)) {
       add(std::move(d));
     }
@@ -651,7 +655,7 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
     auto boundary = boundary_positions(sides, options.boundary, options.geometry);
     if (boundary) {
       std::vector<size_t> tied;
-      for (size_t k = 0; k < out.size() && same_valences(out[k].rank, out[0].rank); ++k) {
+      for (size_t k = 0; k < out.size() && same_counts(out[k].rank, out[0].rank); ++k) {
         tied.push_back(k);
       }
       std::stable_sort(tied.begin(), tied.end(),

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <tuple>
+#include <vector>
 
 namespace qp {
 
@@ -17,15 +18,35 @@ RankKey rank_key(const std::vector<Singularity>& singularities) {
   return k;
 }
 
+RankKey rank_key(const Topology& topology) {
+  RankKey k = rank_key(topology.singularities);
+  k.side_singularities = side_singularities(topology);
+  return k;
+}
+
+int side_singularities(const Topology& topology) {
+  std::vector<char> inside_side(topology.num_vertices, 0);
+  for (const auto& side : topology.sides) {
+    for (size_t k = 1; k + 1 < side.size(); ++k) inside_side[side[k]] = 1;
+  }
+  int count = 0;
+  for (const auto& s : topology.singularities) count += inside_side[s.vertex];
+  return count;
+}
+
 bool same_valences(const RankKey& a, const RankKey& b) {
   return std::tie(a.max_valence, a.valence_excess, a.irregular) ==
          std::tie(b.max_valence, b.valence_excess, b.irregular);
 }
 
+bool same_counts(const RankKey& a, const RankKey& b) {
+  return same_valences(a, b) && a.side_singularities == b.side_singularities;
+}
+
 bool rank_before(const RankKey& a, const RankKey& b) {
-  if (!same_valences(a, b)) {
-    return std::tie(a.max_valence, a.valence_excess, a.irregular) <
-           std::tie(b.max_valence, b.valence_excess, b.irregular);
+  if (!same_counts(a, b)) {
+    return std::tie(a.max_valence, a.valence_excess, a.irregular, a.side_singularities) <
+           std::tie(b.max_valence, b.valence_excess, b.irregular, b.side_singularities);
   }
   // Measured before unmeasured; then the larger minimum, quantised so that rounding noise
   // never overrides the fixed order (and the order stays transitive).

@@ -2,6 +2,7 @@
 #include "qp/core/solve.h"
 
 #include <algorithm>
+#include <tuple>
 #include <utility>
 
 #include "qp/core/catalogue/catalogue.h"
@@ -120,6 +121,29 @@ Result<Quadrangulation> decide_and_realise(const std::vector<int>& sides,
   return realise_best(sides, *ranked, options);
 }
 
+// The singularities on a side of `q`, when it has any; `ranked`, when the ranking was computed
+// for this answer, says whether one it compared (no worse by valences) has fewer.
+std::optional<SideSingularities> side_singularities_of(
+    const Quadrangulation& q, const std::optional<std::vector<RankedLayout>>* ranked) {
+  Topology t;
+  t.num_vertices = static_cast<int>(q.mesh.vertices.size());
+  t.corners = q.mesh.corners;
+  t.sides = q.mesh.sides;
+  t.singularities = q.singularities;
+  SideSingularities s;
+  s.count = side_singularities(t);
+  if (s.count == 0) return std::nullopt;
+  if (ranked && *ranked) {
+    const RankKey mine = rank_key(q.singularities);
+    s.forced = std::none_of((*ranked)->begin(), (*ranked)->end(), [&](const RankedLayout& r) {
+      return std::tie(r.rank.max_valence, r.rank.valence_excess, r.rank.irregular) <=
+                 std::tie(mine.max_valence, mine.valence_excess, mine.irregular) &&
+             r.rank.side_singularities < s.count;
+    });
+  }
+  return s;
+}
+
 // One patch of given sides (the whole request without a loop).
 Result<PatchSolution> solve_sides(const PatchRequest& request) {
   const Context& context = request.context;
@@ -147,6 +171,10 @@ Result<PatchSolution> solve_sides(const PatchRequest& request) {
                   : decide_and_realise(sides, options, out.alternatives);
   if (!q) return q.error();
   out.patch = std::move(*q);
+  // The ranking of an odd loop saw the extended sides, not the merged vertex: no verdict then.
+  const bool ranked_here = !layout && !options.odd_fill;
+  out.side_singularities =
+      side_singularities_of(out.patch, ranked_here ? &out.alternatives : nullptr);
   if (request.alternatives) {
     if (!out.alternatives) {
       auto ranked = ranked_layouts(sides, rank_options(options));
@@ -179,6 +207,8 @@ Result<PatchSolution> solve_loop(const PatchRequest& request) {
                       "loop.corners as corners",
                       "layout");
   }
+  // What each filled candidate said about its singularities on a side, by sides and first point.
+  std::vector<std::tuple<std::vector<int>, Vec3, std::optional<SideSingularities>>> said;
   const CornerFill fill = [&](const std::vector<int>& sides, const BoundarySpec& boundary,
                               bool positions) -> Result<Quadrangulation> {
     PatchRequest r = request;
@@ -192,6 +222,7 @@ Result<PatchSolution> solve_loop(const PatchRequest& request) {
     if (!positions && !r.layout && sides.size() <= 6) r.prefer = Prefer::kPaper;
     auto s = solve_sides(r);
     if (!s) return s.error();
+    if (positions) said.emplace_back(sides, boundary.points.front(), s->side_singularities);
     return std::move(s->patch);
   };
   auto search = search_corners(loop, request.context, request.odd, fill);
@@ -222,11 +253,18 @@ Result<PatchSolution> solve_loop(const PatchRequest& request) {
     auto s = solve_sides(r);
     if (!s) return s.error();
     out.patch = std::move(s->patch);
+    out.side_singularities = s->side_singularities;
     out.alternatives = std::move(s->alternatives);
     out.pattern_controls = std::move(s->pattern_controls);
     out.layout_controls = std::move(s->layout_controls);
   } else {
     out.patch = std::move(search->patch);
+    const auto& chosen = out.corners->chosen;
+    for (const auto& [sides, first, side] : said) {
+      if (sides == chosen.sides && first == loop.points[chosen.corners[0]]) {
+        out.side_singularities = side;
+      }
+    }
   }
   return out;
 }

@@ -54,9 +54,20 @@ struct PatchRequest {
   bool controls = false;      ///< also say which variables can move
 };
 
+/// Singularities on a side of an answer (rank.h): how many, and whether the counts leave no
+/// other way.
+struct SideSingularities {
+  int count = 0;
+  /// Set when the ranking chose the layout (above six sides, prefer fewest_singularities):
+  /// true when no layout it compared with no worse valences has fewer.
+  std::optional<bool> forced;
+};
+
 /// The answer to a PatchRequest.
 struct PatchSolution {
   Quadrangulation patch;
+  /// Set when the mesh has a singularity on a side.
+  std::optional<SideSingularities> side_singularities;
   /// With a loop: the corners chosen (patch boundary vertex p is loop vertex
   /// (corners[0] + p) mod L), the sides, the score and the other corner sets.
   std::optional<CornerChoice> corners;

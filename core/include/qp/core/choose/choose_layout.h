@@ -43,9 +43,9 @@ RankOptions rank_options(const QuadrangulateOptions& options);
 
 /// Every alternative, best first (rank.h). For N <= 6: the catalogue layouts of
 /// list_alternatives (every feasible pattern and permutation with its recipe values, distinct
-/// meshes), then the decompositions that rank strictly better by valences than the best of
-/// them; above six sides the decompositions of ranked_decompositions. Errors: those of
-/// validate_sides; kDeadlineExceeded.
+/// meshes), then the decompositions that rank strictly better by valences and singularities on
+/// a side than the best of them; above six sides the decompositions of ranked_decompositions.
+/// Errors: those of validate_sides; kDeadlineExceeded.
 Result<std::vector<RankedLayout>> ranked_layouts(const std::vector<int>& sides,
                                                  const RankOptions& options = {});
 
@@ -60,7 +60,8 @@ Result<Layout> preferred_layout(const std::vector<int>& sides, const Quadrangula
 /// and from integer programs over the equations alone that keep every singular vertex, or at
 /// least every valence-3 one, off the boundary, with the recipe's objective as tie-break), the
 /// ones whose positions (options.geometry, on `options.boundary`) do not fold when any exist,
-/// then those without straight corners, then the largest minimum scaled Jacobian of those
+/// then fewer singularities on a side (rank.h), then those without straight corners, then the
+/// largest minimum scaled Jacobian of those
 /// positions, then pattern id, permutation and search order.
 /// Errors: those of validate_sides and boundary_positions; kDeadlineExceeded.
 Result<PatternChoice> quality_layout(const std::vector<int>& sides,
@@ -70,7 +71,12 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides,
 /// value: new vertices are regular and padding keeps valences).
 const std::vector<int>& pattern_valences(const Pattern& pattern);
 
-/// The rank key of a catalogue choice (its pattern's valences; order = id, permutation).
+/// The rank key of a catalogue choice (its pattern's valences, its singularities on a side for
+/// these values; order = id, permutation).
 RankKey pattern_rank_key(int num_sides, const PatternChoice& choice);
+
+/// Singularities on a side (rank.h) of `pattern` built with `values`, without building it
+/// (the same for every permutation).
+int pattern_side_singularities(const Pattern& pattern, const std::vector<long long>& values);
 
 }  // namespace qp
