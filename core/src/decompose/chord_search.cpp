@@ -905,20 +905,21 @@ Result<std::vector<Decomposition>> chord_search(const std::vector<int>& sides, c
     return true;
   };
   const auto templates = make_templates(sides, options.templates);
-  std::set<std::vector<double>> tried;
-  for (const Template& t : templates) {
-    if (!run(t)) return deadline_error("decomposition search");
-    tried.insert(signature(t));
-    if (at_bound >= options.wanted && off_sides > 0) break;
-  }
-  // Nothing at the bound kept every singularity off the sides: more templates (other first
-  // splits), until the first that does.
-  if (off_sides == 0 && options.more_templates > options.templates) {
-    for (const Template& t : make_templates(sides, options.more_templates)) {
-      if (tried.count(signature(t))) continue;
+  if (!options.extra) {
+    for (const Template& t : templates) {
       if (!run(t)) return deadline_error("decomposition search");
-      if (off_sides > 0) break;
+      if (at_bound >= options.wanted && off_sides > 0) break;
     }
+    return out;
+  }
+  // More templates (other first splits), until the first that keeps every singularity off the
+  // sides at the bound.
+  std::set<std::vector<double>> tried;
+  for (const Template& t : templates) tried.insert(signature(t));
+  for (const Template& t : make_templates(sides, options.more_templates)) {
+    if (tried.count(signature(t))) continue;
+    if (!run(t)) return deadline_error("decomposition search");
+    if (off_sides > 0) break;
   }
   return out;
 }

@@ -14,9 +14,11 @@ namespace qp::detail {
 /// How the search runs.
 struct ChordSearchOptions {
   int templates = 16;  ///< chord layouts (templates) solved at most
-  /// When none of those reached the bound with every singularity off the sides: templates of
-  /// this larger set (other first splits) are solved too, until the first that does.
+  /// With `extra`: the templates of this larger set (other first splits) that are not among
+  /// the first `templates` are solved instead, until the first layout at the bound with every
+  /// singularity off the sides.
   int more_templates = 128;
+  bool extra = false;
   /// Stop after this many layouts with N - 4 valence-5 vertices, once one of them has none on a
   /// side.
   int wanted = 6;

@@ -616,17 +616,39 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
     for (auto& d : *found) add(std::move(d));
   }
   bool optimal = false, off_sides = false;
-  for (const auto& r : out) {
-    optimal = optimal || index_optimal(r.rank, n);
-    off_sides = off_sides || (index_optimal(r.rank, n) && r.rank.side_singularities == 0);
-  }
-  if (!optimal || !off_sides) {
-    // Nothing reached N - 4 vertices of valence 5 with every one off the sides: the chains
-    // with corner chords may win.
-    for (auto& d : chain_candidates(sides, options.candidates, options.deadline, expired)) {
-      add(std::move(d));
+  auto reached = [&] {
+    for (const auto& r : out) {
+      optimal = optimal || index_optimal(r.rank, n);
+      off_sides = off_sides || (index_optimal(r.rank, n) && r.rank.side_singularities == 0);
     }
-    if (expired) return deadline_error("decomposition search");
+  };
+  reached();
+  if (!optimal || !off_sides) {
+    // At the bound but never off the sides: the chord search's further templates (other first
+    // splits). Not with a side of one edge: its two corners lie in one quad, which with
+    // regular vertices beside it repeats as a strip across the patch until it meets a corner,
+    // so only a singular corner keeps the sides clear, and the chains' corner chords make
+    // those (further templates found one for 6 of 49 such inputs of a random set, after about
+    // a hundred programs each).
+    bool unit_side = false;
+    for (int l : sides) unit_side = unit_side || l == 1;
+    if (n >= 5 && optimal && !unit_side) {
+      detail::ChordSearchOptions search;
+      search.deadline = options.deadline;
+      search.extra = true;
+      auto found = detail::chord_search(sides, limits, search);
+      if (!found) return found.error();
+      for (auto& d : *found) add(std::move(d));
+      reached();
+    }
+    if (!optimal || !off_sides) {
+      // Nothing reached N - 4 vertices of valence 5 with every one off the sides: the chains
+      // with corner chords may win.
+      for (auto& d : chain_candidates(sides, options.candidates, options.deadline, expired)) {
+        add(std::move(d));
+      }
+      if (expired) return deadline_error("decomposition search");
+    }
   } else if (n >= 7) {
     add(plain_decomposition(sides));
   }

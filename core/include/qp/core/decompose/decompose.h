@@ -10,9 +10,13 @@
 //    N - 4 valence-5 vertices on most inputs;
 //  - the previous chain search (chords between corners and side midpoints, fans around
 //    corners, scored by a fast estimate) and the plain corner-to-corner fan; they run when
-//    the chord search found nothing at the bound, and always keep every valid N <= 16 input
-//    fillable.
-// The pool is ranked by rank.h (valences, then the quality of positions for the few best).
+//    the chord search found nothing at the bound with every singularity off the sides, and
+//    always keep every valid N <= 16 input fillable.
+// When the chord search's first templates reach the bound only with a singularity on a side,
+// its further templates (other first splits) are tried before the chains, up to the first
+// that keeps them off (not with a side of one edge: decompose.cpp says why).
+// The pool is ranked by rank.h (valences, singularities on a side, then the quality of
+// positions for the few best).
 
 #include <compare>
 #include <optional>
