@@ -1,14 +1,15 @@
-// qp_quality_bench: how good the positions are, per mode, over fixed input sets (issue 11).
+// qp_quality_bench: how good the positions are, per mode, over fixed input sets.
 //
 //   qp_quality_bench [--modes smooth,laplacian] [--sets random5000,random200,large20,sweep,
 //                    nonconvex,3d] [--list] [--svg DIR [--only NAME]]
 //
-// Sets: slivers (issue 11's sliver examples and (8,6,4,10)), random5000 (N 3..6, sides 1..12, even
-// total, std::mt19937 seed 11), random200 and large20 (bench_inputs.txt), sweep (the exhaustive
-// sweep's box where it places positions: N = 2..6 up to 40/20/12/8/6 per side, total <= 40),
-// nonconvex (issue 11's three, seven more, 120 random star-shaped and 120 random-walk polygons with
-// N 3..6 and counts 1..12, 40 random-walk polygons with N 7..10), 3d (every nonconvex shape lifted
-// by a bump and a random rotation, saddles, loops on a sphere, a strip wrapped round a cylinder).
+// Sets: slivers ((1,10,3), (3,3,3,1,10), (2,4,10,2,4), (20,1,1) and (8,6,4,10)), random5000
+// (N 3..6, sides 1..12, even total, std::mt19937 seed 11), random200 and large20
+// (bench_inputs.txt), sweep (the exhaustive sweep's box where it places positions: N = 2..6 up
+// to 40/20/12/8/6 per side, total <= 40), nonconvex (the three notched shapes, seven more, 120
+// random star-shaped and 120 random-walk polygons with N 3..6 and counts 1..12, 40 random-walk
+// polygons with N 7..10), 3d (every nonconvex shape lifted by a bump and a random rotation,
+// saddles, loops on a sphere, a strip wrapped round a cylinder).
 // A mode is a geometry ("smooth" or "laplacian"), optionally with how the layout is chosen
 // (the request's prefer: "smooth/quality", "smooth/fewest_singularities"; default paper). The
 // layout is the one the service answers with for that shape and prefer.
@@ -34,11 +35,12 @@
 #include "boundary_shapes.h"
 #include "qp/core/catalogue/catalogue.h"
 #include "qp/core/decompose/decompose.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/geometry/place_vertices.h"
 #include "qp/core/quality/quality.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/topology/build_topology.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -74,10 +76,10 @@ std::string label(const std::vector<int>& s) {
 // fold-free layout instead where that one folds on the boundary); both modes place positions
 // on it.
 bool topology_for(const Shape& shape, const std::string& prefer, qp::Topology& out) {
-  qp::QuadrangulateOptions opts;
-  opts.boundary = shape.boundary;
+  qp::PatchRequest opts;
+  opts.context.boundary = shape.boundary;
   opts.prefer = prefer_of(prefer);
-  auto q = qp::quadrangulate(shape.sides, opts);
+  auto q = qp::testing::solve_patch(shape.sides, opts);
   if (!q) return false;
   out = qp::Topology{static_cast<int>(q->mesh.vertices.size()), q->mesh.faces, q->mesh.corners,
                      q->mesh.sides, q->singularities};
@@ -134,7 +136,7 @@ std::vector<Shape> sweep_set() {
 }
 
 std::vector<Shape> nonconvex_set() {
-  std::vector<Shape> out = qp::testing::issue_shapes();
+  std::vector<Shape> out = qp::testing::notched_shapes();
   for (auto& s : qp::testing::more_nonconvex_shapes()) out.push_back(s);
   std::mt19937 rng(1101);
   for (auto& s : qp::testing::random_simple_shapes(rng, 120, 120, 40)) out.push_back(s);
@@ -318,8 +320,9 @@ int main(int argc, char** argv) {
         const qp::Topology& topology = c.topology.at(mode.prefer);
         const auto t0 = std::chrono::steady_clock::now();
         auto boundary = qp::boundary_positions(c.shape.sides, c.shape.boundary, mode.geometry);
-        qp::PositionOptions po;  // as quadrangulate() sets them
-        po.geometry = mode.geometry;
+        qp::PositionOptions po;  // as the fill stage sets them, on one thread
+        po.context.geometry = mode.geometry;
+        po.context.threads = 1;
         po.convex_boundary = c.shape.boundary.kind == qp::BoundarySpec::Kind::kDefault;
         auto pos = qp::place_vertices(topology, *boundary, po);
         const auto t1 = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -131,6 +132,7 @@ AdmissionConfig admission_config(const ServerConfig& c) {
 api::RouteLimits route_limits(const ServerConfig& c) {
   api::RouteLimits limits = c.routes;
   limits.max_body_bytes = c.max_body_bytes;
+  limits.max_network_body_bytes = c.max_network_body_bytes;
   limits.deadline_seconds = std::chrono::duration<double>(c.deadline).count();
   return limits;
 }
@@ -282,6 +284,22 @@ struct HttpServer::Impl {
     set_body(res, out);
   }
 
+  // Answers `out` and then closes the connection: after a body that could not be read to its
+  // end the stream is out of step, so nothing more may be read from it as a request.
+  // cpp-httplib keeps a connection open whatever the answer's Connection header says (it reads
+  // only the request's); a body written by a content provider that then reports failure makes
+  // it close the connection as soon as the answer is sent.
+  static void reply_and_close(httplib::Response& res, api::Response out) {
+    res.status = out.status;
+    res.set_header("Connection", "close");
+    auto body = std::make_shared<const std::string>(std::move(out.body));
+    res.set_content_provider(body->size(), out.content_type + "; charset=utf-8",
+                             [body](size_t offset, size_t length, httplib::DataSink& sink) {
+                               sink.write(body->data() + offset, length);
+                               return false;  // the answer is out: end the connection
+                             });
+  }
+
   // The body and its Content-Type, gzip-compressed (zlib's fastest level) when it is text of
   // at least kCompressMinBytes and the client accepts gzip. cpp-httplib's own compression
   // never runs (keep_headers_from_library hides Accept-Encoding from it).
@@ -313,7 +331,7 @@ struct HttpServer::Impl {
   void configure() {
     const unsigned threads = config.threads;
     svr.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-    svr.set_payload_max_length(config.max_body_bytes);
+    svr.set_payload_max_length(std::max(config.max_body_bytes, config.max_network_body_bytes));
     // cpp-httplib sends headers and body in separate writes; with Nagle on, each answer
     // waits for the client's delayed ACK (about 40 ms on Linux).
     svr.set_tcp_nodelay(true);
@@ -362,11 +380,12 @@ struct HttpServer::Impl {
         [this](const httplib::Request& req, httplib::Response& res,
                const httplib::ContentReader& read) {
           std::string body;
-          bool too_large =
-              req.get_header_value<std::uint64_t>("Content-Length") > config.max_body_bytes;
+          const std::size_t limit =
+              req.path == "/v1/network" ? config.max_network_body_bytes : config.max_body_bytes;
+          bool too_large = req.get_header_value<std::uint64_t>("Content-Length") > limit;
           if (!too_large) {
             const bool ok = read([&](const char* data, size_t length) {
-              if (body.size() + length > config.max_body_bytes) {
+              if (body.size() + length > limit) {
                 too_large = true;
                 return false;
               }
@@ -374,11 +393,9 @@ struct HttpServer::Impl {
               return true;
             });
             if (!ok && !too_large) {
-              // The stream is out of step now: close the connection after answering.
-              res.set_header("Connection", "close");
-              reply(res, api::error_response(ErrorCode::kMalformedJson,
-                                             "the request body could not be read (bad framing, "
-                                             "or the client stalled)"));
+              reply_and_close(res, api::error_response(ErrorCode::kMalformedJson,
+                                                       "the request body could not be read (bad "
+                                                       "framing, or the client stalled)"));
               return;
             }
           }
@@ -387,7 +404,7 @@ struct HttpServer::Impl {
             res.set_header("Connection", "close");
             reply(res, api::error_response(ErrorCode::kPayloadTooLarge,
                                            "the request body is over the limit of " +
-                                               std::to_string(config.max_body_bytes) + " bytes"));
+                                               std::to_string(limit) + " bytes"));
             return;
           }
           handle(req, res, body);
@@ -399,10 +416,10 @@ struct HttpServer::Impl {
 
     // cpp-httplib calls this for every status >= 400, ours included: only fill empty bodies.
     svr.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
-      if (!res.body.empty()) return;
-      api::Response out = transport_error(res.status, t_request.started, req.method);
-      res.status = out.status;
-      set_body(res, out);
+      if (!res.body.empty() || res.content_provider_) return;
+      // An answer of cpp-httplib's own: a request line, headers or framing it could not read.
+      // The stream is out of step, so the connection ends with the answer.
+      reply_and_close(res, transport_error(res.status, t_request.started, req.method));
     });
 
     // Last resort: no tested input reaches it (tests check qp_http_internal_errors_total).

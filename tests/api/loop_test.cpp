@@ -225,8 +225,10 @@ TEST(Loop, bad_fields_are_typed_errors) {
   expect_error(loop_body(loop, {{"num_sides", 99999999999LL}}), "unsupported_sides", "num_sides");
   expect_error(loop_body(loop, {{"corners", {0, 2, 4, 6}}, {"num_sides", 3}}), "invalid_field",
                "num_sides");
-  expect_error(loop_body(loop, {{"layout", {{"kind", "pattern"}, {"id", 0}}}}), "invalid_field",
-               "layout");
+  // A layout (here a well-formed one of the chosen fill) needs the corners it belongs to.
+  const json chosen = call(loop_body(loop));
+  ASSERT_TRUE(chosen.contains("layout")) << chosen.dump().substr(0, 200);
+  expect_error(loop_body(loop, {{"layout", chosen["layout"]}}), "invalid_field", "layout");
   json short_ring = ok;
   short_ring["boundary"]["ring"] = points_json(qp::testing::circle_loop(10));
   expect_error(short_ring, "invalid_field", "boundary.ring");

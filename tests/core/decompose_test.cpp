@@ -15,12 +15,13 @@
 
 #include "mesh_checks.h"
 #include "qp/core/catalogue/catalogue.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/quality/rank.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/topology/build_topology.h"
 #include "qp/core/topology/layout.h"
 #include "side_box.h"
+#include "solve_patch.h"
 
 namespace {
 
@@ -73,7 +74,7 @@ std::pair<bool, int> check_input(const std::vector<int>& sides) {
   EXPECT_TRUE(ranked.ok() && !ranked->empty()) << ::testing::PrintToString(sides);
   if (!ranked.ok() || ranked->empty()) return {false, 0};
   const auto& best = ranked->front().decomposition;
-  const qp::Decomposition plain = qp::plain_decomposition(sides);
+  const qp::Decomposition plain = qp::corner_fan_decomposition(sides);
   EXPECT_EQ(check(sides, best), "") << ::testing::PrintToString(sides);
   EXPECT_EQ(check(sides, plain), "") << "plain " << ::testing::PrintToString(sides);
   EXPECT_LE(valences(best.topology), valences(plain.topology)) << ::testing::PrintToString(sides);
@@ -150,9 +151,9 @@ TEST(Decompose, quadrangulate_fills_seven_to_sixteen_sides_with_positions) {
     }
     if (total % 2 != 0) ++l[0];
     // The paper's geometry (regular N-gon, Laplacian); the default's is tested in positions_test.
-    qp::QuadrangulateOptions opts;
-    opts.geometry = qp::Geometry::kLaplacian;
-    auto q = qp::quadrangulate(l, opts);
+    qp::PatchRequest opts;
+    opts.context.geometry = qp::Geometry::kLaplacian;
+    auto q = qp::testing::solve_patch(l, opts);
     ASSERT_TRUE(q.ok()) << q.error().message;
     EXPECT_EQ(q->pattern, nullptr);
     EXPECT_EQ(q->choice.id, -1);
@@ -184,22 +185,24 @@ TEST(Decompose, quadrangulate_fills_seven_to_sixteen_sides_with_positions) {
 
 TEST(Decompose, side_cap_is_configurable) {
   EXPECT_EQ(qp::Limits{}.max_sides, 16);
-  auto too_many = qp::quadrangulate(std::vector<int>(17, 2));
+  auto too_many = qp::testing::solve_patch(std::vector<int>(17, 2));
   ASSERT_FALSE(too_many.ok());
   EXPECT_EQ(too_many.error().code, qp::ErrorCode::kUnsupportedSides);
-  qp::QuadrangulateOptions opts;
-  opts.limits.max_sides = 8;
-  auto capped = qp::quadrangulate(std::vector<int>(9, 2), opts);
+  qp::PatchRequest opts;
+  opts.context.limits.max_sides = 8;
+  auto capped = qp::testing::solve_patch(std::vector<int>(9, 2), opts);
   ASSERT_FALSE(capped.ok());
   EXPECT_EQ(capped.error().code, qp::ErrorCode::kUnsupportedSides);
-  opts.limits.max_sides = 20;
+  opts.context.limits.max_sides = 20;
   opts.positions = false;
-  EXPECT_TRUE(qp::quadrangulate(std::vector<int>(20, 3), opts).ok());
+  EXPECT_TRUE(qp::testing::solve_patch(std::vector<int>(20, 3), opts).ok());
 }
 
 TEST(Decompose, invalid_inputs_get_their_codes) {
   auto code = [](const std::vector<int>& l) {
-    auto d = qp::decompose(l);
+    qp::PatchRequest topology_only;
+    topology_only.positions = false;
+    auto d = qp::testing::solve_patch(l, topology_only);
     return d.ok() ? std::string("ok") : std::to_string(static_cast<int>(d.error().code));
   };
   auto c = [](qp::ErrorCode e) { return std::to_string(static_cast<int>(e)); };
@@ -212,8 +215,8 @@ TEST(Decompose, invalid_inputs_get_their_codes) {
 
 TEST(Decompose, plain_fan_cuts_four_gons_from_corner_zero) {
   const std::vector<int> l = {3, 4, 3, 2, 5, 2, 3, 2};  // N = 8: a 4-gon and a 6-gon
-  auto d = qp::plain_decomposition(l);
-  EXPECT_TRUE(d.plain);
+  auto d = qp::corner_fan_decomposition(l);
+  EXPECT_TRUE(d.corner_fan);
   ASSERT_EQ(d.chords.size(), 1u);
   EXPECT_EQ(d.chords[0].from, 0);
   EXPECT_EQ(d.chords[0].to, 3 + 4 + 3);  // corner 3
@@ -224,7 +227,7 @@ TEST(Decompose, plain_fan_cuts_four_gons_from_corner_zero) {
   EXPECT_EQ(sizes, (std::vector<size_t>{4, 6}));
   EXPECT_EQ(check(l, d), "");
   // N = 16 leaves 4-gons until six sides remain: five chords, all from corner 0.
-  auto big = qp::plain_decomposition(std::vector<int>(16, 3));
+  auto big = qp::corner_fan_decomposition(std::vector<int>(16, 3));
   EXPECT_EQ(big.chords.size(), 5u);
   for (const auto& ch : big.chords) EXPECT_EQ(ch.from, 0);
   EXPECT_EQ(check(std::vector<int>(16, 3), big), "");

@@ -10,7 +10,7 @@
 #include "qp/core/catalogue/catalogue.h"
 #include "qp/core/choose/choose_layout.h"
 #include "qp/core/decompose/decompose.h"
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/quality/rank.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/solve.h"
@@ -27,6 +27,16 @@ int on_sides(const qp::Quadrangulation& q) {
   t.sides = q.mesh.sides;
   t.singularities = q.singularities;
   return qp::side_singularities(t);
+}
+
+// The answer of solve() for `sides` under `prefer` (default boundary and positions).
+qp::Result<qp::Quadrangulation> fill(const std::vector<int>& sides, qp::Prefer prefer) {
+  qp::PatchRequest r;
+  r.sides = sides;
+  r.prefer = prefer;
+  auto s = qp::solve(r);
+  if (!s) return s.error();
+  return std::move(s->patch);
 }
 
 std::tuple<int, int, int> valences(const qp::RankKey& k) {
@@ -94,15 +104,12 @@ void for_box(int n, int max_side, F f) {
 }
 
 TEST(SideSingularities, up_to_six_sides_the_ranking_and_quality_take_the_key) {
-  qp::QuadrangulateOptions fewest, quality;
-  fewest.prefer = qp::Prefer::kFewestSingularities;
-  quality.prefer = qp::Prefer::kQuality;
   int paper_with = 0, fewest_with = 0, quality_with = 0;
   for (int n = 3; n <= 6; ++n) {
     for_box(n, n <= 4 ? 5 : 3, [&](const std::vector<int>& l) {
-      auto paper = qp::quadrangulate(l);
-      auto f = qp::quadrangulate(l, fewest);
-      auto q = qp::quadrangulate(l, quality);
+      auto paper = fill(l, qp::Prefer::kPaper);
+      auto f = fill(l, qp::Prefer::kFewestSingularities);
+      auto q = fill(l, qp::Prefer::kQuality);
       ASSERT_TRUE(paper && f && q) << ::testing::PrintToString(l);
       // The paper's default is the selection itself, whatever the key.
       EXPECT_EQ(paper->choice, *qp::select_default(l));

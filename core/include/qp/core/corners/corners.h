@@ -32,7 +32,7 @@
 #include <optional>
 #include <vector>
 
-#include "qp/core/fill/quadrangulate.h"
+#include "qp/core/fill/fill_patch.h"
 #include "qp/core/options.h"
 #include "qp/core/result.h"
 #include "qp/core/types.h"
