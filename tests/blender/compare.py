@@ -385,7 +385,7 @@ def differs(grid, qp):
 
 
 def hold_shapes(rows, check):
-    """The corner choices the issue names: the octagon gets four corners and no interior
+    """The corner choices of the round and near-regular holes: the octagon gets four corners and no interior
     singularity, a circle a four-sided grid, the rounded triangle three corners."""
     by_name = {r[0]: r[5] for r in rows}
     for name in ("octagon4", "octagon"):

@@ -210,7 +210,7 @@ TEST(Rank, compares_valences_then_quality_then_a_fixed_order) {
     for (size_t i = 0; i < valences.size(); ++i) s.push_back({static_cast<int>(i), valences[i]});
     return qp::rank_key(s);
   };
-  // One valence-8 vertex loses to four valence-5 ones (the octagon).
+  // One valence-8 vertex loses to four valence-5 ones (an octagon's fan against its N - 4).
   EXPECT_TRUE(qp::rank_before(key({5, 5, 5, 5}), key({8, 5, 3})));
   // Same largest valence: the smaller sum of |v - 4| wins, then the count.
   EXPECT_TRUE(qp::rank_before(key({5, 5}), key({5, 5, 3})));

@@ -70,7 +70,7 @@ TEST(Prefer, fewest_singularities_never_ranks_below_the_paper) {
     });
   }
   EXPECT_GT(better, 0);
-  // The example: 5_2 has five irregular vertices; a layout with three exists.
+  // 5_2 has five irregular vertices here; a layout with three exists.
   auto q = qp::testing::solve_patch({2, 4, 10, 2, 4}, with(qp::Prefer::kFewestSingularities));
   ASSERT_TRUE(q.ok());
   EXPECT_LE(q->singularities.size(), 3u);
@@ -95,7 +95,7 @@ TEST(Prefer, alternatives_are_ranked_best_first_and_every_layout_rebuilds) {
     }
   }
   // (3,5,7,9,4,2): the decompositions with few irregular vertices come before the
-  // 8-irregular 6_3 layouts (the example of a list that was not best first).
+  // 8-irregular 6_3 layouts: the list is best first.
   auto ranked = qp::ranked_layouts({3, 5, 7, 9, 4, 2});
   ASSERT_TRUE(ranked.ok());
   EXPECT_LE(ranked->front().rank.max_valence, 5);
