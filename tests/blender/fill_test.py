@@ -7,8 +7,9 @@ Run by tests/blender/run.sh:
 Enables the add-on from the tree (DIR holds quadpatch_blender/), fills real holes and checks
 each result; prints one line per check and "N passed, N failed". --zip also installs the
 add-on from that zip into the user scripts folder and fills with it. Then compare.py fills
-every hole of holes.py once with Grid Fill and once with the add-on and prints the table;
---docs DIR also writes one SVG top view per fill into DIR.
+every hole of holes.py once with Grid Fill and once with the add-on and prints the table, and
+remesh_test.py runs Remesh Faces on its cages; --docs DIR also writes one SVG view per fill and
+per remesh into DIR.
 """
 
 import argparse
@@ -321,16 +322,89 @@ def test_suzanne():
               max(heights) - min(heights) > 0.05 and notches > 0)
 
 
+def server_chooses_corners():
+    """True when the server answers boundary.loop with its chosen corners."""
+    from quadpatch_blender import quadpatch_client as qpc
+    square = [[0, 0, 0], [1, 0, 0], [2, 0, 0], [2, 1, 0], [2, 2, 0], [1, 2, 0], [0, 2, 0],
+              [0, 1, 0]]
+    try:
+        answer = qpc.Client(args.url).quadrangulate(None, boundary={"loop": square})
+    except qpc.QuadpatchError:
+        return False
+    return isinstance(answer.get("loop"), dict)
+
+
+CHOOSES = False  # set by main: server_chooses_corners()
+
+
 def test_polygons():
+    """Regular polygons in a grid: the server chooses four of the hexagon's and the octagon's
+    corners (a grid without an interior singularity); Sides = N makes it take N of them. A
+    server that does not choose corners gets the add-on's: every turn of the polygon."""
     for corners, cells, sides in ((6, 6, None), (8, 6, None), (11, 8, [3] * 10 + [2])):
         name = f"grid with a {corners}-sided hole"
         out = case_fill(name, lambda: polygon_hole(corners, cells, sides=sides), select_boundary)
         if out:
             last = bpy.context.window_manager.quadpatch_last
-            check(f"{name}: {corners} corners found", len(last.sides.split(",")) == corners,
-                  last.sides)
+            if not CHOOSES:
+                check(f"{name}: the add-on's {corners} corners (the server does not choose)",
+                      len(last.sides.split(",")) == corners, last.sides)
+            else:
+                check(f"{name}: the server chose the corners", last.corner_sets >= 1
+                      and last.corner_set == 1, f"{last.corner_source}, {last.corner_sets} sets")
+            if CHOOSES and corners in (6, 8):
+                check(f"{name}: four corners, no interior singularity",
+                      len(last.sides.split(",")) == 4 and last.irregular == 0,
+                      f"sides {last.sides}, {last.irregular} irregular")
             bm, new = out[1], out[2]
             check(f"{name}: stays planar", all(abs(v.co.z) < 1e-9 for f in new for v in f.verts))
+    name = "grid with a 6-sided hole, Sides = 6"
+    out = case_fill(name, lambda: polygon_hole(6, 6), select_boundary, num_sides=6)
+    if out:
+        last = bpy.context.window_manager.quadpatch_last
+        check(f"{name}: six corners, 4 edges a side", last.sides == "4, 4, 4, 4, 4, 4",
+              last.sides)
+
+
+def test_corner_sets():
+    """Corners = k takes the server's k-th corner set: the sidebar shows which and its score;
+    a k beyond the sets offered is an error that changes nothing."""
+    def octagon():
+        return polygon_hole(8, 6)
+
+    if not CHOOSES:
+        return
+
+    obj = make_object("corner sets", octagon())
+    select_boundary(obj)
+    ok, message, _ = fill()
+    last = bpy.context.window_manager.quadpatch_last
+    check("corner sets: filled", ok, message)
+    total = last.corner_sets
+    check("corner sets: the server offers other corner sets", total >= 2, str(total))
+    first = (last.corners, last.corner_score)
+    check("corner sets: the sidebar has the chosen set's score",
+          last.corner_score.startswith("irregular "), last.corner_score)
+    if total < 2:
+        return
+    obj = make_object("corner sets", octagon())
+    select_boundary(obj)
+    before = Before(obj)
+    ok, message, _ = fill(corner_set=2)
+    check("corners 2: filled", ok, message)
+    if ok:
+        validate("corners 2", obj, before)
+        last = bpy.context.window_manager.quadpatch_last
+        check("corners 2: another corner set, named 2 of the same count",
+              last.corner_set == 2 and last.corner_sets == total and last.corners != first[0],
+              f"{last.corner_set} of {last.corner_sets}: {last.corners} vs {first[0]}")
+    obj = make_object("corner sets", octagon())
+    select_boundary(obj)
+    snap = snapshot(obj)
+    ok, message, _ = fill(corner_set=total + 1)
+    check("corners beyond the sets offered: refused naming the range",
+          not ok and f"pick 1..{total}" in message, message)
+    check("corners beyond the sets offered: mesh unchanged", snapshot(obj) == snap)
 
 
 def test_cylinder():
@@ -510,7 +584,8 @@ def test_vertex_group_l():
 
 def test_redo_options():
     """Sides, corner offset, alternative and adjust steps each give a valid, different fill
-    (the redo panel re-runs the operator with these properties)."""
+    (the redo panel re-runs the operator with these properties); on the hexagon's six corners
+    (Sides = 6), whose layouts have alternatives and variables."""
     def hexagon():
         return polygon_hole(6, 6)
 
@@ -522,7 +597,7 @@ def test_redo_options():
         obj = make_object("options", hexagon())
         select_boundary(obj)
         before = Before(obj)
-        ok, message, _ = fill(**props)
+        ok, message, _ = fill(**{"num_sides": 6, **props})
         check(f"options {label}: filled", ok, message)
         if ok:
             validate(f"options {label}", obj, before)
@@ -538,7 +613,7 @@ def test_redo_options():
               str(layouts))
     obj = make_object("adjust", hexagon())
     select_boundary(obj)
-    ok, message, _ = fill()
+    ok, message, _ = fill(num_sides=6)
     last = bpy.context.window_manager.quadpatch_last
     variables = dict(kv.split("=") for kv in last.variables.split(", ") if kv)
     can = dict(kv.split(":") for kv in last.controls.split(", ") if kv)
@@ -552,7 +627,7 @@ def test_redo_options():
         obj = make_object("adjust", hexagon())
         select_boundary(obj)
         before = Before(obj)
-        ok, message, _ = fill(adjust_variable=name, adjust_steps=steps)
+        ok, message, _ = fill(num_sides=6, adjust_variable=name, adjust_steps=steps)
         check(f"adjust {name} {steps:+d}: filled", ok, message)
         if not ok:
             continue
@@ -564,7 +639,7 @@ def test_redo_options():
               f"{variables} -> {after}")
     obj = make_object("adjust", hexagon())
     select_boundary(obj)
-    ok, message, _ = fill(adjust_variable="nope", adjust_steps=1)
+    ok, message, _ = fill(num_sides=6, adjust_variable="nope", adjust_steps=1)
     check("adjust an unknown variable: refused, naming the layout's variables",
           not ok and "not a variable" in message and up[0] in message, message)
 
@@ -628,9 +703,15 @@ def test_zip_install():
 
 
 def main():
+    global CHOOSES
     prefs().server_url = args.url
+    CHOOSES = server_chooses_corners()
+    # The server under test is this tree's: it must take boundary.loop, so every corner check
+    # and the comparison's hold run.
+    check("the server chooses the corners of a loop (boundary.loop)", CHOOSES)
     started = time.perf_counter()
-    for test in (test_sphere, test_suzanne, test_polygons, test_cylinder, test_ngon,
+    for test in (test_sphere, test_suzanne, test_polygons, test_corner_sets, test_cylinder,
+                 test_ngon,
                  test_free_loop, test_odd,
                  test_errors, test_server_error, test_vertex_group_l, test_redo_options,
                  test_undo, test_round_trip):
@@ -642,11 +723,13 @@ def main():
             check(f"{test.__name__} ran", False, repr(e))
     import compare
     try:
-        compare.run(check, figure, docs=args.docs)
+        compare.run(check, figure, docs=args.docs, hold=True)
     except Exception as e:
         import traceback
         traceback.print_exc()
         check("compare ran", False, repr(e))
+    import remesh_test
+    remesh_test.run(check, figure, args.dead_url, docs=args.docs)
     if args.zip:
         try:
             test_zip_install()

@@ -9,6 +9,7 @@
 import {readFileSync} from 'node:fs';
 import path from 'node:path';
 
+import {subdividePolygon} from '../../web/js/loop.js';
 import {meetsInputRules, nearestValidSides} from '../../web/js/suggest.js';
 import {WAIT_MS, assert, assertEqual, check, finish, launchBrowser, record, startServer, stopServer, tally, timeGuard, watchPage} from './harness.mjs';
 
@@ -134,7 +135,7 @@ function assertSentLayout(bodies, layout, what) {
 async function openHash(page, hash, faces) {
   await page.goto('about:blank');
   await page.goto(`${base}/#${hash}`, {waitUntil: 'load'});
-  await page.waitForSelector('#side-inputs input', {timeout: WAIT_MS});
+  await page.waitForSelector('#side-inputs input', {state: 'attached', timeout: WAIT_MS});
   if (faces !== null) await waitForFaces(page, faces);
 }
 
@@ -300,6 +301,353 @@ async function decomposedPatchChecks(page, sides) {
     await page.click('#reset-corners');
     await page.waitForFunction(() => !location.hash.includes('corners='), null, {timeout: WAIT_MS});
     return `${obj.suggestedFilename()}, ${current.mesh.faces.length} faces`;
+  });
+}
+
+/** The loop request inside a page batch (the edited patch: the one with controls). */
+const loopEntries = (bodies) => bodies.flatMap((b) => b.requests || []).filter((r) => r.boundary && r.boundary.loop && r.controls);
+
+/** Waits until the page shows the chosen corners `corners` and `faces` faces, nothing pending. */
+async function waitForLoopAnswer(page, corners, faces) {
+  await page.waitForFunction(([c, n]) => document.getElementById('status').textContent === '' &&
+      document.getElementById('info-loop').dataset.corners === c &&
+      document.querySelectorAll('#mesh polygon.face').length === n &&
+      [...document.querySelectorAll('#mesh .loop-corner')].map((x) => x.dataset.index).join(',') === c, [corners.join(','), faces], {timeout: WAIT_MS});
+}
+
+/** World x, y of a page position on the mesh SVG (the page's own mapping, y up). */
+const worldAt = (page, x, y) => page.evaluate(([px, py]) => {
+  const svg = document.getElementById('mesh');
+  const p = new DOMPoint(px, py).matrixTransform(svg.getScreenCTM().inverse());
+  return [p.x, -p.y];
+}, [x, y]);
+
+/** Page position of a world point on the mesh SVG. */
+const pageAt = (page, world) => page.evaluate(([wx, wy]) => {
+  const svg = document.getElementById('mesh');
+  const p = new DOMPoint(wx, -wy).matrixTransform(svg.getScreenCTM());
+  return [p.x, p.y];
+}, world);
+
+/**
+ * The free loop: a preset, the corners the server chose and its alternatives, a pick, a loop
+ * drawn by clicks and one freehand, a dragged and a fixed point, +/- and a reload. Every
+ * expectation is the API's answer to the request the page sent.
+ */
+async function loopChecks(page) {
+  // The server under test is this tree's: it takes boundary.loop.
+  const probe = await api('/v1/quadrangulate', {boundary: {loop: [[0, 0], [1, 0], [1, 1], [0, 1]]}});
+  assertEqual(probe.status, 200, `boundary.loop answered (${JSON.stringify(probe.body).slice(0, 200)})`);
+  let current = null;  // {body, answer}
+  const expect = async (body) => {
+    const {controls, ...plain} = body;
+    const r = await api('/v1/quadrangulate', {...plain, controls: true});
+    assertEqual(r.status, 200, `API status for the loop (${JSON.stringify(r.body).slice(0, 200)})`);
+    assert(r.body.loop && Array.isArray(r.body.loop.corners), 'the answer has no loop block');
+    return r.body;
+  };
+
+  await check('free loop: the octagon is sent as boundary.loop and the server\'s corners are shown', async () => {
+    await openHash(page, 'sides=3,5,2,4', null);
+    const bodies = await bodiesSent(page, '/v1/batch', async () => {
+      await page.click('#mode-loop');
+      await page.waitForSelector('#info-loop-row:not([hidden])', {timeout: WAIT_MS});
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    });
+    const sent = loopEntries(bodies);
+    assert(sent.length >= 1, 'no loop request');
+    const body = sent[sent.length - 1];
+    assert(!('sides' in body), 'a loop request sent sides');
+    assertEqual(body.boundary.loop.length, 32, 'loop points sent');
+    const answer = await expect(body);
+    await waitForLoopAnswer(page, answer.loop.corners, answer.mesh.faces.length);
+    assertEqual(await page.locator('#mesh .loop-point').count(), 8, 'handles of the octagon');
+    await checkQualityPanel(page, answer.quality);
+    assertEqual(await page.locator('#mesh .corner').count(), 0, 'draggable side corners in loop mode');
+    current = {body, answer};
+    await shot(page, '30-loop-octagon.png');
+    return `N = ${answer.loop.corners.length} at ${answer.loop.corners.join(',')}, sides ${answer.loop.sides.join(',')}, ` +
+      `${answer.singularities.length} singularities, ${answer.loop.alternatives.length} alternatives`;
+  });
+  if (!current) return;
+
+  await check('free loop: the corner alternatives are listed as the server ranks them; picking one sends its corners', async () => {
+    const sets = [current.answer.loop, ...current.answer.loop.alternatives];
+    await page.waitForFunction((n) => document.querySelectorAll('#alternatives .loop-alternative').length === n &&
+        [...document.querySelectorAll('#alternatives svg.thumb')].every((t) => t.querySelector('path')), sets.length, {timeout: WAIT_MS});
+    const listed = await page.$$eval('#alternatives .loop-alternative', (xs) => xs.map((x) => [x.dataset.corners, x.querySelector('.alt-ranking').textContent]));
+    assertEqual(listed, sets.map((s) => [s.corners.join(','), `sides ${s.sides.join(', ')}`]), 'corner sets listed');
+    const pressed = await page.$$eval('#alternatives .loop-alternative[aria-pressed="true"]', (xs) => xs.map((x) => Number(x.dataset.index)));
+    assertEqual(pressed, [0], 'the chosen set is first and marked');
+    assert(sets.length > 1, 'the server listed no alternative corner set for the octagon');
+    const index = 1;
+    const picks = await bodiesSent(page, '/v1/batch', async () => {
+      await page.click(`#alternatives .loop-alternative[data-index="${index}"]`);
+      await page.waitForSelector(`#alternatives .loop-alternative[data-index="${index}"][aria-pressed="true"]`, {timeout: WAIT_MS});
+    });
+    const body = loopEntries(picks).pop();
+    assertEqual(body.corners, sets[index].corners, 'corners sent for the pick');
+    const answer = await expect(body);
+    assertEqual(answer.loop.corners, sets[index].corners, 'the server kept the picked corners');
+    await waitForLoopAnswer(page, answer.loop.corners, answer.mesh.faces.length);
+    await checkQualityPanel(page, answer.quality);
+    assertEqual(await page.locator('#alternatives .loop-alternative').count(), sets.length, 'the list stays');
+    current = {body, answer};
+    await shot(page, '31-loop-alternative.png');
+    return `picked N = ${sets[index].corners.length} at ${sets[index].corners.join(',')}`;
+  });
+
+
+  await check('free loop: a loop drawn by clicks is sent with its vertices kept', async () => {
+    await page.click('#loop-draw');
+    const box = await page.locator('#mesh').boundingBox();
+    const cx = box.x + box.width / 2, cy = box.y + box.height / 2, r = box.width * 0.3;
+    // An irregular pentagon, clicked counter-clockwise on the screen.
+    const clicks = [[1, 0.1], [0.3, 0.9], [-0.8, 0.6], [-0.7, -0.7], [0.4, -0.8]].map(([x, y]) => [cx + r * x, cy - r * y]);
+    const world = [];
+    for (const [x, y] of clicks) {
+      world.push(await worldAt(page, x, y));
+      await page.mouse.click(x, y);
+    }
+    const bodies = await bodiesSent(page, '/v1/batch', async () => {
+      await page.mouse.click(clicks[0][0] + 2, clicks[0][1] + 1);  // on the first vertex: closes
+      await page.waitForSelector('#mesh:not(.drawing)', {timeout: WAIT_MS});
+      await page.waitForSelector('#info-loop-row:not([hidden])', {timeout: WAIT_MS});
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    });
+    const body = loopEntries(bodies).pop();
+    assert(body, 'no loop request after closing');
+    const loop = body.boundary.loop;
+    assertEqual(loop.length, Number(await page.inputValue('#loop-edges')), 'loop points vs the edges asked for');
+    // Every clicked vertex is a loop point, in one turning order.
+    const at = world.map((w) => loop.findIndex((p) => Math.hypot(p[0] - w[0], p[1] - w[1]) < 2e-3));
+    assert(at.every((i) => i >= 0), `clicked vertices missing from the loop: ${JSON.stringify(at)}`);
+    const turning = at.map((i, k) => (at[(k + 1) % at.length] - i + loop.length) % loop.length);
+    assertEqual(turning.reduce((a, b) => a + b, 0), loop.length, 'the clicked vertices in loop order');
+    const answer = await expect(body);
+    await waitForLoopAnswer(page, answer.loop.corners, answer.mesh.faces.length);
+    await checkQualityPanel(page, answer.quality);
+    current = {body, answer};
+    await shot(page, '32-loop-clicked.png');
+    return `${loop.length} points; N = ${answer.loop.corners.length} at ${answer.loop.corners.join(',')} (clicked at ${at.join(',')})`;
+  });
+
+  await check('free loop: a focused loop point moves with the arrow keys; Enter fixes it as a corner', async () => {
+    const handle = page.locator('#mesh .loop-point').nth(1);
+    const index = Number(await handle.getAttribute('data-index'));
+    const before = current.body.boundary.loop[index];
+    await handle.focus();
+    const moved = loopEntries(await bodiesSent(page, '/v1/batch', async () => {
+      await page.keyboard.press('ArrowRight');
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    })).pop();
+    const after = moved.boundary.loop[index];
+    assert(after[0] > before[0] && after[1] === before[1], `point ${index}: ${before} -> ${after}`);
+    assert(await page.evaluate((i) => document.activeElement && document.activeElement.dataset.index === String(i), index), 'focus lost');
+    const fixed = loopEntries(await bodiesSent(page, '/v1/batch', async () => {
+      await page.keyboard.press('Enter');
+      await page.waitForSelector(`#mesh .loop-point.pinned[data-index="${index}"]`, {timeout: WAIT_MS});
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    })).pop();
+    assertEqual(fixed.corners, [index], 'corners sent');
+    const answer = await expect(fixed);
+    await waitForLoopAnswer(page, answer.loop.corners, answer.mesh.faces.length);
+    // Enter again frees it.
+    await page.keyboard.press('Enter');
+    await page.waitForSelector(`#mesh .loop-point.pinned`, {state: 'detached', timeout: WAIT_MS});
+    await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    return `point ${index}: x ${before[0]} -> ${after[0]}; fixed: N = ${answer.loop.corners.length} at ${answer.loop.corners.join(',')}`;
+  });
+
+  await check('free loop: +/- on a variable sends the loop with its chosen corners and layout', async () => {
+    // A trapezoid of 16 edges from the URL with its four vertices fixed as corners (N = 4):
+    // sides 6, 3, 4, 3, a pattern with free variables.
+    const bodies0 = await bodiesSent(page, '/v1/batch', async () => {
+      await openHash(page, 'loop=polygon&edges=16&points=0,0;4,0;3,2;0,2&pins=0,1,2,3&n=4', null);
+      await page.waitForSelector('#info-loop-row:not([hidden])', {timeout: WAIT_MS});
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    });
+    const body0 = loopEntries(bodies0).pop();
+    const {at} = subdividePolygon([[0, 0], [4, 0], [3, 2], [0, 2]], 16);
+    assertEqual([body0.corners, body0.num_sides], [at, 4], 'fixed corners and N from the URL');
+    current = {body: body0, answer: await expect(body0)};
+    await waitForLoopAnswer(page, current.answer.loop.corners, current.answer.mesh.faces.length);
+    const controls = current.answer.controls;
+    const entry = Object.entries(controls.variables).find(([, c]) => c.increase || c.decrease);
+    assert(entry, 'no variable can move on this layout');
+    const [name, c] = entry;
+    const direction = c.increase ? 'increase' : 'decrease';
+    const bodies = await bodiesSent(page, '/v1/adjust', async () => {
+      await page.click(`#variables tr[data-variable="${name}"] button[data-action="${direction}"]`);
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    });
+    assertEqual(bodies.length, 1, 'adjust requests');
+    const body = bodies[0];
+    assertEqual(body.boundary.loop, current.body.boundary.loop, 'loop sent with the step');
+    assertEqual(body.corners, current.answer.loop.corners, 'corners sent with the step');
+    assertEqual(body.layout, current.answer.layout, 'layout sent with the step');
+    assert(!('sides' in body), 'sides sent with a loop');
+    const expected = await api('/v1/adjust', body);
+    assertEqual(expected.status, 200, `API status (${JSON.stringify(expected.body).slice(0, 200)})`);
+    // A pattern's values are its layout's (its controls say only what can move).
+    await waitForVariables(page, sortedKeys(expected.body.layout.variables));
+    await waitForFaces(page, expected.body.mesh.faces.length);
+    await checkQualityPanel(page, expected.body.quality);
+    // Back to any N for the loops below.
+    await page.selectOption('#loop-n', '');
+    await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    // The corner sets listed follow: the new choice first, and marked.
+    await page.waitForFunction(() => {
+      const first = document.querySelector('#alternatives .loop-alternative[data-index="0"]');
+      return first && first.dataset.corners === document.getElementById('info-loop').dataset.corners && first.getAttribute('aria-pressed') === 'true';
+    }, null, {timeout: WAIT_MS});
+    return `N = ${current.answer.loop.corners.length}, sides ${current.answer.loop.sides.join(',')}: ${name} ${current.answer.layout.variables[name]} -> ${expected.body.layout.variables[name]}`;
+  });
+
+  await check('free loop: the OBJ download sends the loop with the shown corners and layout', async () => {
+    let body = null;
+    const onRequest = (r) => {
+      if (r.url().includes('/v1/quadrangulate?format=obj')) body = JSON.parse(r.postData());
+    };
+    page.on('request', onRequest);
+    const [obj] = await Promise.all([page.waitForEvent('download', {timeout: WAIT_MS}), page.click('#download-obj')]);
+    page.off('request', onRequest);
+    const file = path.join(outDir, `loop-${obj.suggestedFilename()}`);
+    await obj.saveAs(file);
+    assert(body && body.boundary && body.boundary.loop, 'the download did not send the loop');
+    const shown = (await page.getAttribute('#info-loop', 'data-corners')).split(',').map(Number);
+    assertEqual(body.corners, shown, 'corners of the download vs the corners shown');
+    assert(body.layout && !('sides' in body), `layout ${JSON.stringify(body.layout)}, sides ${body.sides}`);
+    const r = await fetch(`${base}/v1/quadrangulate?format=obj`, {method: 'POST', headers: {'Content-Type': 'application/json'}, body: JSON.stringify(body)});
+    const text = readFileSync(file, 'utf8');
+    assertEqual(text, await r.text(), 'downloaded OBJ vs the API\'s');
+    const faces = await page.locator('#mesh polygon.face').count();
+    assertEqual(text.split('\n').filter((l) => l.startsWith('f ')).length, faces, 'OBJ faces vs the faces shown');
+    await shot(page, '35-loop-trapezoid-pins.png');
+    return `${faces} faces, layout ${body.layout.kind} ${body.layout.id ?? ''}`;
+  });
+
+  await check('free loop: dragging a loop point sends it moved and shows the server\'s new choice', async () => {
+    const handle = page.locator('#mesh .loop-point').nth(2);
+    const b = await handle.boundingBox();
+    const x = b.x + b.width / 2, y = b.y + b.height / 2;
+    const index = Number(await handle.getAttribute('data-index'));
+    const bodies = await bodiesSent(page, '/v1/batch', async () => {
+      await page.mouse.move(x, y);
+      await page.mouse.down();
+      await page.mouse.move(x - 30, y - 20, {steps: 4});
+      await page.mouse.up();
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    });
+    const body = loopEntries(bodies).pop();
+    const moved = await worldAt(page, x - 30, y - 20);
+    const p = body.boundary.loop[index];
+    assert(Math.hypot(p[0] - moved[0], p[1] - moved[1]) < 2e-3, `point ${index} sent at ${p}, dropped at ${moved}`);
+    const answer = await expect(body);
+    await waitForLoopAnswer(page, answer.loop.corners, answer.mesh.faces.length);
+    current = {body, answer};
+    return `point ${index} -> ${p.slice(0, 2).join(', ')}; N = ${answer.loop.corners.length}`;
+  });
+
+
+  await check('free loop: a freehand stroke is closed and resampled evenly', async () => {
+    await page.click('#loop-draw');
+    const box = await page.locator('#mesh').boundingBox();
+    const cx = box.x + box.width / 2, cy = box.y + box.height / 2, r = box.width * 0.28;
+    const bodies = await bodiesSent(page, '/v1/batch', async () => {
+      await page.mouse.move(cx + r * 1.18, cy);
+      await page.mouse.down();
+      // A rounded triangle, roughly, as a hand draws it (from where the outline starts).
+      for (let k = 1; k <= 60; ++k) {
+        const a = (2 * Math.PI * k) / 60;
+        const rr = r * (1 + 0.18 * Math.cos(3 * a));
+        await page.mouse.move(cx + rr * Math.cos(a), cy - rr * Math.sin(a));
+      }
+      await page.mouse.up();
+      await page.waitForSelector('#info-loop-row:not([hidden])', {timeout: WAIT_MS});
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    });
+    const body = loopEntries(bodies).pop();
+    const loop = body.boundary.loop;
+    assertEqual(loop.length, Number(await page.inputValue('#loop-edges')), 'loop points');
+    const lengths = loop.map((p, i) => Math.hypot(loop[(i + 1) % loop.length][0] - p[0], loop[(i + 1) % loop.length][1] - p[1]));
+    const ratio = Math.max(...lengths) / Math.min(...lengths);
+    assert(ratio < 1.6, `uneven spacing: longest / shortest edge ${ratio.toFixed(2)}`);
+    const answer = await expect(body);
+    await waitForLoopAnswer(page, answer.loop.corners, answer.mesh.faces.length);
+    await checkQualityPanel(page, answer.quality);
+    current = {body, answer};
+    await shot(page, '34-loop-freehand.png');
+    return `${loop.length} points (edge ratio ${ratio.toFixed(2)}); N = ${answer.loop.corners.length}, sides ${answer.loop.sides.join(',')}`;
+  });
+
+  await check('free loop: dragging a point of a freehand loop moves that point alone', async () => {
+    const handle = page.locator('#mesh .loop-point').nth(3);
+    const index = Number(await handle.getAttribute('data-index'));
+    const b = await handle.boundingBox();
+    const x = b.x + b.width / 2, y = b.y + b.height / 2;
+    const bodies = await bodiesSent(page, '/v1/batch', async () => {
+      await page.mouse.move(x, y);
+      await page.mouse.down();
+      await page.mouse.move(x + 12, y + 9, {steps: 3});
+      await page.mouse.up();
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    });
+    const body = loopEntries(bodies).pop();
+    const before = current.body.boundary.loop, after = body.boundary.loop;
+    assertEqual(after.length, before.length, 'loop points');
+    const moved = after.map((p, i) => i).filter((i) => JSON.stringify(after[i]) !== JSON.stringify(before[i]));
+    assertEqual(moved, [index], 'points that moved');
+    const answer = await expect(body);
+    await waitForLoopAnswer(page, answer.loop.corners, answer.mesh.faces.length);
+    current = {body, answer};
+    return `point ${index} -> ${after[index].slice(0, 2).join(', ')}; N = ${answer.loop.corners.length}`;
+  });
+
+  await check('free loop: clicking a point fixes it as a corner, sent as corners', async () => {
+    // A point the server did not choose.
+    const handles = await page.$$eval('#mesh .loop-point', (xs) => xs.map((x) => Number(x.dataset.index)));
+    const free = handles.find((i) => !current.answer.loop.corners.includes(i));
+    assert(free !== undefined, 'every handle is a corner already');
+    const bodies = await bodiesSent(page, '/v1/batch', async () => {
+      await page.click(`#mesh .loop-point[data-index="${free}"]`);
+      await page.waitForSelector(`#mesh .loop-point.pinned[data-index="${free}"]`, {timeout: WAIT_MS});
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    });
+    const body = loopEntries(bodies).pop();
+    assertEqual(body.corners, [free], 'corners sent');
+    const loopLength = body.boundary.loop.length;
+    assertEqual(body.num_sides, Array.from({length: Math.min(16, loopLength) - 1}, (_, k) => k + 2), 'num_sides sent with one fixed corner (any N)');
+    assertEqual(body.boundary.loop, current.body.boundary.loop, 'the loop did not move');
+    const answer = await expect(body);
+    assert(answer.loop.corners.includes(free), `the server's corners ${answer.loop.corners} leave out the fixed ${free}`);
+    await waitForLoopAnswer(page, answer.loop.corners, answer.mesh.faces.length);
+    current = {body, answer};
+    await shot(page, '33-loop-fixed-corner.png');
+    return `fixed ${free}: N = ${answer.loop.corners.length} at ${answer.loop.corners.join(',')}`;
+  });
+
+  await check('free loop: the loop is kept in the URL and comes back on a reload', async () => {
+    const hash = await page.evaluate(() => location.hash);
+    assert(hash.includes('loop=smooth'), `hash ${hash.slice(0, 80)}`);
+    const bodies = await bodiesSent(page, '/v1/batch', async () => {
+      await page.reload({waitUntil: 'load'});
+      await page.waitForSelector('#info-loop-row:not([hidden])', {timeout: WAIT_MS});
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+    });
+    const body = loopEntries(bodies).pop();
+    assertEqual(body.boundary.loop, current.body.boundary.loop, 'loop after the reload');
+    await waitForLoopAnswer(page, current.answer.loop.corners, current.answer.mesh.faces.length);
+    assert(await page.isChecked('#mode-loop'), 'loop mode after the reload');
+  });
+
+  await check('free loop: back to sides mode draws the side inputs\' patch', async () => {
+    await page.click('#mode-sides');
+    const sides = await page.$$eval('#side-inputs input', (xs) => xs.map((x) => Number(x.value)));
+    const expected = (await api('/v1/quadrangulate', {sides})).body;
+    await waitForFaces(page, expected.mesh.faces.length);
+    assertEqual(await page.locator('#mesh .loop-point').count(), 0, 'loop handles in sides mode');
+    assertEqual(await page.locator('#mesh .corner').count(), sides.length, 'draggable corners');
   });
 }
 
@@ -550,6 +898,7 @@ async function run() {
 
     await decomposedPatchChecks(page, [6, 2, 4, 4, 2, 6, 4, 2]);
     await decomposedPatchChecks(page, [3, 5, 2, 4, 3, 3, 2, 4, 5, 3, 2]);
+    await loopChecks(page);
 
     await check('a non-convex 8-sided boundary from the URL: alternatives ranked on it, quality and fold marks as the server says', async () => {
       const sides = [4, 2, 3, 1, 3, 2, 4, 1];
