@@ -34,6 +34,7 @@ add_library(qp_core
   src/quality/quality.cpp
   src/geometry/continue_surface.cpp
   src/geometry/odd_loops.cpp
+  src/corners/corners.cpp
   src/solve/solve.cpp
   src/network/counts.cpp
   src/network/regularity.cpp

@@ -706,9 +706,9 @@ def main():
     global CHOOSES
     prefs().server_url = args.url
     CHOOSES = server_chooses_corners()
-    if not CHOOSES:
-        figure("corner search", "this server does not choose corners (boundary.loop): the add-on "
-               "picks them; the corner-set tests and the comparison's hold are not run")
+    # The server under test is this tree's: it must take boundary.loop, so every corner check
+    # and the comparison's hold run.
+    check("the server chooses the corners of a loop (boundary.loop)", CHOOSES)
     started = time.perf_counter()
     for test in (test_sphere, test_suzanne, test_polygons, test_corner_sets, test_cylinder,
                  test_ngon,
@@ -723,7 +723,7 @@ def main():
             check(f"{test.__name__} ran", False, repr(e))
     import compare
     try:
-        compare.run(check, figure, docs=args.docs, hold=CHOOSES)
+        compare.run(check, figure, docs=args.docs, hold=True)
     except Exception as e:
         import traceback
         traceback.print_exc()

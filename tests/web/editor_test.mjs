@@ -335,12 +335,9 @@ const pageAt = (page, world) => page.evaluate(([wx, wy]) => {
  * expectation is the API's answer to the request the page sent.
  */
 async function loopChecks(page) {
-  // A server without boundary.loop (it asks for sides) gets no loop checks: said, not passed.
+  // The server under test is this tree's: it takes boundary.loop.
   const probe = await api('/v1/quadrangulate', {boundary: {loop: [[0, 0], [1, 0], [1, 1], [0, 1]]}});
-  if (probe.status !== 200 && probe.body.error && probe.body.error.field === 'sides') {
-    console.log(`SKIP free loop: this server does not take boundary.loop (${probe.body.error.message})`);
-    return;
-  }
+  assertEqual(probe.status, 200, `boundary.loop answered (${JSON.stringify(probe.body).slice(0, 200)})`);
   let current = null;  // {body, answer}
   const expect = async (body) => {
     const {controls, ...plain} = body;

@@ -14,7 +14,14 @@ namespace qp::detail {
 /// How the search runs.
 struct ChordSearchOptions {
   int templates = 16;  ///< chord layouts (templates) solved at most
-  int wanted = 6;      ///< stop after this many layouts with N - 4 valence-5 vertices and no worse
+  /// With `extra`: the templates of this larger set (other first splits) that are not among
+  /// the first `templates` are solved instead, until the first layout at the bound with every
+  /// singularity off the sides.
+  int more_templates = 128;
+  bool extra = false;
+  /// Stop after this many layouts with N - 4 valence-5 vertices, once one of them has none on a
+  /// side.
+  int wanted = 6;
   Deadline deadline;
 };
 

@@ -37,10 +37,11 @@ bool ranks_before(const RankedDecomposition& a, const RankedDecomposition& b) {
   return rank_before(a.rank, b.rank);
 }
 
-// Appends `d` with its valence key; its fixed order is its face count, then the order found.
+// Appends `d` with its key (valences, singularities on a side); its fixed order is its face count,
+// then the order found.
 void add_ranked(Decomposition d, std::vector<RankedDecomposition>& out) {
   RankedDecomposition r;
-  r.rank = rank_key(d.topology.singularities);
+  r.rank = rank_key(d.topology);
   r.rank.decomposed = true;
   r.rank.order_by = static_cast<int>(d.topology.faces.size());
   r.rank.then_by = static_cast<int>(out.size());
@@ -74,11 +75,37 @@ Result<std::vector<RankedDecomposition>> candidate_pool(const std::vector<int>& 
     for (auto& d : *found) add_ranked(std::move(d), out);
   }
   searched = out.size();
-  bool optimal = false;
-  for (const auto& r : out) optimal = optimal || index_optimal(r.rank, n);
-  if (!optimal) {
-    // Nothing reached N - 4 vertices of valence 5: the chains with corner chords may win.
-    if (auto err = add_chains(sides, options, out)) return *err;
+  bool optimal = false, off_sides = false;
+  auto reached = [&] {
+    for (const auto& r : out) {
+      optimal = optimal || index_optimal(r.rank, n);
+      off_sides = off_sides || (index_optimal(r.rank, n) && r.rank.side_singularities == 0);
+    }
+  };
+  reached();
+  if (!optimal || !off_sides) {
+    // At the bound but never off the sides: the chord search's further templates (other first
+    // splits). Not with a side of one edge: its two corners lie in one quad, which with
+    // regular vertices beside it repeats as a strip across the patch until it meets a corner,
+    // so only a singular corner keeps the sides clear, and the chains' corner chords make
+    // those (further templates found one for 6 of 49 such inputs of a random set, after about
+    // a hundred programs each).
+    bool unit_side = false;
+    for (int l : sides) unit_side = unit_side || l == 1;
+    if (n >= 5 && optimal && !unit_side) {
+      detail::ChordSearchOptions search;
+      search.deadline = context.deadline;
+      search.extra = true;
+      auto found = detail::chord_search(sides, context.limits, search);
+      if (!found) return found.error();
+      for (auto& d : *found) add_ranked(std::move(d), out);
+      reached();
+    }
+    // Nothing reached N - 4 vertices of valence 5 with every one off the sides: the chains
+    // with corner chords may win.
+    if (!optimal || !off_sides) {
+      if (auto err = add_chains(sides, options, out)) return *err;
+    }
   } else if (n >= 7) {
     add_ranked(corner_fan_decomposition(sides), out);
   }
@@ -115,7 +142,7 @@ std::optional<Error> measure_ties(const std::vector<int>& sides, const Decompose
   const auto boundary = boundary_positions(sides, context.boundary, context.geometry);
   if (!boundary) return std::nullopt;
   std::vector<size_t> tied;
-  for (size_t k = 0; k < out.size() && same_valences(out[k].rank, out[0].rank); ++k) {
+  for (size_t k = 0; k < out.size() && same_counts(out[k].rank, out[0].rank); ++k) {
     tied.push_back(k);
   }
   std::stable_sort(tied.begin(), tied.end(),

@@ -2,6 +2,7 @@
 #include "qp/core/solve.h"
 
 #include <algorithm>
+#include <tuple>
 #include <utility>
 
 #include "qp/core/catalogue/catalogue.h"
@@ -150,9 +151,31 @@ Result<Quadrangulation> decide_and_fill(const std::vector<int>& sides, const Pat
   return fill_best(sides, *ranked, fill);
 }
 
-}  // namespace
+// The singularities on a side of `q`, when it has any; `ranked`, when the ranking was computed
+// for this answer, says whether one it compared (no worse by valences) has fewer.
+std::optional<SideSingularities> side_singularities_of(
+    const Quadrangulation& q, const std::optional<std::vector<RankedLayout>>* ranked) {
+  Topology t;
+  t.num_vertices = static_cast<int>(q.mesh.vertices.size());
+  t.corners = q.mesh.corners;
+  t.sides = q.mesh.sides;
+  t.singularities = q.singularities;
+  SideSingularities s;
+  s.count = side_singularities(t);
+  if (s.count == 0) return std::nullopt;
+  if (ranked && *ranked) {
+    const RankKey mine = rank_key(q.singularities);
+    s.forced = std::none_of((*ranked)->begin(), (*ranked)->end(), [&](const RankedLayout& r) {
+      return std::tie(r.rank.max_valence, r.rank.valence_excess, r.rank.irregular) <=
+                 std::tie(mine.max_valence, mine.valence_excess, mine.irregular) &&
+             r.rank.side_singularities < s.count;
+    });
+  }
+  return s;
+}
 
-Result<PatchSolution> solve(const PatchRequest& request) {
+// One patch of given sides (the whole request without a loop).
+Result<PatchSolution> solve_sides(const PatchRequest& request) {
   const Context& context = request.context;
   // The sides to compute with: an odd loop is filled as its extended sides. Input errors come
   // before a passed deadline.
@@ -177,6 +200,10 @@ Result<PatchSolution> solve(const PatchRequest& request) {
                            : decide_and_fill(sides, request, fill, out.alternatives);
   if (!q) return q.error();
   out.patch = std::move(*q);
+  // The ranking of an odd loop saw the extended sides, not the merged vertex: no verdict then.
+  const bool ranked_here = !explicit_layout && !fill.odd_fill;
+  out.side_singularities =
+      side_singularities_of(out.patch, ranked_here ? &out.alternatives : nullptr);
   if (request.alternatives) {
     if (auto err = rank_once(sides, context, out.alternatives)) return *err;
     if (context.deadline.expired()) return deadline_error("the alternatives list");
@@ -192,6 +219,89 @@ Result<PatchSolution> solve(const PatchRequest& request) {
   }
   if (context.deadline.expired()) return deadline_error("the result");
   return out;
+}
+
+// A loop: the corner search fills its candidates through solve_sides (the same decision as for
+// given sides), then the winner gets the alternatives and controls asked for.
+Result<PatchSolution> solve_loop(const PatchRequest& request) {
+  const Loop& loop = *request.loop;
+  const bool fixed = !loop.corners.empty() && loop.num_sides.empty();
+  if ((request.layout || request.named_layout || request.edit.kind != Edit::Kind::kNone) &&
+      !fixed) {
+    return make_error(ErrorCode::kInvalidField,
+                      "a layout or an edit of a loop needs its corners: send the answer's "
+                      "loop.corners as corners",
+                      "layout");
+  }
+  // What each filled candidate said about its singularities on a side, by sides and first point.
+  std::vector<std::tuple<std::vector<int>, Vec3, std::optional<SideSingularities>>> said;
+  const CornerFill fill = [&](const std::vector<int>& sides, const BoundarySpec& boundary,
+                              bool positions) -> Result<Quadrangulation> {
+    PatchRequest r = request;
+    r.loop.reset();
+    r.sides = sides;
+    r.context.boundary = boundary;
+    r.positions = positions && request.positions;
+    r.alternatives = false;
+    r.controls = false;
+    // The topology pass ranks by the paper's default layout (no positions needed).
+    if (!positions && !r.layout && !r.named_layout && sides.size() <= 6) {
+      r.prefer = Prefer::kPaper;
+    }
+    auto s = solve_sides(r);
+    if (!s) return s.error();
+    if (positions) said.emplace_back(sides, boundary.points.front(), s->side_singularities);
+    return std::move(s->patch);
+  };
+  auto search = search_corners(loop, request.context, request.odd, fill);
+  if (!search) return search.error();
+  PatchSolution out;
+  out.corners = std::move(search->choice);
+  if (request.alternatives || request.controls) {
+    // The winner again, with its layout (the same mesh), now with what was asked for.
+    const auto& chosen = out.corners->chosen;
+    PatchRequest r = request;
+    r.loop.reset();
+    r.sides = chosen.sides;
+    r.context.boundary.kind = BoundarySpec::Kind::kPoints;
+    r.context.boundary.points.clear();
+    const int size = static_cast<int>(loop.points.size());
+    for (int p = 0; p < size; ++p) {
+      r.context.boundary.points.push_back(loop.points[(chosen.corners[0] + p) % size]);
+    }
+    if (!request.context.boundary.ring.empty()) {
+      r.context.boundary.ring.clear();
+      for (int p = 0; p < size; ++p) {
+        r.context.boundary.ring.push_back(
+            request.context.boundary.ring[(chosen.corners[0] + p) % size]);
+      }
+    }
+    r.layout = search->patch.layout;
+    r.named_layout.reset();
+    r.edit = Edit{};
+    auto s = solve_sides(r);
+    if (!s) return s.error();
+    out.patch = std::move(s->patch);
+    out.side_singularities = s->side_singularities;
+    out.alternatives = std::move(s->alternatives);
+    out.pattern_controls = std::move(s->pattern_controls);
+    out.layout_controls = std::move(s->layout_controls);
+  } else {
+    out.patch = std::move(search->patch);
+    const auto& chosen = out.corners->chosen;
+    for (const auto& [sides, first, side] : said) {
+      if (sides == chosen.sides && first == loop.points[chosen.corners[0]]) {
+        out.side_singularities = side;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<PatchSolution> solve(const PatchRequest& request) {
+  return request.loop ? solve_loop(request) : solve_sides(request);
 }
 
 Result<std::vector<RankedLayout>> rank_alternatives(const std::vector<int>& sides,

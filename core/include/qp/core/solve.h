@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "qp/core/choose/choose_layout.h"
+#include "qp/core/corners/corners.h"
 #include "qp/core/explore/explore.h"
 #include "qp/core/fill/fill_patch.h"
 #include "qp/core/options.h"
@@ -34,8 +35,13 @@ struct Edit {
 
 /// What one patch request asks for.
 struct PatchRequest {
-  /// The edge counts as asked (an odd total is allowed with OddMode::kTriangle).
+  /// The edge counts as asked (an odd total is allowed with OddMode::kTriangle). Empty with a
+  /// loop.
   std::vector<int> sides;
+  /// A closed loop whose corners the corner search chooses (corners.h), instead of `sides` and
+  /// boundary points; `context.boundary` then holds at most a ring, in loop order. A layout or
+  /// an edit needs the corners fixed (pinned, without num_sides).
+  std::optional<Loop> loop;
   /// An explicit layout (checked against the sides); none: the preference decides. With an odd
   /// loop it is a layout of the extended sides (an odd-loop answer's `layout`).
   std::optional<Layout> layout;
@@ -52,9 +58,23 @@ struct PatchRequest {
   bool controls = false;      ///< also say which variables can move
 };
 
+/// Singularities on a side of an answer (rank.h): how many, and whether the counts leave no
+/// other way.
+struct SideSingularities {
+  int count = 0;
+  /// Set when the ranking chose the layout (above six sides, prefer fewest_singularities):
+  /// true when no layout it compared with no worse valences has fewer.
+  std::optional<bool> forced;
+};
+
 /// The answer to a PatchRequest.
 struct PatchSolution {
   Quadrangulation patch;
+  /// Set when the mesh has a singularity on a side.
+  std::optional<SideSingularities> side_singularities;
+  /// With a loop: the corners chosen (patch boundary vertex p is loop vertex
+  /// (corners[0] + p) mod L), the sides, the score and the other corner sets.
+  std::optional<CornerChoice> corners;
   /// Every alternative, best first (choose_layout.h), when asked for.
   std::optional<std::vector<RankedLayout>> alternatives;
   /// When asked for: the controls of the pattern, or of the decomposition layout.
@@ -68,7 +88,8 @@ struct PatchSolution {
 /// kAdjustmentInfeasible, kTransferInfeasible, kInvalidField for an edit without a layout or
 /// for both layout forms,
 /// those of boundary_positions and continue_surface (fields "boundary..."), kNoPattern (never
-/// for valid input), kDeadlineExceeded.
+/// for valid input), kDeadlineExceeded; with a loop, those of search_corners, and
+/// kInvalidField (field "layout") for a layout or edit whose corners are not fixed.
 Result<PatchSolution> solve(const PatchRequest& request);
 
 /// The alternatives of `sides` alone, best first (route /v1/alternatives): the sides checked
