@@ -329,8 +329,6 @@ CornerScore score_fill(const QuadMesh& mesh, const LoopGeometry& g, int first, b
     Vec3 n = unit(vec3::newell([&](int i) -> const Vec3& { return *q[i]; }, 4), normal);
     if (dot(n, normal) < 0) n = scaled(n, -1);
     for (int k = 0; k < 4; ++k) {
-      const int prev = f[(k + 3) % 4], next = f[(k + 1) % 4];
-      if (on_loop[f[k]] && on_loop[prev] && on_loop[next]) continue;  // the loop's own angle
       smallest = std::min(smallest, corner_value(*q[k], *q[(k + 1) % 4], *q[(k + 3) % 4], n));
     }
   }

@@ -15,10 +15,10 @@
 //     loop vertices whose new faces split the hole's interior angle badly (no face, or
 //     |angle / faces - 90 degrees| > 45 degrees), the angle measured in the loop's best-fit
 //     (Newell) plane; fewer first;
-//  2. the smallest scaled Jacobian (quality.h) over the quad corners the fill sets, larger
-//     first: a corner whose three vertices all lie on the loop has the loop's own angle, which
-//     the first key already judges. Values within 0.05 of the best count as equal (the
-//     positions' noise: moving a corner by one vertex changes it by up to 0.04), and among
+//  2. the smallest scaled Jacobian over all quad corners (the quality block's, quality.h),
+//     larger first: a quad corner on three loop vertices has the loop's own angle, and which
+//     loop vertex becomes a patch corner sets it. Values within 0.05 of the best count as equal
+//     (the positions' noise: moving a corner by one vertex changes it by up to 0.04), and among
 //     those
 //  3. fewer irregular vertices inside (a pole shows more than an odd angle at the loop: a
 //     circle's grid before its three-sided fill, a rounded triangle's three corners before two),
