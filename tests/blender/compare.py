@@ -37,12 +37,7 @@ import holes
 SJ_SLACK = 0.05
 # Holes where the server's default fill still loses to Grid Fill's, with what goes wrong: each
 # run prints them (FIGURE lines) instead of failing, and says when one stops losing.
-KNOWN_LOSSES = {
-    "rounded-rectangle": "the server puts its four corners at flatter loop vertices than Grid "
-    "Fill does (where the arcs meet the straight sides, 165 degrees, SJ 0.26 at the quad "
-    "corner there, against 150 degrees and 0.50 inside the arcs); its score leaves out the "
-    "quad corners on the loop, so that costs it nothing once the irregular counts tie",
-}
+KNOWN_LOSSES = {}
 # Slack on the 45-degree bound of a split angle: Blender keeps coordinates in single precision,
 # so a regular octagon's 135-degree corner on one face must not turn bad by rounding.
 ANGLE_SLACK = 1e-4  # radians

@@ -71,18 +71,22 @@ std::vector<double> window_turn(const LoopGeometry& g, int w) {
 }
 
 // Vertices whose windowed turn is a local extremum over +-(w + 1) (sign = 1: maxima, -1:
-// minima) that stands out: at least twice the median windowed turn in size. Differences below
-// 1e-6 radians are rounding (a circle's turns are all equal); a plateau gives its first vertex.
+// minima) that stands out: at least twice a typical windowed turn in size, the smaller of the
+// median and the mean (the loop turns 360 degrees in all, so the mean is (2w + 1) 360 / L
+// degrees: a loop that is round for most of its length, such as a rounded rectangle, has a
+// median as large as its corners' turns). Differences below 1e-6 radians are rounding (a
+// circle's turns are all equal); a plateau gives its first vertex.
 std::vector<int> extrema(const std::vector<double>& t, int w, double sign) {
   const int size = static_cast<int>(t.size());
   std::vector<double> magnitude(size);
   for (int i = 0; i < size; ++i) magnitude[i] = std::abs(t[i]);
   std::nth_element(magnitude.begin(), magnitude.begin() + size / 2, magnitude.end());
-  const double median = magnitude[size / 2];
+  const double mean_turn = (2 * w + 1) * 2 * kPi / size;
+  const double typical = std::min(magnitude[size / 2], mean_turn);
   constexpr double kRounding = 1e-6;
   std::vector<int> out;
   for (int i = 0; i < size; ++i) {
-    bool peak = sign * t[i] >= 2 * median + kRounding;
+    bool peak = sign * t[i] >= 2 * typical + kRounding;
     for (int d = 1; d <= w + 1 && peak; ++d) {
       peak = sign * t[i] > sign * t[wrap(i - d, size)] + kRounding &&
              sign * t[i] >= sign * t[wrap(i + d, size)] - kRounding;
