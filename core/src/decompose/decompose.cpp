@@ -59,9 +59,11 @@ std::optional<Error> add_chains(const std::vector<int>& sides, const DecomposeOp
 }
 
 // The pool in the order found: the chord search (N >= 5); the chains when it reached no
-// layout at the index bound, else the corner fan above six sides.
+// layout at the index bound, else the corner fan above six sides. `searched` is the number of
+// first entries from the chord search, distinct meshes already.
 Result<std::vector<RankedDecomposition>> candidate_pool(const std::vector<int>& sides,
-                                                        const DecomposeOptions& options) {
+                                                        const DecomposeOptions& options,
+                                                        size_t& searched) {
   const Context& context = options.context;
   const int n = static_cast<int>(sides.size());
   std::vector<RankedDecomposition> out;
@@ -72,6 +74,7 @@ Result<std::vector<RankedDecomposition>> candidate_pool(const std::vector<int>& 
     if (!found) return found.error();
     for (auto& d : *found) add_ranked(std::move(d), out);
   }
+  searched = out.size();
   bool optimal = false, off_sides = false;
   auto reached = [&] {
     for (const auto& r : out) {
@@ -109,15 +112,21 @@ Result<std::vector<RankedDecomposition>> candidate_pool(const std::vector<int>& 
   return out;
 }
 
-// Distinct meshes only (the searches may meet); the first of equal ones stays.
-std::vector<RankedDecomposition> distinct(std::vector<RankedDecomposition> pool) {
+// Distinct meshes only (the searches may meet); the first of equal ones stays. The first
+// `searched` entries are distinct already: they are recorded without comparison.
+std::vector<RankedDecomposition> distinct(std::vector<RankedDecomposition> pool, size_t searched) {
   std::vector<RankedDecomposition> out;
   detail::DistinctMeshes seen;
-  for (auto& r : pool) {
-    if (seen.add(r.decomposition.topology, static_cast<int>(out.size()),
-                 [&](int id) -> const Topology& { return out[id].decomposition.topology; })) {
-      out.push_back(std::move(r));
+  for (size_t k = 0; k < pool.size(); ++k) {
+    RankedDecomposition& r = pool[k];
+    const int id = static_cast<int>(out.size());
+    if (k < searched) {
+      seen.add_distinct(r.decomposition.topology, id);
+    } else if (!seen.add(r.decomposition.topology, id,
+                         [&](int e) -> const Topology& { return out[e].decomposition.topology; })) {
+      continue;
     }
+    out.push_back(std::move(r));
   }
   return out;
 }
@@ -166,10 +175,11 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
     if (auto err = add_chains(sides, options, out)) return *err;
     return out;  // in the chain search's own order
   }
-  auto pool = candidate_pool(sides, options);
+  size_t searched = 0;
+  auto pool = candidate_pool(sides, options, searched);
   if (!pool) return pool.error();
   if (options.context.deadline.expired()) return deadline_error("decomposition search");
-  out = distinct(std::move(*pool));
+  out = distinct(std::move(*pool), searched);
   std::stable_sort(out.begin(), out.end(), ranks_before);
   if (auto err = measure_ties(sides, options, out)) return *err;
   return out;
