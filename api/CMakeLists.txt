@@ -1,4 +1,4 @@
-add_library(qp_api src/errors.cpp src/formats.cpp src/handlers.cpp src/network.cpp src/request_params.cpp
+add_library(qp_api src/errors.cpp src/formats.cpp src/handlers.cpp src/network_handler.cpp src/request_params.cpp
   src/worker_pool.cpp
   src/openapi.cpp src/router.cpp)
 add_library(qp::api ALIAS qp_api)
