@@ -221,8 +221,63 @@ Result<PatchSolution> solve_sides(const PatchRequest& request) {
   return out;
 }
 
-// A loop: the corner search fills its candidates through solve_sides (the same decision as for
-// given sides), then the winner gets the alternatives and controls asked for.
+// What a loop's filled candidates said about their singularities on a side, by sides and
+// first loop point (the answer's verdict for the chosen one).
+using SideVerdicts =
+    std::vector<std::tuple<std::vector<int>, Vec3, std::optional<SideSingularities>>>;
+
+// The corner search's fill of one candidate: the request with the candidate's sides and
+// boundary, through solve_sides (the same decision as for given sides); the topology pass
+// ranks by the paper's default layout (no positions needed).
+CornerFill candidate_fill(const PatchRequest& request, SideVerdicts& said) {
+  return [&request, &said](const std::vector<int>& sides, const BoundarySpec& boundary,
+                           bool positions) -> Result<Quadrangulation> {
+    PatchRequest r = request;
+    r.loop.reset();
+    r.sides = sides;
+    r.context.boundary = boundary;
+    r.positions = positions && request.positions;
+    r.alternatives = false;
+    r.controls = false;
+    if (!positions && !r.layout && !r.named_layout && sides.size() <= 6) {
+      r.prefer = Prefer::kPaper;
+    }
+    auto s = solve_sides(r);
+    if (!s) return s.error();
+    if (positions) said.emplace_back(sides, boundary.points.front(), s->side_singularities);
+    return std::move(s->patch);
+  };
+}
+
+// The chosen corner set's fill again, by its layout (the same mesh), now with the
+// alternatives and controls the request asks for.
+Result<PatchSolution> refill_chosen(const PatchRequest& request, const CornerSet& chosen,
+                                    const Layout& layout) {
+  const Loop& loop = *request.loop;
+  const int size = static_cast<int>(loop.points.size());
+  PatchRequest r = request;
+  r.loop.reset();
+  r.sides = chosen.sides;
+  r.context.boundary.kind = BoundarySpec::Kind::kPoints;
+  r.context.boundary.points.clear();
+  for (int p = 0; p < size; ++p) {
+    r.context.boundary.points.push_back(loop.points[(chosen.corners[0] + p) % size]);
+  }
+  if (!request.context.boundary.ring.empty()) {
+    r.context.boundary.ring.clear();
+    for (int p = 0; p < size; ++p) {
+      r.context.boundary.ring.push_back(
+          request.context.boundary.ring[(chosen.corners[0] + p) % size]);
+    }
+  }
+  r.layout = layout;
+  r.named_layout.reset();
+  r.edit = Edit{};
+  return solve_sides(r);
+}
+
+// A loop: the corner search chooses the corners, filling each candidate through
+// candidate_fill; the winner then gets the alternatives and controls asked for.
 Result<PatchSolution> solve_loop(const PatchRequest& request) {
   const Loop& loop = *request.loop;
   const bool fixed = !loop.corners.empty() && loop.num_sides.empty();
@@ -233,68 +288,24 @@ Result<PatchSolution> solve_loop(const PatchRequest& request) {
                       "loop.corners as corners",
                       "layout");
   }
-  // What each filled candidate said about its singularities on a side, by sides and first point.
-  std::vector<std::tuple<std::vector<int>, Vec3, std::optional<SideSingularities>>> said;
-  const CornerFill fill = [&](const std::vector<int>& sides, const BoundarySpec& boundary,
-                              bool positions) -> Result<Quadrangulation> {
-    PatchRequest r = request;
-    r.loop.reset();
-    r.sides = sides;
-    r.context.boundary = boundary;
-    r.positions = positions && request.positions;
-    r.alternatives = false;
-    r.controls = false;
-    // The topology pass ranks by the paper's default layout (no positions needed).
-    if (!positions && !r.layout && !r.named_layout && sides.size() <= 6) {
-      r.prefer = Prefer::kPaper;
-    }
-    auto s = solve_sides(r);
-    if (!s) return s.error();
-    if (positions) said.emplace_back(sides, boundary.points.front(), s->side_singularities);
-    return std::move(s->patch);
-  };
-  auto search = search_corners(loop, request.context, request.odd, fill);
+  SideVerdicts said;
+  auto search = search_corners(loop, request.context, request.odd, candidate_fill(request, said));
   if (!search) return search.error();
+  const CornerSet& chosen = search->choice.chosen;
   PatchSolution out;
-  out.corners = std::move(search->choice);
   if (request.alternatives || request.controls) {
-    // The winner again, with its layout (the same mesh), now with what was asked for.
-    const auto& chosen = out.corners->chosen;
-    PatchRequest r = request;
-    r.loop.reset();
-    r.sides = chosen.sides;
-    r.context.boundary.kind = BoundarySpec::Kind::kPoints;
-    r.context.boundary.points.clear();
-    const int size = static_cast<int>(loop.points.size());
-    for (int p = 0; p < size; ++p) {
-      r.context.boundary.points.push_back(loop.points[(chosen.corners[0] + p) % size]);
-    }
-    if (!request.context.boundary.ring.empty()) {
-      r.context.boundary.ring.clear();
-      for (int p = 0; p < size; ++p) {
-        r.context.boundary.ring.push_back(
-            request.context.boundary.ring[(chosen.corners[0] + p) % size]);
-      }
-    }
-    r.layout = search->patch.layout;
-    r.named_layout.reset();
-    r.edit = Edit{};
-    auto s = solve_sides(r);
+    auto s = refill_chosen(request, chosen, search->patch.layout);
     if (!s) return s.error();
-    out.patch = std::move(s->patch);
-    out.side_singularities = s->side_singularities;
-    out.alternatives = std::move(s->alternatives);
-    out.pattern_controls = std::move(s->pattern_controls);
-    out.layout_controls = std::move(s->layout_controls);
+    out = std::move(*s);
   } else {
     out.patch = std::move(search->patch);
-    const auto& chosen = out.corners->chosen;
     for (const auto& [sides, first, side] : said) {
       if (sides == chosen.sides && first == loop.points[chosen.corners[0]]) {
         out.side_singularities = side;
       }
     }
   }
+  out.corners = std::move(search->choice);
   return out;
 }
 
