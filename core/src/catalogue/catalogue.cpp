@@ -141,13 +141,21 @@ const std::vector<Pattern>& patterns() {
   return all;
 }
 
-std::vector<const Pattern*> patterns_for(int num_sides) {
-  std::vector<const Pattern*> out;
-  for (const auto& p : patterns()) {
-    if (p.num_sides == num_sides) out.push_back(&p);
-  }
-  std::sort(out.begin(), out.end(), [](auto* a, auto* b) { return a->id() < b->id(); });
-  return out;
+const std::vector<const Pattern*>& patterns_for(int num_sides) {
+  static const std::vector<std::vector<const Pattern*>> by_sides = [] {
+    std::vector<std::vector<const Pattern*>> out;
+    for (const auto& p : patterns()) {
+      if (p.num_sides >= static_cast<int>(out.size())) out.resize(p.num_sides + 1);
+      out[p.num_sides].push_back(&p);
+    }
+    for (auto& list : out) {
+      std::sort(list.begin(), list.end(), [](auto* a, auto* b) { return a->id() < b->id(); });
+    }
+    return out;
+  }();
+  static const std::vector<const Pattern*> none;
+  if (num_sides < 0 || num_sides >= static_cast<int>(by_sides.size())) return none;
+  return by_sides[num_sides];
 }
 
 const Pattern* find_pattern(int num_sides, int id) {

@@ -50,30 +50,37 @@ class TopologyBuilder {
       faces += static_cast<long long>(multiplicity(pattern_.face_edges[f][0])) *
                multiplicity(pattern_.face_edges[f][1]);
     }
+    final_side_.clear();
+    final_side_.reserve(static_cast<size_t>(pattern_.num_sides));
     long long total = 0;
-    for (long long l : pattern_side_counts(pattern_, values_)) total += l;
+    for (long long l : pattern_side_counts(pattern_, values_)) {
+      total += l;
+      final_side_.push_back(static_cast<size_t>(std::max(0LL, l)) + 1);
+    }
     // Padding rows are bounded by the final sides; a rough upper bound is enough here.
     faces_.reserve(static_cast<size_t>(faces + total * total / 8 + 16));
   }
 
+  // The interior points of every edge in one array: edge e's are [edge_start_[e],
+  // edge_start_[e + 1]).
   void subdivide_edges() {
-    edge_points_.resize(pattern_.edges.size());
-    for (size_t e = 0; e < pattern_.edges.size(); ++e) {
-      const int m = multiplicity(static_cast<int>(e));
-      edge_points_[e].resize(m - 1);
-      for (int k = 0; k < m - 1; ++k) edge_points_[e][k] = next_vertex_++;
-    }
+    const size_t ne = pattern_.edges.size();
+    edge_start_.resize(ne + 1);
+    edge_start_[0] = 0;
+    for (size_t e = 0; e < ne; ++e)
+      edge_start_[e + 1] = edge_start_[e] + multiplicity(static_cast<int>(e)) - 1;
+    edge_points_.resize(edge_start_[ne]);
+    for (int& v : edge_points_) v = next_vertex_++;
   }
 
   // The k-th point (0..m) of edge `e` counted from label `from`.
   int edge_point(int e, int from, int k) const {
-    const auto& pts = edge_points_[e];
-    const int m = static_cast<int>(pts.size()) + 1;
+    const int m = edge_start_[e + 1] - edge_start_[e] + 1;
     const int a = pattern_.edges[e][0], b = pattern_.edges[e][1];
     if (from == b) k = m - k;
     if (k == 0) return a;
     if (k == m) return b;
-    return pts[k - 1];
+    return edge_points_[edge_start_[e] + k - 1];
   }
 
   void fill_face(int f) {
@@ -109,6 +116,8 @@ class TopologyBuilder {
     sides_.assign(n, {});
     for (int s = 0; s < n; ++s) {
       const auto& labels = pattern_.side_labels[s];
+      // Each side grows to its final length (padding adds to the ends): one allocation.
+      sides_[s].reserve(final_side_[s]);
       sides_[s].push_back(labels[0]);
       for (size_t k = 0; k + 1 < labels.size(); ++k) {
         const int u = labels[k], w = labels[k + 1];
@@ -134,14 +143,19 @@ class TopologyBuilder {
       if (pattern_.padding_side[j] == side) rows += values_[j];
     }
     const int prev = (side + n - 1) % n, next = (side + 1) % n;
+    if (rows <= 0) return;
+    // The new row; after each row it swaps with the side, so the replaced row's storage holds
+    // the next one (no allocation per row).
+    std::vector<int> t;
+    t.reserve(std::max(sides_[side].size(), final_side_[side]));
     for (long long r = 0; r < rows; ++r) {
       const auto& s = sides_[side];
-      std::vector<int> t(s.size());
+      t.resize(s.size());
       for (auto& v : t) v = next_vertex_++;
       for (size_t k = 0; k + 1 < s.size(); ++k) faces_.push_back({s[k + 1], s[k], t[k], t[k + 1]});
       sides_[prev].push_back(t.front());
       sides_[next].insert(sides_[next].begin(), t.back());
-      sides_[side] = std::move(t);
+      std::swap(sides_[side], t);
     }
   }
 
@@ -170,7 +184,9 @@ class TopologyBuilder {
   const Pattern& pattern_;
   const std::vector<long long>& values_;
   int next_vertex_ = 0;
-  std::vector<std::vector<int>> edge_points_;
+  std::vector<int> edge_start_;
+  std::vector<int> edge_points_;
+  std::vector<size_t> final_side_;  // vertices of each pattern side once padded
   std::vector<int> grid_;
   std::vector<Quad> faces_;
   std::vector<std::vector<int>> sides_;

@@ -75,8 +75,8 @@ struct Pattern {
 
 /// All patterns, derived once (thread-safe static initialisation).
 const std::vector<Pattern>& patterns();
-/// The patterns with N sides, by id (empty for unsupported N).
-std::vector<const Pattern*> patterns_for(int num_sides);
+/// The patterns with N sides, by id (empty for unsupported N); listed once per N.
+const std::vector<const Pattern*>& patterns_for(int num_sides);
 /// The pattern N_id, or nullptr.
 const Pattern* find_pattern(int num_sides, int id);
 /// Pattern ids tried by the default selection for N, in order.
