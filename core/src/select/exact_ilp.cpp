@@ -630,6 +630,161 @@ thread_local Workspace t_work;
 thread_local Node t_root;
 thread_local std::vector<Node> t_stack;
 
+// Copies the program's right-hand sides and bounds into the root node's standard form
+// (slacks [0, inf), artificials [0, 0]). False when a value is too large for the exact
+// arithmetic.
+bool load_root(const IntegerProgram& ip, const Structure& s, std::array<i64, kMaxRows>& rhs,
+               Bounds& bounds) {
+  auto too_large = [](i64 v) { return v > kMaxMagnitude || v < -kMaxMagnitude; };
+  const int rows = static_cast<int>(ip.rows.size());
+  for (int i = 0; i < rows; ++i) {
+    rhs[i] = ip.rows[i].rhs;
+    if (too_large(rhs[i])) return false;
+  }
+  for (int j = 0; j < ip.num_vars; ++j) {
+    if (too_large(ip.lower[j])) return false;
+    if (ip.upper[j] != IntegerProgram::kUnbounded && too_large(ip.upper[j])) return false;
+    bounds.lo[j] = ip.lower[j];
+    bounds.hi_inf[j] = ip.upper[j] == IntegerProgram::kUnbounded;
+    bounds.hi[j] = bounds.hi_inf[j] ? 0 : ip.upper[j];
+  }
+  for (int i = 0; i < rows; ++i) {
+    const int j = ip.num_vars + i;
+    bounds.lo[j] = 0;
+    bounds.hi[j] = 0;
+    bounds.hi_inf[j] = s.kind[j] == kSlack;
+  }
+  return true;
+}
+
+// True when branching has left some column with an upper bound below its lower one.
+bool bounds_empty(const Structure& s, const Bounds& b) {
+  bool empty = false;
+  for (int j = 0; j < s.n; ++j) empty = empty || (!b.hi_inf[j] && b.hi[j] < b.lo[j]);
+  return empty;
+}
+
+// One node's LP and the basis it may pass on to its children (none when the basis lives in
+// the scratch slot, which the next solve overwrites).
+struct NodeLp {
+  LpResult lp;
+  const BasisData* keep = nullptr;
+};
+
+// Solves the LP of the node at place `place` (1-based, in search order): warm from its
+// parent's basis, with the basis the same place ended at in the last search of the structure
+// as the first guess; a failed warm start is retried cold. A solved node's basis is
+// remembered for its place.
+NodeLp solve_node(FrontEntry& fe, const Node& node, int place, const i64* rhs, Workspace& w) {
+  Structure& s = *fe.s;
+  NodeLp out;
+  const BasisData* hint = place <= kRememberedNodes ? fe.last[place - 1] : nullptr;
+  out.lp = solve_lp(s, node.bounds, rhs, node.warm, hint, w);
+  if (out.lp.status == LpResult::kFailed && node.warm) {
+    out.lp = solve_lp(s, node.bounds, rhs, nullptr, nullptr, w);
+  }
+  if (out.lp.status == LpResult::kFailed) return out;
+  out.keep = out.lp.data == &w.scratch ? nullptr : out.lp.data;
+  if (out.keep && place <= kRememberedNodes) fe.last[place - 1] = out.keep;
+  return out;
+}
+
+// The row of the first structural basic column with a fractional value, or -1.
+int fractional_row(const Structure& s, const LpResult& lp) {
+  const BasisData& d = *lp.data;
+  for (int k = 0; k < s.m; ++k) {
+    if (lp.X[k] % d.D != 0 && s.kind[d.basic[k]] == kStructural) return k;
+  }
+  return -1;
+}
+
+// The node's LP optimum as an integer point over every column. False when an auxiliary
+// column is fractional (not reachable: the rows are integer).
+bool integer_point(const Structure& s, const Bounds& b, const LpResult& lp,
+                   std::array<i64, kMaxCols>& point) {
+  const BasisData& d = *lp.data;
+  for (int k = 0; k < s.m; ++k) {
+    if (lp.X[k] % d.D != 0) return false;
+  }
+  for (int j = 0; j < s.n; ++j) {
+    if (!(d.mask >> j & 1)) point[j] = nonbasic_value(b, j, lp.state.pos[j]);
+  }
+  for (int k = 0; k < s.m; ++k) point[d.basic[k]] = static_cast<i64>(lp.X[k] / d.D);
+  return true;
+}
+
+// The first nonbasic column that can move and has a zero reduced cost, or -1. With none,
+// every other point of the node is worse than its LP optimum.
+int free_zero_column(const Structure& s, const BasisData& d, const Bounds& b) {
+  for (int j = 0; j < s.n; ++j) {
+    if (d.mask >> j & 1) continue;
+    const bool fixed = !b.hi_inf[j] && b.hi[j] == b.lo[j];
+    if (!fixed && d.dD[j] == 0) return j;
+  }
+  return -1;
+}
+
+// The best integer point found so far; `value` is its objective (maximised form), an integer.
+struct Incumbent {
+  bool found = false;
+  i128 value = 0;
+  std::array<i64, kMaxCols> x{};
+
+  // Whether no integer point of a node with LP value `lp_value` (times D) can be better
+  // (with `need_unique`: none can equal it either).
+  bool prunes(bool need_unique, i128 lp_value, i64 D) const {
+    if (!found) return false;
+    return need_unique ? lp_value < value * D : floor_div(lp_value, D) <= value;
+  }
+  // Another point of the incumbent's value.
+  bool ties(i128 z, const std::array<i64, kMaxCols>& point, int n) const {
+    return found && z == value && !std::equal(point.begin(), point.begin() + n, x.begin());
+  }
+  void offer(i128 z, const std::array<i64, kMaxCols>& point) {
+    if (found && z <= value) return;
+    found = true;
+    value = z;
+    x = point;
+  }
+};
+
+// Splits a node on column j, nonbasic at `pos` with a zero reduced cost: j held at that
+// bound (the point stays, the column no longer moves) or moved off it (the point is
+// excluded; a point of equal value there is a tie). The held node is searched first.
+void push_held_and_moved(std::vector<Node>& stack, const Node& node, int j, Pos pos,
+                         const BasisData* keep) {
+  Node held = node, moved = node;
+  held.warm = moved.warm = keep;
+  if (pos == Pos::kLower) {
+    held.bounds.hi[j] = node.bounds.lo[j];
+    held.bounds.hi_inf[j] = false;
+    moved.bounds.lo[j] = node.bounds.lo[j] + 1;
+  } else {
+    held.bounds.lo[j] = node.bounds.hi[j];
+    moved.bounds.hi[j] = node.bounds.hi[j] - 1;
+  }
+  stack.push_back(moved);
+  stack.push_back(held);
+}
+
+// Branches on the fractional basic column of row `frac`: x_j <= floor or x_j >= floor + 1,
+// the side nearer the LP value searched first.
+void push_branches(std::vector<Node>& stack, const Node& node, const LpResult& lp, int frac,
+                   const BasisData* keep) {
+  const BasisData& d = *lp.data;
+  const i64 D = d.D;
+  const int j = d.basic[frac];
+  const i64 fl = static_cast<i64>(floor_div(lp.X[frac], D));
+  Node down = node, up = node;
+  down.warm = up.warm = keep;
+  down.bounds.hi[j] = static_cast<i64>(fl);
+  down.bounds.hi_inf[j] = false;
+  up.bounds.lo[j] = static_cast<i64>(fl + 1);
+  const bool up_first = 2 * (lp.X[frac] - fl * D) >= D;
+  stack.push_back(up_first ? down : up);
+  stack.push_back(up_first ? up : down);
+}
+
 }  // namespace
 
 ExactStatus exact_solve(const IntegerProgram& ip, bool need_unique, std::vector<long long>& x) {
@@ -637,36 +792,14 @@ ExactStatus exact_solve(const IntegerProgram& ip, bool need_unique, std::vector<
   if (rows > kMaxRows || ip.num_vars + rows > kMaxCols || rows == 0) return ExactStatus::kUnknown;
   FrontEntry* fe = find_structure(ip, t_cache);
   if (!fe) return ExactStatus::kUnknown;
-  Structure& s = *fe->s;
-  Workspace& w = t_work;
+  const Structure& s = *fe->s;
 
-  auto too_large = [](i64 v) { return v > kMaxMagnitude || v < -kMaxMagnitude; };
   std::array<i64, kMaxRows> rhs{};
-  for (int i = 0; i < rows; ++i) {
-    rhs[i] = ip.rows[i].rhs;
-    if (too_large(rhs[i])) return ExactStatus::kUnknown;
-  }
   Node& root = t_root;
-  for (int j = 0; j < ip.num_vars; ++j) {
-    if (too_large(ip.lower[j])) return ExactStatus::kUnknown;
-    if (ip.upper[j] != IntegerProgram::kUnbounded && too_large(ip.upper[j])) {
-      return ExactStatus::kUnknown;
-    }
-    root.bounds.lo[j] = ip.lower[j];
-    root.bounds.hi_inf[j] = ip.upper[j] == IntegerProgram::kUnbounded;
-    root.bounds.hi[j] = root.bounds.hi_inf[j] ? 0 : ip.upper[j];
-  }
-  for (int i = 0; i < rows; ++i) {
-    const int j = ip.num_vars + i;
-    root.bounds.lo[j] = 0;
-    root.bounds.hi[j] = 0;
-    root.bounds.hi_inf[j] = s.kind[j] == kSlack;
-  }
+  if (!load_root(ip, s, rhs, root.bounds)) return ExactStatus::kUnknown;
   root.warm = nullptr;  // the remembered basis of node 1 is tried first
 
-  bool have_best = false;
-  i128 best = 0;  // objective value (maximised form), an integer
-  std::array<i64, kMaxCols> best_x{};
+  Incumbent best;
   std::vector<Node>& stack = t_stack;
   stack.clear();
   stack.push_back(root);
@@ -675,102 +808,31 @@ ExactStatus exact_solve(const IntegerProgram& ip, bool need_unique, std::vector<
     if (++nodes > kMaxNodes) return ExactStatus::kUnknown;
     Node node = stack.back();
     stack.pop_back();
-    bool empty = false;
-    for (int j = 0; j < s.n; ++j) {
-      empty = empty || (!node.bounds.hi_inf[j] && node.bounds.hi[j] < node.bounds.lo[j]);
-    }
-    if (empty) continue;
-    const BasisData* hint = nodes <= kRememberedNodes ? fe->last[nodes - 1] : nullptr;
-    LpResult lp = solve_lp(s, node.bounds, rhs.data(), node.warm, hint, w);
-    if (lp.status == LpResult::kFailed && node.warm) {
-      lp = solve_lp(s, node.bounds, rhs.data(), nullptr, nullptr, w);  // cold start
-    }
+    if (bounds_empty(s, node.bounds)) continue;
+    const NodeLp solved = solve_node(*fe, node, nodes, rhs.data(), t_work);
+    const LpResult& lp = solved.lp;
     if (lp.status == LpResult::kFailed) return ExactStatus::kUnknown;
-    // A basis in the scratch slot is overwritten by the next solve: it warms nothing.
-    const BasisData* keep = lp.data == &w.scratch ? nullptr : lp.data;
-    if (keep && nodes <= kRememberedNodes) fe->last[nodes - 1] = keep;
     if (lp.status == LpResult::kInfeasible) continue;
     const BasisData& d = *lp.data;
-    const i64 D = d.D;
     // Every integer point of the node has an integer value <= floor(value / D).
-    if (have_best) {
-      if (need_unique ? lp.value < best * D : floor_div(lp.value, D) <= best) continue;
-    }
-    int frac = -1;
-    for (int k = 0; k < s.m; ++k) {
-      if (lp.X[k] % D != 0 && s.kind[d.basic[k]] == kStructural) {
-        frac = k;
-        break;
-      }
-    }
-    if (frac < 0) {
-      // An integer LP optimum of the node.
-      for (int k = 0; k < s.m; ++k) {
-        if (lp.X[k] % D != 0) return ExactStatus::kUnknown;  // not reachable: rows are integer
-      }
-      const i128 z = floor_div(lp.value, D);  // exact: the point is integral
-      std::array<i64, kMaxCols> point{};
-      for (int j = 0; j < s.n; ++j) {
-        if (!(d.mask >> j & 1)) point[j] = nonbasic_value(node.bounds, j, lp.state.pos[j]);
-      }
-      for (int k = 0; k < s.m; ++k) point[d.basic[k]] = static_cast<i64>(lp.X[k] / D);
-      if (need_unique) {
-        const bool same =
-            have_best && std::equal(point.begin(), point.begin() + s.n, best_x.begin());
-        if (have_best && z == best && !same) return ExactStatus::kUnknown;  // tied optima
-        // Every other point of the node is worse when every nonbasic column that can move
-        // has a nonzero reduced cost. A zero one at its bound splits the node: the column
-        // held at that bound (the point stays, the column no longer moves) or moved off it
-        // (the point is excluded; a point of equal value there is a tie).
-        int free_zero = -1;
-        for (int j = 0; j < s.n && free_zero < 0; ++j) {
-          if (d.mask >> j & 1) continue;
-          const bool fixed = !node.bounds.hi_inf[j] && node.bounds.hi[j] == node.bounds.lo[j];
-          if (!fixed && d.dD[j] == 0) free_zero = j;
-        }
-        if (free_zero >= 0) {
-          if (!have_best || z > best) {
-            have_best = true;
-            best = z;
-            best_x = point;
-          }
-          const int j = free_zero;
-          Node held = node, moved = node;
-          held.warm = moved.warm = keep;
-          if (lp.state.pos[j] == Pos::kLower) {
-            held.bounds.hi[j] = node.bounds.lo[j];
-            held.bounds.hi_inf[j] = false;
-            moved.bounds.lo[j] = node.bounds.lo[j] + 1;
-          } else {
-            held.bounds.lo[j] = node.bounds.hi[j];
-            moved.bounds.hi[j] = node.bounds.hi[j] - 1;
-          }
-          stack.push_back(moved);
-          stack.push_back(held);
-          continue;
-        }
-      }
-      if (!have_best || z > best) {
-        have_best = true;
-        best = z;
-        best_x = point;
-      }
+    if (best.prunes(need_unique, lp.value, d.D)) continue;
+    const int frac = fractional_row(s, lp);
+    if (frac >= 0) {
+      push_branches(stack, node, lp, frac, solved.keep);
       continue;
     }
-    // Branch on the fractional basic column: x_j <= floor or x_j >= floor + 1.
-    const int j = d.basic[frac];
-    const i64 fl = static_cast<i64>(floor_div(lp.X[frac], D));
-    Node down = node, up = node;
-    down.warm = up.warm = keep;
-    down.bounds.hi[j] = static_cast<i64>(fl);
-    down.bounds.hi_inf[j] = false;
-    up.bounds.lo[j] = static_cast<i64>(fl + 1);
-    const bool up_first = 2 * (lp.X[frac] - fl * D) >= D;
-    stack.push_back(up_first ? down : up);
-    stack.push_back(up_first ? up : down);
+    std::array<i64, kMaxCols> point{};
+    if (!integer_point(s, node.bounds, lp, point)) return ExactStatus::kUnknown;
+    const i128 z = floor_div(lp.value, d.D);  // exact: the point is integral
+    if (need_unique && best.ties(z, point, s.n)) return ExactStatus::kUnknown;
+    const int free_zero = need_unique ? free_zero_column(s, d, node.bounds) : -1;
+    best.offer(z, point);
+    if (free_zero >= 0) {
+      push_held_and_moved(stack, node, free_zero, lp.state.pos[free_zero], solved.keep);
+    }
   }
-  if (!have_best) return ExactStatus::kInfeasible;
-  x.assign(best_x.begin(), best_x.begin() + ip.num_vars);
+  if (!best.found) return ExactStatus::kInfeasible;
+  x.assign(best.x.begin(), best.x.begin() + ip.num_vars);
   return need_unique ? ExactStatus::kUnique : ExactStatus::kOptimal;
 }
 
