@@ -40,7 +40,9 @@ json call(const json& body, Format format = Format::kJson, Response* raw = nullp
   Response r = qp::api::handle_quadrangulate(body.dump(), kConfig, format);
   if (raw) *raw = r;
   json j = json::parse(r.body, nullptr, false);
-  if (format == Format::kJson) EXPECT_FALSE(j.is_discarded()) << r.body;
+  if (format == Format::kJson) {
+    EXPECT_FALSE(j.is_discarded()) << r.body;
+  }
   return j;
 }
 
@@ -152,7 +154,9 @@ TEST(Loop, layout_sent_back_with_the_corners_rebuilds_the_mesh_and_adjusts) {
   EXPECT_TRUE(a.status == 200 ||
               (aj.contains("error") && aj["error"]["code"] == "adjustment_infeasible"))
       << a.body;
-  if (a.status == 200) EXPECT_EQ(aj["sides"], r["sides"]);
+  if (a.status == 200) {
+    EXPECT_EQ(aj["sides"], r["sides"]);
+  }
 }
 
 TEST(Loop, num_sides_and_pins) {

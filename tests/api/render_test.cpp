@@ -131,7 +131,9 @@ TEST(ResultText, numbers_read_back_exactly_in_the_tree_dumps_layout) {
   for (int k = 0; k < 200000; ++k) {
     ASSERT_NO_FATAL_FAILURE(expect_number(unit(rng)));
     const double any = std::bit_cast<double>(rng());
-    if (std::isfinite(any)) ASSERT_NO_FATAL_FAILURE(expect_number(any));
+    if (std::isfinite(any)) {
+      ASSERT_NO_FATAL_FAILURE(expect_number(any));
+    }
   }
 }
 
