@@ -2,7 +2,7 @@
 // counts, fill, weld, JSON out) on generated tilings of about 100, 1,000 and 10,000 patches
 // and on cage files given on the command line (bench/network_cages.py writes Blender's);
 // GLPK on the same integer programs; valences against Catmull-Clark; the regularity weight.
-//   qp_network_bench [CAGE.obj ...]
+//   qp_network_bench [--table=timing|cc|regularity] [CAGE.obj ...]
 // A plain program: it prints tables (bench/README.md keeps the figures).
 #include <algorithm>
 #include <chrono>
@@ -103,6 +103,45 @@ qp::SparseOutcome glpk_counts(const qp::CountProblem& pb, int time_limit_ms) {
   return qp::solve_sparse_program(sp, limits);
 }
 
+// The welded mesh's curve vertices of valence 2 or above 5 (faces around them; on a border
+// curve two more), and network vertices whose edges are not their curves (a patch corner
+// with more than one quad).
+struct WeldStats {
+  int curve_two_or_six = 0;
+  int corners_off = 0;
+};
+WeldStats weld_stats(const qp::NetworkRequest& r, const qp::NetworkSolution& s) {
+  const std::size_t nv = s.mesh.vertices.size();
+  std::vector<int> faces(nv, 0);
+  std::vector<std::vector<int>> neighbours(r.vertices.size());
+  for (const auto& f : s.mesh.faces) {
+    for (int k = 0; k < 4; ++k) {
+      ++faces[f[k]];
+      for (int e : {f[(k + 1) % 4], f[(k + 3) % 4]}) {
+        if (f[k] < static_cast<int>(r.vertices.size())) neighbours[f[k]].push_back(e);
+      }
+    }
+  }
+  std::vector<int> curves_at(r.vertices.size(), 0);
+  WeldStats out;
+  for (const auto& c : s.curves) {
+    ++curves_at[c.ends[0]];
+    ++curves_at[c.ends[1]];
+    const int extra = c.patches[1] >= 0 ? 0 : 2;
+    for (int k = 0; k < c.count - 1; ++k) {
+      const int v = faces[c.first_vertex + k] + extra;
+      if (v <= 2 || v >= 6) ++out.curve_two_or_six;
+    }
+  }
+  for (std::size_t v = 0; v < r.vertices.size(); ++v) {
+    auto& n = neighbours[v];
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
+    if (!n.empty() && static_cast<int>(n.size()) != curves_at[v]) ++out.corners_off;
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -115,7 +154,13 @@ int main(int argc, char** argv) {
   }
   cages.push_back({"cube_40", qp::testing::cube_network(13)});
   cages.back().request.edge_length = 0.3;
+  std::string table;  // --table=timing|cc|regularity: that table alone
   for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--table=", 0) == 0) {
+      table = arg.substr(8);
+      continue;
+    }
     auto cage = qp::read_cage(argv[i]);
     if (!cage) {
       std::fprintf(stderr, "%s: %s\n", argv[i], cage.error().message.c_str());
@@ -131,88 +176,123 @@ int main(int argc, char** argv) {
   }
 
   qp::api::ApiConfig config;  // two threads: the calling one and one helper
-  std::printf("%-20s %7s %7s %9s %10s %10s %9s %9s %11s %8s\n", "cage", "patches", "curves",
-              "counts_ms", "glpk", "all_in_ms", "faces", "MB_out", "irregular", "max_val");
-  for (const Cage& c : cages) {
-    auto graph = qp::build_network(c.request);
-    if (!graph) {
-      std::printf("%-20s %s\n", c.name.c_str(), graph.error().message.c_str());
-      continue;
-    }
-    std::vector<double> times;
-    qp::CountsResult counts;
-    for (int rep = 0; rep < 5; ++rep) {
-      const auto t = Clock::now();
-      auto r = qp::solve_counts(graph->problem);
-      times.push_back(seconds_since(t));
-      counts = *r;
-    }
-    // GLPK on the same program, up to 10 s.
-    char glpk[32] = "-";
-    if (graph->problem.patch_curves.size() <= 1200) {
-      const auto t = Clock::now();
-      auto g = glpk_counts(graph->problem, 10'000);
-      const double s = seconds_since(t);
-      if (g.proven) {
-        std::snprintf(glpk, sizeof glpk, "%.2fs%s", s,
-                      std::abs(g.objective - counts.deviation) < 1e-5 ? "=" : "!=");
-      } else {
-        std::snprintf(glpk, sizeof glpk, ">10s");
+  const auto wanted = [&](const char* name) { return table.empty() || table == name; };
+  if (wanted("timing")) {
+    std::printf("%-20s %7s %7s %9s %10s %10s %9s %9s %11s %8s\n", "cage", "patches", "curves",
+                "counts_ms", "glpk", "all_in_ms", "faces", "MB_out", "irregular", "max_val");
+    for (const Cage& c : cages) {
+      auto graph = qp::build_network(c.request);
+      if (!graph) {
+        std::printf("%-20s %s\n", c.name.c_str(), graph.error().message.c_str());
+        continue;
       }
+      std::vector<double> times;
+      qp::CountsResult counts;
+      for (int rep = 0; rep < 5; ++rep) {
+        const auto t = Clock::now();
+        auto r = qp::solve_counts(graph->problem);
+        times.push_back(seconds_since(t));
+        counts = *r;
+      }
+      // GLPK on the same program, up to 10 s.
+      char glpk[32] = "-";
+      if (graph->problem.patch_curves.size() <= 1200) {
+        const auto t = Clock::now();
+        auto g = glpk_counts(graph->problem, 10'000);
+        const double s = seconds_since(t);
+        if (g.proven) {
+          std::snprintf(glpk, sizeof glpk, "%.2fs%s", s,
+                        std::abs(g.objective - counts.deviation) < 1e-5 ? "=" : "!=");
+        } else {
+          std::snprintf(glpk, sizeof glpk, ">10s");
+        }
+      }
+      const std::string body = body_of(c.request);
+      std::vector<double> all;
+      std::size_t out_bytes = 0;
+      nlohmann::json answer;
+      for (int rep = 0; rep < 3; ++rep) {
+        const auto t = Clock::now();
+        auto r = qp::api::handle_network(body, config);
+        all.push_back(seconds_since(t));
+        out_bytes = r.body.size();
+        if (rep == 0) answer = nlohmann::json::parse(r.body);
+      }
+      if (!answer.contains("mesh")) {
+        std::printf("%-20s %s\n", c.name.c_str(), answer.dump().substr(0, 200).c_str());
+        continue;
+      }
+      std::printf("%-20s %7zu %7zu %9.2f %10s %10.1f %9zu %9.2f %11d %8d\n", c.name.c_str(),
+                  c.request.patches.size(), graph->curves.size(), 1e3 * median(times), glpk,
+                  1e3 * median(all), answer["mesh"]["faces"].size(), out_bytes / 1e6,
+                  answer["quality"]["irregular_vertices"].get<int>(),
+                  answer["quality"]["max_valence"].get<int>());
     }
-    const std::string body = body_of(c.request);
-    std::vector<double> all;
-    std::size_t out_bytes = 0;
-    nlohmann::json answer;
-    for (int rep = 0; rep < 3; ++rep) {
-      const auto t = Clock::now();
-      auto r = qp::api::handle_network(body, config);
-      all.push_back(seconds_since(t));
-      out_bytes = r.body.size();
-      if (rep == 0) answer = nlohmann::json::parse(r.body);
-    }
-    if (!answer.contains("mesh")) {
-      std::printf("%-20s %s\n", c.name.c_str(), answer.dump().substr(0, 200).c_str());
-      continue;
-    }
-    std::printf("%-20s %7zu %7zu %9.2f %10s %10.1f %9zu %9.2f %11d %8d\n", c.name.c_str(),
-                c.request.patches.size(), graph->curves.size(), 1e3 * median(times), glpk,
-                1e3 * median(all), answer["mesh"]["faces"].size(), out_bytes / 1e6,
-                answer["quality"]["irregular_vertices"].get<int>(),
-                answer["quality"]["max_valence"].get<int>());
   }
-
-  std::printf(
-      "\nvalences against Catmull-Clark (one step; its face points of N-gons have "
-      "valence N)\n%-20s %12s %12s %12s %12s\n",
-      "cage", "cc_irregular", "cc_max_val", "ours_irreg", "ours_max_val");
-  for (const Cage& c : cages) {
-    int cc_irregular = 0, cc_max = 4;
-    for (const auto& p : c.request.patches) {
-      const int n = static_cast<int>(p.size());
-      if (n != 4) ++cc_irregular;
-      cc_max = std::max(cc_max, n);
-    }
-    auto r = qp::api::handle_network(body_of(c.request), config);
-    const auto a = nlohmann::json::parse(r.body);
-    if (!a.contains("quality")) continue;
-    std::printf("%-20s %12d %12d %12d %12d\n", c.name.c_str(), cc_irregular, cc_max,
-                a["quality"]["irregular_vertices"].get<int>(),
-                a["quality"]["max_valence"].get<int>());
-  }
-
-  std::printf("\nregularity weight: irregular vertices, deviation, proven, counts time\n");
-  for (const Cage& c : cages) {
-    if (c.request.patches.size() > 2000) continue;
-    for (double w : {0.0, 0.1, 0.25, 0.5, 1.0}) {
-      const auto t = Clock::now();
-      auto r = qp::api::handle_network(body_of(c.request, w), config);
-      const double s = seconds_since(t);
+  if (wanted("cc")) {
+    std::printf(
+        "\nvalences against Catmull-Clark (one step; its face points of N-gons have "
+        "valence N)\n%-20s %12s %12s %12s %12s\n",
+        "cage", "cc_irregular", "cc_max_val", "ours_irreg", "ours_max_val");
+    for (const Cage& c : cages) {
+      int cc_irregular = 0, cc_max = 4;
+      for (const auto& p : c.request.patches) {
+        const int n = static_cast<int>(p.size());
+        if (n != 4) ++cc_irregular;
+        cc_max = std::max(cc_max, n);
+      }
+      auto r = qp::api::handle_network(body_of(c.request), config);
       const auto a = nlohmann::json::parse(r.body);
       if (!a.contains("quality")) continue;
-      std::printf("%-20s w=%-5.2f irregular %6d deviation %9.2f optimal %-5s %7.2f s\n",
-                  c.name.c_str(), w, a["quality"]["irregular_vertices"].get<int>(),
-                  a["deviation"].get<double>(), a["optimal"].get<bool>() ? "yes" : "no", s);
+      std::printf("%-20s %12d %12d %12d %12d\n", c.name.c_str(), cc_irregular, cc_max,
+                  a["quality"]["irregular_vertices"].get<int>(),
+                  a["quality"]["max_valence"].get<int>());
+    }
+  }
+  if (wanted("regularity")) {
+    std::printf(
+        "\nregularity weight (one thread): welded irregular vertices (curves and patch interiors), "
+        "curve vertices of valence 2 or 6+, network vertices off their cage valence, the fills' "
+        "irregularity, deviation, largest |count - target|, curves more than 1.5 edges off, mean "
+        "scaled Jacobian, poor quads, "
+        "gap to the lower bound, counts and all-in time\n");
+    std::printf("%-20s %6s %7s %7s %6s %6s %8s %9s %6s %6s %6s %6s %7s %6s %9s %9s\n", "cage", "w",
+                "irreg", "curve26", "corner", "fills", "start", "deviation", "maxdev", "off1.5",
+                "meanSJ", "poor", "gap", "moves", "counts_ms", "all_in_ms");
+    for (const Cage& c : cages) {
+      for (double w : {0.0, 0.1, 0.25, 0.5, 1.0, 2.0}) {
+        qp::NetworkRequest r = c.request;
+        r.regularity = w;
+        auto graph = qp::build_network(r);
+        if (!graph) continue;
+        std::vector<double> count_times;
+        qp::CountsResult counts;
+        for (int rep = 0; rep < 3; ++rep) {
+          qp::CountOptions options;
+          options.irregularity = qp::fill_irregularity();
+          const auto t = Clock::now();
+          counts = *qp::solve_counts(graph->problem, options);
+          count_times.push_back(seconds_since(t));
+        }
+        const auto t = Clock::now();
+        auto s = qp::solve_network(r);
+        const double all_in = seconds_since(t);
+        if (!s) continue;
+        const WeldStats ws = weld_stats(r, *s);
+        double max_dev = 0;
+        int far_off = 0;  // curves more than 1.5 edges off their target
+        for (std::size_t k = 0; k < counts.counts.size(); ++k) {
+          const double d = std::abs(counts.counts[k] - graph->problem.targets[k]);
+          max_dev = std::max(max_dev, d);
+          if (d > 1.5) ++far_off;
+        }
+        std::printf(
+            "%-20s %6.2f %7d %7d %6d %6.0f %8.0f %9.2f %6.2f %6d %6.3f %6d %7.3f %6d %9.2f %9.1f\n",
+            c.name.c_str(), w, s->quality->irregular_vertices, ws.curve_two_or_six, ws.corners_off,
+            counts.irregularity, counts.irregularity_start, counts.deviation, max_dev, far_off,
+            s->quality->mean_scaled_jacobian, s->quality->poor_quads, counts.gap, counts.moves,
+            1e3 * median(count_times), 1e3 * all_in);
+      }
     }
   }
   return 0;

@@ -17,6 +17,7 @@ add_executable(qp_core_tests
   odd_loops_test.cpp
   continue_surface_test.cpp
   network_test.cpp
+  network_regularity_test.cpp
   classic_matching.cpp)
 target_link_libraries(qp_core_tests PRIVATE qp::core nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads qp_flags)
 # network_test.cpp checks the counts against the classic T-join reduction, also in LEMON.

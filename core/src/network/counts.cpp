@@ -9,57 +9,18 @@
 #include <numeric>
 #include <string>
 
+#include "network/curve_cost.h"
 #include "network/regularity.h"
 #include "network/tjoin.h"
 
 namespace qp {
 namespace {
 
-// One edge of deviation in cost units; targets are rounded to this.
-constexpr long long kUnit = 1LL << 20;
-constexpr long long kInf = std::numeric_limits<long long>::max() / 8;
+using detail::CurveCost;
+using detail::kInf;
+using detail::kUnit;
 
 std::string patch_field(int p) { return "patches[" + std::to_string(p) + "]"; }
-
-// A curve's convex cost over its count x: kUnit |x - t| (t rounded to 1 / kUnit), plus
-// anchor_weight |x - anchor| with an earlier count, infinite below 1 or off a fixed count.
-struct CurveCost {
-  long long target = 0;  // kUnit * t, rounded
-  long long anchor = 0;  // 0: none
-  long long anchor_weight = 0;
-  long long fixed = 0;  // 0: free
-
-  long long value(long long x) const {
-    if (x < 1 || (fixed != 0 && x != fixed)) return kInf;
-    long long v = std::llabs(kUnit * x - target);
-    if (anchor != 0) v += anchor_weight * std::llabs(x - anchor);
-    return v;
-  }
-  // The smallest minimiser over x >= 1 (a kink of the cost, or 1).
-  long long best() const {
-    if (fixed != 0) return fixed;
-    const long long down = std::max(1LL, target / kUnit);
-    long long candidates[] = {down, down + 1, anchor != 0 ? anchor : down, 1};
-    long long arg = candidates[0];
-    for (long long x : candidates) {
-      const long long vx = value(x), va = value(arg);
-      if (vx < va || (vx == va && x < arg)) arg = x;
-    }
-    return arg;
-  }
-  // The best count >= lo of parity q (0 even, 1 odd), or 0 when there is none. The cost is
-  // convex, so its minimiser over x >= lo is max(best(), lo) and the best of a parity is that
-  // point or one of its two neighbours.
-  long long best_with_parity(int q, long long lo) const {
-    if (fixed != 0) return fixed >= lo && fixed % 2 == q ? fixed : 0;
-    const long long m = std::max(best(), lo);
-    if (m % 2 == q) return m;
-    const long long below = m - 1 >= lo ? m - 1 : 0;
-    const long long above = m + 1;
-    if (below == 0) return above;
-    return value(below) <= value(above) ? below : above;
-  }
-};
 
 // A chain of two-sided patches: their curves in order (each consecutive pair is one patch),
 // closed into a ring when `cycle`. Every curve of a chain has the same parity, and no
@@ -344,13 +305,22 @@ Result<CountsResult> solve_counts(const CountProblem& problem, const CountOption
   }
 
   if (problem.regularity > 0) {
-    if (auto improved = detail::improve_regularity(problem, out.counts, options)) {
-      out.counts = std::move(improved->counts);
-      out.optimal = improved->optimal;
-      out.gap = improved->gap;
-    } else {
-      out.optimal = false;
-    }
+    CountOptions search_options = options;
+    if (!search_options.irregularity) search_options.irregularity = fill_irregularity();
+    const detail::RegularityOutcome r =
+        detail::improve_regularity(problem, costs, curve_patches, out.counts, search_options);
+    out.counts = r.counts;
+    const double unit = static_cast<double>(kUnit);
+    out.objective = static_cast<double>(r.objective) / unit;
+    out.lower_bound = static_cast<double>(r.lower_bound) / unit;
+    out.irregularity = static_cast<double>(r.irregularity);
+    out.irregularity_start = static_cast<double>(r.irregularity_start);
+    out.optimal = r.objective <= r.lower_bound;
+    out.gap = r.objective > 0 && !out.optimal ? static_cast<double>(r.objective - r.lower_bound) /
+                                                    static_cast<double>(r.objective)
+                                              : 0.0;
+    out.moves = r.moves;
+    out.stopped = r.stopped;
   }
   for (int c = 0; c < num_curves; ++c) {
     out.deviation += std::abs(out.counts[c] - problem.targets[c]);
@@ -359,7 +329,6 @@ Result<CountsResult> solve_counts(const CountProblem& problem, const CountOption
       out.distance += std::llabs(static_cast<long long>(out.counts[c]) - problem.previous[c]);
     }
   }
-  if (problem.regularity > 0) out.irregularity = detail::irregularity(problem, out.counts);
   return out;
 }
 

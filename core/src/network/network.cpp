@@ -446,6 +446,7 @@ Result<NetworkSolution> solve_network(const NetworkRequest& request) {
   NetworkGraph& g = *built;
   CountOptions count_options = request.count_options;
   count_options.deadline = count_options.deadline.earliest(request.context.deadline);
+  if (!count_options.irregularity) count_options.irregularity = fill_irregularity(request.prefer);
   auto counts = solve_counts(g.problem, count_options);
   if (!counts) return counts.error();
   NetworkSolution out;

@@ -18,14 +18,17 @@
 // Costs are integers: one edge of deviation is 2^20 units (targets rounded to that), so the
 // optimum is exact for targets rounded to about 1e-6 edges.
 //
-// With regularity > 0 a term per patch is added that counts the side inequalities its
-// singularity-free (four sides) or fewest-singularity layout (three, five, six sides) would
-// need and are missed; that program runs in GLPK from the regularity-0 optimum under a time
-// and gap limit (CountsResult says whether it was proven optimal).
+// With regularity > 0 the objective adds the weight times the irregularity of the patches'
+// fills (the sum of |4 - valence| over the irregular vertices the fill of each patch of 3 to 6
+// sides gets for its side counts), minimised by a local search from the regularity-0 optimum
+// that keeps every constraint; CountsResult gives a proven lower bound beside it
+// (network/regularity.h).
 
+#include <functional>
 #include <vector>
 
 #include "qp/core/deadline.h"
+#include "qp/core/options.h"
 #include "qp/core/result.h"
 
 namespace qp {
@@ -47,14 +50,23 @@ struct CountProblem {
   double regularity = 0;
 };
 
-/// How the regularity program may stop short of its optimum.
+/// The irregularity of the fill of a patch with these side counts (3 to 6 sides, valid): the
+/// sum of |4 - valence| over its irregular vertices (paper valence, corners included), or -1
+/// when it has no fill. It must not depend on the rotation or reflection of the sides.
+using PatchIrregularity = std::function<int(const std::vector<int>& sides)>;
+
+/// The fill that solve() gives the sides with this preference, topology only.
+PatchIrregularity fill_irregularity(Prefer prefer = Prefer::kPaper);
+
+/// How the regularity search runs.
 struct CountOptions {
-  int time_limit_ms = 2000;   ///< GLPK's time for the regularity program
-  double relative_gap = 0.0;  ///< stop once within this gap of GLPK's bound
-  Deadline deadline;          ///< checked before the regularity program
-  /// Patches in the regularity program at most (larger networks keep the regularity-0 counts,
-  /// optimal false).
-  int regularity_max_patches = 4000;
+  /// A bound on the search's time (0: none); it normally ends well before, when no move
+  /// improves (the answer is then the same on any machine). Reaching it keeps the best
+  /// counts so far.
+  int time_limit_ms = 1000;
+  Deadline deadline;  ///< checked during the search
+  /// The patches' fill irregularity (null: fill_irregularity()).
+  PatchIrregularity irregularity;
 };
 
 /// The chosen counts.
@@ -64,12 +76,22 @@ struct CountsResult {
   /// With previous counts: curves whose count differs from theirs, and sum |count - previous|.
   int changed = 0;
   long long distance = 0;
-  /// Irregularity measure of the regularity term (sum over patches, 0 when regularity is 0).
+  /// With regularity > 0: the irregularity of the counts' fills (sum over patches of 3..6
+  /// sides), and that of the regularity-0 optimum the search started from.
   double irregularity = 0;
-  /// True when the counts are proven optimal for the program (always with regularity 0).
+  double irregularity_start = 0;
+  /// With regularity > 0: the objective (deviation + weight * irregularity, after the
+  /// distance to previous counts when given) and a proven lower bound of it: the
+  /// regularity-0 optimum's cost plus the weight times sum |N - 4| over those patches.
+  double objective = 0;
+  double lower_bound = 0;
+  /// True when the counts are proven optimal for the program (always with regularity 0; with
+  /// regularity > 0 when the objective meets the lower bound).
   bool optimal = true;
-  /// The regularity program's relative gap when it stopped early (0 when proven or not run).
+  /// (objective - lower_bound) / objective with regularity > 0 (0: proven optimal).
   double gap = 0;
+  int moves = 0;         ///< the search's moves kept
+  bool stopped = false;  ///< the search stopped at its time limit or the deadline
 };
 
 /// Solves the program. Errors (field "patches[i]" naming a patch the fixed counts leave without
