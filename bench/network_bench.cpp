@@ -256,9 +256,9 @@ int main(int argc, char** argv) {
         "irregularity, deviation, largest |count - target|, curves more than 1.5 edges off, mean "
         "scaled Jacobian, poor quads, "
         "gap to the lower bound, counts and all-in time\n");
-    std::printf("%-20s %6s %7s %7s %6s %6s %8s %9s %6s %6s %6s %6s %7s %6s %9s %9s\n", "cage", "w",
-                "irreg", "curve26", "corner", "fills", "start", "deviation", "maxdev", "off1.5",
-                "meanSJ", "poor", "gap", "moves", "counts_ms", "all_in_ms");
+    std::printf("%-20s %6s %7s %7s %6s %6s %8s %9s %6s %6s %6s %6s %7s %6s %9s %9s %4s\n", "cage",
+                "w", "irreg", "curve26", "corner", "fills", "start", "deviation", "maxdev",
+                "off1.5", "meanSJ", "poor", "gap", "moves", "counts_ms", "all_in_ms", "stop");
     for (const Cage& c : cages) {
       for (double w : {0.0, 0.1, 0.25, 0.5, 1.0, 2.0}) {
         qp::NetworkRequest r = c.request;
@@ -287,11 +287,12 @@ int main(int argc, char** argv) {
           if (d > 1.5) ++far_off;
         }
         std::printf(
-            "%-20s %6.2f %7d %7d %6d %6.0f %8.0f %9.2f %6.2f %6d %6.3f %6d %7.3f %6d %9.2f %9.1f\n",
+            "%-20s %6.2f %7d %7d %6d %6.0f %8.0f %9.2f %6.2f %6d %6.3f %6d %7.3f %6d %9.2f %9.1f "
+            "%4d\n",
             c.name.c_str(), w, s->quality->irregular_vertices, ws.curve_two_or_six, ws.corners_off,
             counts.irregularity, counts.irregularity_start, counts.deviation, max_dev, far_off,
             s->quality->mean_scaled_jacobian, s->quality->poor_quads, counts.gap, counts.moves,
-            1e3 * median(count_times), 1e3 * all_in);
+            1e3 * median(count_times), 1e3 * all_in, counts.stopped ? 1 : 0);
       }
     }
   }

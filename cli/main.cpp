@@ -52,7 +52,7 @@ options:
   --ilp M         integer programs: exact (default; an exact solver first, GLPK for every
                   program it cannot certify) or glpk (GLPK for every one): the same answers
   --edge-length L target edge length of a cage's mesh (network with a cage file)
-  --regularity W  weight of the regularity term of a cage's counts (default 0)
+  --regularity W  weight of the regularity term of a cage's counts (default 0.5; 0: exact L1)
 a JSON request may hold "layout" (from a result or an alternative) to rebuild that mesh
 )";
 

@@ -350,10 +350,16 @@ std::string network_json(const NetworkSolution& s, const NetworkRequest& request
     put_double(out, request.regularity);
     out += ",\"irregularity\":";
     put_double(out, s.counts.irregularity);
+    out += ",\"start_irregularity\":";
+    put_double(out, s.counts.irregularity_start);
+    out += ",\"lower_bound\":";
+    put_double(out, s.counts.lower_bound);
     out += ",\"gap\":";
     put_double(out, s.counts.gap);
     out += ",\"time_limit_ms\":";
     put_int(out, request.count_options.time_limit_ms);
+    out += ",\"stopped\":";
+    out += s.counts.stopped ? "true" : "false";
     out += '}';
   }
   if (!request.fill) {

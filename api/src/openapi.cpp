@@ -9,6 +9,7 @@
 #include "qp/api/errors.h"
 #include "qp/api/formats.h"
 #include "qp/api/router.h"
+#include "qp/core/network/network.h"
 
 namespace qp::api {
 namespace {
@@ -450,7 +451,7 @@ void add_network_request_schemas(ojson& s, const Fields& f, const ApiConfig& con
         {{"type", "number"},
          {"minimum", 0},
          {"maximum", 1000},
-         {"default", 0},
+         {"default", kDefaultRegularity},
          {"description",
           "weight of the regularity term (docs/network.md) against one edge of "
           "deviation; 0: the exact minimum of the deviation alone"}}},
@@ -490,9 +491,13 @@ void add_network_response_schemas(ojson& s, const Fields& f) {
           "previous"}}},
        {"regularity", object({{"weight", kNumber},
                               {"irregularity", kNumber},
+                              {"start_irregularity", kNumber},
+                              {"lower_bound", kNumber},
                               {"gap", kNumber},
-                              {"time_limit_ms", kInteger}},
-                             {"weight", "irregularity", "gap", "time_limit_ms"})},
+                              {"time_limit_ms", kInteger},
+                              {"stopped", kBoolean}},
+                             {"weight", "irregularity", "start_irregularity", "lower_bound", "gap",
+                              "time_limit_ms", "stopped"})},
        {"mesh",
         object({{"vertices", array_of(f.point3)},
                 {"faces",

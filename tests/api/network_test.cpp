@@ -1,5 +1,7 @@
 // POST /v1/network through the handler: the wire format, OBJ, the typed errors naming patches
 // and curves, previous counts, and the answer's counts sent back as fixed and previous.
+#include "qp/core/network/network.h"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -46,7 +48,21 @@ TEST(NetworkRoute, answers_counts_one_welded_mesh_and_every_patch) {
   const json body = grid_body();
   const json a = answer(body.dump());
   ASSERT_TRUE(a.contains("counts"));
-  EXPECT_TRUE(a["optimal"].get<bool>());
+  // The default weight: the regularity block states it, with its bound; optimal only when
+  // the counts meet that bound.
+  ASSERT_TRUE(a.contains("regularity"));
+  EXPECT_EQ(a["regularity"]["weight"].get<double>(), qp::kDefaultRegularity);
+  EXPECT_LE(a["regularity"]["lower_bound"].get<double>(),
+            a["deviation"].get<double>() +
+                qp::kDefaultRegularity * a["regularity"]["irregularity"].get<double>() + 1e-6);
+  EXPECT_EQ(a["optimal"].get<bool>(), a["regularity"]["gap"].get<double>() == 0);
+  // Weight 0: the exact L1 optimum, proven, and no regularity block.
+  json plain = body;
+  plain["regularity"] = 0;
+  const json a0 = answer(plain.dump());
+  EXPECT_TRUE(a0["optimal"].get<bool>());
+  EXPECT_FALSE(a0.contains("regularity"));
+  EXPECT_LE(a0["deviation"].get<double>(), a["deviation"].get<double>() + 1e-9);
   // One count per curve: 12 vertices, 7 patches, genus-0 disc: E = V + F - 1.
   EXPECT_EQ(a["counts"].size(), 12u + 7u - 1u);
   double deviation = 0;

@@ -118,8 +118,16 @@ TEST(NetworkRegularity, keeps_the_constraints_and_never_raises_the_objective) {
     EXPECT_EQ(got->irregularity, irregularity) << what;
     EXPECT_EQ(got->irregularity_start, start_irregularity) << what;
     EXPECT_NEAR(got->deviation, deviation_of(pb, got->counts), 1e-9) << what;
-    EXPECT_NEAR(got->objective, got->deviation + w * irregularity, 1e-5) << what;
-    EXPECT_LE(got->objective, start->deviation + w * start_irregularity + 1e-5) << what;
+    if (pb.previous.empty() ||
+        std::all_of(pb.previous.begin(), pb.previous.end(), [](int v) { return v == 0; })) {
+      EXPECT_NEAR(got->objective, got->deviation + w * irregularity, 1e-5) << what;
+      EXPECT_LE(got->objective, start->deviation + w * start_irregularity + 1e-5) << what;
+    } else {
+      // With previous counts the distance to them stays the exact minimum.
+      EXPECT_EQ(got->distance, start->distance) << what;
+      EXPECT_LE(got->deviation + w * irregularity, start->deviation + w * start_irregularity + 1e-5)
+          << what;
+    }
     EXPECT_LE(got->lower_bound, got->objective + 1e-5) << what;
     EXPECT_EQ(got->optimal, got->gap == 0) << what;
     if (got->irregularity < start_irregularity) ++improved;
@@ -132,6 +140,17 @@ TEST(NetworkRegularity, keeps_the_constraints_and_never_raises_the_objective) {
     const CountProblem pb =
         random_counts(2 + static_cast<int>(seed % 6), static_cast<int>(seed % 3), seed, 0.1);
     check(pb, seed % 2 ? 0.5 : 2.0, "random program " + std::to_string(seed));
+  }
+  for (unsigned seed = 200; seed < 240; ++seed) {
+    // An earlier answer (the regularity-0 counts moved here and there) and a fix.
+    CountProblem pb = random_counts(3 + static_cast<int>(seed % 5), 0, seed, 0.0);
+    auto plain = solve_counts(pb);
+    ASSERT_TRUE(plain.ok());
+    pb.previous = plain->counts;
+    for (std::size_t c = 0; c < pb.previous.size(); c += 3) pb.previous[c] += 1 + (c % 2);
+    pb.fixed.assign(pb.targets.size(), 0);
+    pb.fixed[seed % pb.targets.size()] = plain->counts[seed % pb.targets.size()] + 2;
+    check(pb, 1000.0, "previous " + std::to_string(seed));
   }
   for (unsigned seed = 0; seed < 3; ++seed) {
     NetworkRequest r = grid_network(8, 6, 0.2, seed, 0.15, 0.1);

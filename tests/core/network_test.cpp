@@ -243,6 +243,7 @@ TEST(NetworkCounts, equal_the_classic_reduction_on_networks_up_to_a_thousand_pat
        std::vector<std::array<int, 3>>{{10, 10, 1}, {20, 25, 2}, {30, 33, 3}}) {
     NetworkRequest r = grid_network(nx, ny, 0.3, seed, 0.2, 0.1);
     r.edge_length = 0.37;
+    r.regularity = 0;  // the L1 program alone
     auto g = build_network(r);
     ASSERT_TRUE(g.ok());
     auto got = solve_counts(g->problem);
@@ -254,6 +255,7 @@ TEST(NetworkCounts, equal_the_classic_reduction_on_networks_up_to_a_thousand_pat
   // Closed: the cube's surface has no border node.
   NetworkRequest cube = cube_network(6);
   cube.edge_length = 0.4;
+  cube.regularity = 0;
   auto g = build_network(cube);
   ASSERT_TRUE(g.ok());
   auto got = solve_counts(g->problem);

@@ -182,7 +182,8 @@ network='{"vertices":[[0,0,0],[1,0,0],[2,0,0],[2,1,0],[1,1,0],[0,1,0],[1,2,0]],
 req POST /v1/network "$network"
 check "network 200" test "$status" = 200
 check "network counts per curve" test "$(jq '.counts | length' "$tmp/body")" = 10
-check "network optimal" test "$(jq .optimal "$tmp/body")" = true
+check "network default regularity" test "$(jq .regularity.weight "$tmp/body")" = 0.5
+check "network optimal iff no gap" test "$(jq '.optimal == (.regularity.gap == 0)' "$tmp/body")" = true
 check "network quads only" test "$(jq -c '[.mesh.faces[] | length] | unique' "$tmp/body")" = '[4]'
 check "network patch totals even" test "$(jq '[.patches[] | (.sides | add) % 2] | unique' -c "$tmp/body")" = '[0]'
 check "network vertices kept" test "$(jq -c '.mesh.vertices[6]' "$tmp/body")" = '[1,2,0]'
@@ -199,9 +200,10 @@ fix=$(echo "$network" | jq -c --argjson p "$prev" '. + {previous: $p, fixed: [{e
 req POST /v1/network "$fix"
 check "network fix + previous moves only the fixed curve" test "$(jq .changed "$tmp/body")" = 1
 check "network counts only" test "$(jq 'has("mesh")' "$tmp/body")" = false
-req POST /v1/network "$(echo "$network" | jq -c '. + {regularity: 0.5}')"
-check "network regularity 200" test "$status" = 200
-check "network regularity block" test "$(jq -r '.regularity.weight' "$tmp/body")" = 0.5
+req POST /v1/network "$(echo "$network" | jq -c '. + {regularity: 0}')"
+check "network regularity 0 200" test "$status" = 200
+check "network regularity 0 optimal" test "$(jq .optimal "$tmp/body")" = true
+check "network regularity 0 no block" test "$(jq 'has("regularity")' "$tmp/body")" = false
 expect_error "network bad index" POST /v1/network '{"vertices":[[0,0],[1,0],[1,1]],"patches":[[0,1,5]],"edge_length":0.5}' 400 invalid_field
 check "network bad index names it" test "$(jq -r .error.field "$tmp/body")" = 'patches[0][2]'
 expect_error "network third patch" POST /v1/network '{"vertices":[[0,0],[1,0],[1,1],[0,1],[2,2]],"patches":[[0,1,2],[1,0,3],[0,1,4]],"edge_length":0.5}' 400 invalid_field

@@ -360,22 +360,28 @@ async function run() {
     await check('a regularity weight is sent and the answer\'s regularity block shown', async () => {
       assert(shown, 'no answer shown');
       const bodies = await bodiesSent(page, '/v1/network', async () => {
-        await page.fill('#regularity', '0.5');
+        await page.fill('#regularity', '2');
         await page.dispatchEvent('#regularity', 'change');
-        await page.waitForSelector('#regularity-row:not([hidden])', {timeout: WAIT_MS});
+        await page.waitForFunction(() => document.getElementById('regularity-info').textContent.startsWith('weight 2,'), null, {timeout: WAIT_MS});
         await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
       });
       const body = bodies[bodies.length - 1];
-      assertEqual(body.regularity, 0.5, 'regularity sent');
+      assertEqual(body.regularity, 2, 'regularity sent');
       assertEqual(body.fixed, shown.body.fixed, 'fixed curves kept');
       const expected = await api('/v1/network', body);
-      assert(expected.body.regularity && expected.body.regularity.weight === 0.5, `answer's regularity block: ${JSON.stringify(expected.body.regularity)}`);
+      assert(expected.body.regularity && expected.body.regularity.weight === 2, `answer's regularity block: ${JSON.stringify(expected.body.regularity)}`);
       await checkShown(page, expected.body);
-      assert((await page.textContent('#regularity-info')).startsWith('weight 0.5'), 'regularity shown');
-      // Back to the default for the checks below.
-      await page.fill('#regularity', '');
+      assert((await page.textContent('#regularity-info')).startsWith('weight 2,'), 'regularity shown');
+      // 0: lengths only, no regularity block.
+      await page.fill('#regularity', '0');
       await page.dispatchEvent('#regularity', 'change');
       await page.waitForSelector('#regularity-row', {state: 'hidden', timeout: WAIT_MS});
+      await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
+      // Back to the default (the server's weight, shown) for the checks below.
+      await page.fill('#regularity', '');
+      await page.dispatchEvent('#regularity', 'change');
+      await page.waitForFunction(() => !document.getElementById('regularity-row').hidden &&
+        document.getElementById('regularity-info').textContent.startsWith('weight 0.5,'), null, {timeout: WAIT_MS});
       await page.waitForFunction(() => document.getElementById('status').textContent === '', null, {timeout: WAIT_MS});
       shown = {body: {...body, regularity: undefined}, answer: await currentAnswer(page)};
       return `optimal ${expected.body.optimal}, gap ${expected.body.regularity.gap}, irregularity ${expected.body.regularity.irregularity}`;

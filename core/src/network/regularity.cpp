@@ -390,14 +390,22 @@ class Search {
   }
 
   // The exact objective change of the pending move (kInf when it leaves a patch invalid).
+  // With previous counts the start is the closest valid counts, and a move that makes the
+  // total distance to them grow is refused: the distance stays the exact minimum whatever the
+  // weight, regularity only chooses among the closest counts.
   long long evaluate() {
     long long delta = 0;
+    long long distance = 0;
     std::vector<int> patches;
     for (int c : changed_) {
       if (pending_[c] == 0) continue;
       const long long d = costs_[c].value(x_[c] + pending_[c]);
       if (d >= kInf) return kInf;
       delta += d - costs_[c].value(x_[c]);
+      if (costs_[c].anchor != 0) {
+        distance += std::llabs(x_[c] + pending_[c] - costs_[c].anchor) -
+                    std::llabs(x_[c] - costs_[c].anchor);
+      }
       for (int q : curve_patches_[c]) {
         if (q >= 0 && std::find(patches.begin(), patches.end(), q) == patches.end()) {
           patches.push_back(q);
@@ -409,7 +417,7 @@ class Search {
       if (v < 0) return kInf;
       delta += weight_ * (v - defect_[q]);
     }
-    return delta;
+    return distance > 0 ? kInf : delta;
   }
 
   void apply(std::vector<int>& touched) {

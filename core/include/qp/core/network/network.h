@@ -53,6 +53,11 @@ struct NetworkLimits {
 using ParallelFor =
     std::function<void(std::size_t n, const std::function<void(std::size_t)>& body)>;
 
+/// The regularity weight a request gets when it names none: chosen on the benchmark cages
+/// (docs/network.md, Regularity): about half the irregular vertices of tilings and a third
+/// fewer on a UV sphere for a few tenths of an edge of deviation per curve.
+constexpr double kDefaultRegularity = 0.5;
+
 /// What one network request asks for.
 struct NetworkRequest {
   std::vector<Vec3> vertices;
@@ -67,7 +72,8 @@ struct NetworkRequest {
   double edge_length = 0;  ///< a curve's target count is its length / edge_length
   std::vector<CurveCount> fixed;
   std::vector<CurveCount> previous;
-  double regularity = 0;
+  /// Weight of the regularity term against one edge of deviation (0: the exact L1 optimum).
+  double regularity = kDefaultRegularity;
   CountOptions count_options;
   /// Limits (per patch), geometry and deadline for every patch; boundary is set per patch.
   Context context;
