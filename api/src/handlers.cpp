@@ -87,6 +87,7 @@ PatchRequest patch_request(const ResultParams& p, const ApiConfig& config,
                            const RequestContext& context) {
   PatchRequest req;
   req.sides = p.sides;
+  req.loop = p.loop;
   req.odd = p.odd;
   req.named_layout = p.layout;
   req.context = core_context(config, context, p.deadline_ms);
@@ -103,6 +104,13 @@ Response respond(const PatchSolution& s, Format format) {
   const Quadrangulation& q = s.patch;
   ojson extra = ojson::object();
   const int n = static_cast<int>(q.sides.size());
+  if (s.side_singularities) {
+    extra["side_singularities"] = {{"count", s.side_singularities->count}};
+    if (s.side_singularities->forced) {
+      extra["side_singularities"]["forced"] = *s.side_singularities->forced;
+    }
+  }
+  if (s.corners) extra["loop"] = corner_choice_json(*s.corners, q.mesh);
   if (s.alternatives) extra["alternatives"] = alternatives_json(n, *s.alternatives);
   if (s.layout_controls) extra["controls"] = layout_controls_json(*s.layout_controls);
   if (s.pattern_controls) extra["controls"] = controls_json(n, q.choice, *s.pattern_controls);

@@ -162,30 +162,93 @@ class FieldReader {
     });
   }
 
-  /// Optional `boundary`: {"corners": [...]} or {"points": [...]}, either with an optional
-  /// "ring" (one point per boundary vertex; the count is checked by the core).
-  FieldReader& boundary(BoundarySpec& out) {
+  /// Optional `boundary`: {"corners": [...]}, {"points": [...]} or (where `loop` is given)
+  /// {"loop": [...]}, each with an optional "ring" (one point per boundary vertex; the count is
+  /// checked by the core). Read once: a second call does nothing.
+  FieldReader& boundary(BoundarySpec& out, std::optional<Loop>* loop = nullptr) {
     return step([&]() -> std::optional<Error> {
+      if (read_boundary_) return std::nullopt;
+      read_boundary_ = true;
       const json* v = find("boundary");
       if (!v) return std::nullopt;
-      if (!v->is_object())
-        return field_error("boundary", "must be {\"corners\": [...]} or {\"points\": [...]}");
-      if (auto err = only_fields(*v, {"corners", "points", "ring"}, "boundary")) return err;
-      const bool has_corners = v->contains("corners"), has_points = v->contains("points");
-      if (has_corners == has_points)
-        return field_error("boundary", "needs exactly one of corners or points");
-      const char* name = has_corners ? "corners" : "points";
-      out.kind = has_corners ? BoundarySpec::Kind::kCorners : BoundarySpec::Kind::kPoints;
-      const json& list = v->at(name);
+      if (!v->is_object()) {
+        return field_error(
+            "boundary", "must be {\"corners\": [...]}, {\"points\": [...]} or {\"loop\": [...]}");
+      }
+      if (auto err = only_fields(*v, {"corners", "points", "loop", "ring"}, "boundary")) return err;
+      const int given =
+          static_cast<int>(v->contains("corners")) + v->contains("points") + v->contains("loop");
+      if (given != 1)
+        return field_error("boundary", "needs exactly one of corners, points or loop");
+      const char* name = v->contains("corners")  ? "corners"
+                         : v->contains("points") ? "points"
+                                                 : "loop";
       const std::string field = std::string("boundary.") + name;
+      const json& list = v->at(name);
       if (!list.is_array()) return field_error(field, "must be an array of points");
-      if (auto err = read_points(list, field, out.points)) return err;
+      if (std::string(name) == "loop") {
+        if (!loop) return field_error(field, "is not taken by this route");
+        loop->emplace();
+        if (auto err = read_points(list, field, (*loop)->points)) return err;
+      } else {
+        out.kind =
+            v->contains("corners") ? BoundarySpec::Kind::kCorners : BoundarySpec::Kind::kPoints;
+        if (auto err = read_points(list, field, out.points)) return err;
+      }
       if (const auto ring = v->find("ring"); ring != v->end() && !ring->is_null()) {
         if (!ring->is_array()) return field_error("boundary.ring", "must be an array of points");
         if (auto err = read_points(*ring, "boundary.ring", out.ring)) return err;
       }
       return std::nullopt;
     });
+  }
+
+  /// A field that must not be given here (`why` completes the message).
+  FieldReader& absent(const char* name, const char* why) {
+    return step([&]() -> std::optional<Error> {
+      if (!find(name)) return std::nullopt;
+      return field_error(name, why);
+    });
+  }
+
+  /// With `boundary.loop`: the optional `corners` (loop indices) and `num_sides` (an integer
+  /// or an array of them), as written (the core checks them: validate_loop).
+  FieldReader& loop_fields(Loop& loop) {
+    return step([&]() -> std::optional<Error> {
+      if (const json* v = find("corners")) {
+        if (!v->is_array()) return field_error("corners", "must be an array of loop indices");
+        for (size_t k = 0; k < v->size(); ++k) {
+          auto c = read_integer((*v)[k], "corners[" + std::to_string(k) + "]");
+          if (!c) return c.error();
+          loop.corners.push_back(
+              *c < 0 || *c > std::numeric_limits<int>::max() ? -1 : static_cast<int>(*c));
+        }
+      }
+      if (const json* v = find("num_sides")) {
+        const bool list = v->is_array();
+        if (list && v->empty()) return field_error("num_sides", "must not be empty");
+        for (size_t k = 0; k < (list ? v->size() : 1); ++k) {
+          auto n = read_integer(list ? (*v)[k] : *v, "num_sides");
+          if (!n) return field_error("num_sides", "must be an integer or an array of integers");
+          loop.num_sides.push_back(static_cast<int>(std::clamp<long long>(*n, -1, 1 << 20)));
+        }
+      }
+      return std::nullopt;
+    });
+  }
+
+  /// `sides`, or with `boundary.loop` the loop and its fields (then `sides` must be absent).
+  FieldReader& sides_or_loop(ResultParams& p) {
+    const json* b = find("boundary");
+    const bool loop = b && b->is_object() && b->contains("loop") && !(*b)["loop"].is_null();
+    if (!loop) {
+      return sides(p.sides)
+          .absent("corners", "needs boundary.loop (corners of a loop, as loop indices)")
+          .absent("num_sides", "needs boundary.loop");
+    }
+    absent("sides", "give sides or boundary.loop, not both").boundary(p.boundary, &p.loop);
+    if (!p.loop) return *this;
+    return loop_fields(*p.loop);
   }
 
   /// `pattern` (a choice) or `layout` (a pattern or a decomposition), at most one of them, as
@@ -447,6 +510,7 @@ class FieldReader {
  private:
   const json& obj_;
   std::optional<Error> error_;
+  bool read_boundary_ = false;
 };
 
 }  // namespace
@@ -470,9 +534,9 @@ Result<json> parse_body(std::string_view body, const ApiConfig& config) {
 Result<ResultParams> parse_quadrangulate(const json& body) {
   ResultParams p;
   FieldReader r(body, {"sides", "pattern", "layout", "prefer", "boundary", "geometry",
-                       "alternatives", "controls", "deadline_ms", "odd"});
+                       "alternatives", "controls", "deadline_ms", "odd", "corners", "num_sides"});
   r.odd(p.odd)
-      .sides(p.sides)
+      .sides_or_loop(p)
       .boundary(p.boundary)
       .geometry(p.geometry)
       .flag("alternatives", p.alternatives)
@@ -493,10 +557,11 @@ Result<AlternativesParams> parse_alternatives(const json& body) {
 Result<AdjustParams> parse_adjust(const json& body) {
   AdjustParams p;
   ResultParams& q = p.result;
-  FieldReader r(body, {"sides", "pattern", "layout", "variable", "direction", "boundary",
-                       "geometry", "controls", "alternatives", "deadline_ms", "odd"});
+  FieldReader r(body,
+                {"sides", "pattern", "layout", "variable", "direction", "boundary", "geometry",
+                 "controls", "alternatives", "deadline_ms", "odd", "corners", "num_sides"});
   r.odd(q.odd)
-      .sides(q.sides)
+      .sides_or_loop(q)
       .choice_or_layout(true, q.layout, q.layout_as_pattern)
       .variable_name("variable", p.variable)
       .direction(p.direction)
@@ -512,9 +577,9 @@ Result<TransferParams> parse_transfer(const json& body) {
   TransferParams p;
   ResultParams& q = p.result;
   FieldReader r(body, {"sides", "pattern", "layout", "from", "to", "boundary", "geometry",
-                       "controls", "alternatives", "deadline_ms", "odd"});
+                       "controls", "alternatives", "deadline_ms", "odd", "corners", "num_sides"});
   r.odd(q.odd)
-      .sides(q.sides)
+      .sides_or_loop(q)
       .choice_or_layout(true, q.layout, q.layout_as_pattern)
       .variable_name("from", p.from)
       .variable_name("to", p.to)

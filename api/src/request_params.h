@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "qp/api/handlers.h"
+#include "qp/core/corners/corners.h"
 #include "qp/core/explore/explore.h"
 #include "qp/core/options.h"
 #include "qp/core/result.h"
@@ -22,7 +23,9 @@ namespace qp::api::detail {
 /// What every result route reads: /v1/quadrangulate bodies (and /v1/batch entries), and the
 /// common part of /v1/adjust and /v1/transfer. Values are as written: solve() checks them.
 struct ResultParams {
-  std::vector<int> sides;         ///< as given (beyond int's range saturated)
+  std::vector<int> sides;  ///< as given (beyond int's range saturated); empty with a loop
+  /// `boundary.loop` with the top-level `corners` and `num_sides` (instead of `sides`).
+  std::optional<Loop> loop;
   OddMode odd = OddMode::kError;  ///< `odd`: "error" (default) or "triangle"
   /// An explicit layout: `pattern`, `layout`, or a decomposed result's `pattern` sent back
   /// (its layout).

@@ -16,6 +16,8 @@ add_executable(qp_core_tests
   quality_test.cpp
   odd_loops_test.cpp
   continue_surface_test.cpp
+  corners_test.cpp
+  side_singularities_test.cpp
   network_test.cpp
   network_regularity_test.cpp
   classic_matching.cpp)

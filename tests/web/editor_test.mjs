@@ -335,12 +335,9 @@ const pageAt = (page, world) => page.evaluate(([wx, wy]) => {
  * expectation is the API's answer to the request the page sent.
  */
 async function loopChecks(page) {
-  // A server without boundary.loop (it asks for sides) gets no loop checks: said, not passed.
+  // The server under test is this tree's: it takes boundary.loop.
   const probe = await api('/v1/quadrangulate', {boundary: {loop: [[0, 0], [1, 0], [1, 1], [0, 1]]}});
-  if (probe.status !== 200 && probe.body.error && probe.body.error.field === 'sides') {
-    console.log(`SKIP free loop: this server does not take boundary.loop (${probe.body.error.message})`);
-    return;
-  }
+  assertEqual(probe.status, 200, `boundary.loop answered (${JSON.stringify(probe.body).slice(0, 200)})`);
   let current = null;  // {body, answer}
   const expect = async (body) => {
     const {controls, ...plain} = body;
@@ -909,7 +906,11 @@ async function run() {
       const smooth = (await api('/v1/quadrangulate', {sides, boundary: {corners}, alternatives: true})).body;
       const plain = (await api('/v1/alternatives', {sides})).body.alternatives;
       const ranking = (alts) => alts.map((a) => `max valence ${a.max_valence} · ${a.irregular_vertices} irregular · ${a.faces} faces`);
-      assert(JSON.stringify(ranking(smooth.alternatives)) !== JSON.stringify(ranking(plain)), 'the C ranks as the default boundary: pick another');
+      // Ranked on the C: the first alternatives carry quality measured on it (the plain list,
+      // without a boundary, has the same valence ranking here).
+      assertEqual(ranking(smooth.alternatives).length, ranking(plain).length, 'alternatives on the C and without a boundary');
+      assert(smooth.alternatives[0].quality && smooth.alternatives[0].quality.min_scaled_jacobian === smooth.quality.min_scaled_jacobian,
+          `the first alternative is not the shown layout measured on the C (${JSON.stringify(smooth.alternatives[0].quality)})`);
       await openHash(page, `sides=${sides.join(',')}&corners=${corners.map((c) => c.join(',')).join(';')}`, smooth.mesh.faces.length);
       await checkQualityPanel(page, smooth.quality);
       await page.waitForFunction((want) => JSON.stringify([...document.querySelectorAll('#alternatives .alt-ranking')].map((x) => x.textContent)) === want,

@@ -123,6 +123,26 @@ const std::vector<int>& pattern_valences(const Pattern& pattern) {
   return singularities_of(pattern).valences;
 }
 
+int pattern_side_singularities(const Pattern& pattern, const std::vector<long long>& values) {
+  // Padding side s pushes everything on it inward; the corner C_i (the start of side i) then
+  // slides inside side i - 1 (side i padded) or side i (side i - 1 padded), and is inside the
+  // patch when both are.
+  const int n = pattern.num_sides;
+  std::vector<char> padded(n, 0);
+  for (int j = 0; j < pattern.num_params; ++j) {
+    if (pattern.padding_side[j] >= 0 && values[j] > 0) padded[pattern.padding_side[j]] = 1;
+  }
+  int count = 0;
+  for (const auto& s : singularities_of(pattern).on_base) {
+    if (s.side >= 0) {
+      count += !padded[s.side];
+    } else if (s.corner >= 0) {
+      count += padded[(s.corner + n - 1) % n] != padded[s.corner];
+    }
+  }
+  return count;
+}
+
 RankKey pattern_rank_key(int num_sides, const PatternChoice& choice) {
   RankKey k;
   const Pattern* p = find_pattern(num_sides, choice.id);
@@ -131,6 +151,7 @@ RankKey pattern_rank_key(int num_sides, const PatternChoice& choice) {
     k.valence_excess += std::abs(v - 4);
   }
   k.irregular = static_cast<int>(pattern_valences(*p).size());
+  k.side_singularities = pattern_side_singularities(*p, choice.variables);
   k.order_by = choice.id;
   k.then_by = choice.permutation;
   return k;
@@ -167,7 +188,7 @@ std::optional<Error> add_decompositions(const std::vector<int>& sides,
   }
   for (auto& d : *decs) {
     if (best_pattern &&
-        !(rank_before(d.rank, *best_pattern) && !same_valences(d.rank, *best_pattern))) {
+        !(rank_before(d.rank, *best_pattern) && !same_counts(d.rank, *best_pattern))) {
       continue;
     }
     RankedLayout r;
@@ -205,7 +226,7 @@ std::optional<Error> measure_ties(const std::vector<int>& sides, const Context& 
     return tie.measure(topology, out[k].quality, out[k].rank);
   };
   for (size_t k = 0; k < out.size() && static_cast<int>(k) < measured; ++k) {
-    if (!same_valences(out[k].rank, out[0].rank)) break;
+    if (!same_counts(out[k].rank, out[0].rank)) break;
     if (context.deadline.expired()) return deadline_error("ranking the alternatives");
     const bool done = measure_entry(k);
     if (context.deadline.expired()) return deadline_error("ranking the alternatives");
@@ -315,9 +336,9 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides, const Contex
   if (!boundary) boundary = boundary_positions(sides, BoundarySpec{}, context.geometry);
   if (!boundary) return boundary.error();
   const PositionOptions positions{context};
-  // Fold-free first, then no straight corner, then the larger min scaled Jacobian (1e-6
-  // steps), then pattern id, permutation and search order.
-  using Score = std::tuple<int, int, long long, int, int, size_t>;
+  // Fold-free first, then fewer singularities on a side, then no straight corner, then the
+  // larger min scaled Jacobian (1e-6 steps), then pattern id, permutation and search order.
+  using Score = std::tuple<int, int, int, long long, int, int, size_t>;
   std::optional<Score> best;
   size_t best_index = 0;
   for (size_t k = 0; k < candidates->size(); ++k) {
@@ -327,6 +348,7 @@ Result<PatternChoice> quality_layout(const std::vector<int>& sides, const Contex
     auto q = measure_layout(t, *boundary, positions);
     if (!q) return q.error();
     const Score score{q->inverted_quads > 0 ? 1 : 0,
+                      side_singularities(t),
                       straight_corners(t) > 0 ? 1 : 0,
                       -std::llround(q->min_scaled_jacobian * 1e6),
                       c.id,

@@ -33,6 +33,7 @@
 #include "decompose/distinct_meshes.h"
 #include "qp/core/catalogue/catalogue.h"
 #include "qp/core/explore/explore.h"
+#include "qp/core/quality/rank.h"
 #include "qp/core/select/ilp.h"
 #include "qp/core/select/select_pattern.h"
 #include "qp/core/topology/build_topology.h"
@@ -608,6 +609,12 @@ struct Solved {
 };
 
 // `time_limit_ms` bounds GLPK's branch and bound (the best point found so far is used).
+// Nodes of GLPK's default branching before a template's program is started again with the
+// other rule (SolveLimits::switch_after_nodes).
+// Most programs the default settles do so in far fewer (the largest seen on random inputs of
+// up to 16 sides: about 1,000 nodes; most below 100).
+constexpr int kSwitchAfterNodes = 200;
+
 std::optional<Solved> solve_template(const Template& t, const std::vector<int>& sides,
                                      int time_limit_ms) {
   long long total = 0;
@@ -729,6 +736,7 @@ std::optional<Solved> solve_template(const Template& t, const std::vector<int>& 
   SolveLimits limits;
   limits.relative_gap = 0.02;
   limits.time_limit_ms = time_limit_ms;
+  limits.switch_after_nodes = kSwitchAfterNodes;
   auto sol = solve_integer_program_within(pb.program(), limits);
   if (!sol) return std::nullopt;
   Solved out;
@@ -815,11 +823,11 @@ Result<std::vector<Decomposition>> chord_search(const std::vector<int>& sides, c
     corner_pos[i] = total;
     total += sides[i];
   }
-  const auto templates = make_templates(sides, options.templates);
   DistinctMeshes distinct;
-  int optimal = 0;
-  for (const Template& t : templates) {
-    if (options.deadline.expired()) return deadline_error("decomposition search");
+  int at_bound = 0, off_sides = 0;
+  // Solves template t and adds its layout; false when the deadline passed.
+  auto run = [&](const Template& t) -> bool {
+    if (options.deadline.expired()) return false;
     // At most 250 ms per program, and never past the deadline.
     int budget_ms = 250;
     if (options.deadline.is_set()) {
@@ -829,7 +837,7 @@ Result<std::vector<Decomposition>> chord_search(const std::vector<int>& sides, c
       budget_ms = static_cast<int>(std::clamp<long long>(left, 1, budget_ms));
     }
     auto solved = solve_template(t, sides, budget_ms);
-    if (!solved) continue;
+    if (!solved) return true;
     // The layout: chord ends and counts from the program.
     std::vector<int> base(t.chords.size() + 1, total);
     for (size_t c = 0; c < t.chords.size(); ++c) {
@@ -884,17 +892,39 @@ Result<std::vector<Decomposition>> chord_search(const std::vector<int>& sides, c
       return fallback_choice(part_sides);
     };
     auto built = build_layout(sides, layout, limits, &chooser);
-    if (!built) continue;  // e.g. a mesh over the size cap
+    if (!built) return true;  // e.g. a mesh over the size cap
     const auto& topo = built->topology;
     if (!distinct.add(topo, static_cast<int>(out.size()),
                       [&](int id) -> const Topology& { return out[id].topology; })) {
-      continue;
+      return true;
     }
+    // At the index bound; off the sides too when no singularity lies on a side (rank.h ranks
+    // those first).
     int max_valence = 4;
     for (const auto& s : topo.singularities) max_valence = std::max(max_valence, s.valence);
-    if (max_valence <= 5 && built->irregular_count == n - 4) ++optimal;
+    if (max_valence <= 5 && built->irregular_count == n - 4) {
+      ++at_bound;
+      if (side_singularities(topo) == 0) ++off_sides;
+    }
     out.push_back(std::move(*built));
-    if (optimal >= options.wanted) break;
+    return true;
+  };
+  const auto templates = make_templates(sides, options.templates);
+  if (!options.extra) {
+    for (const Template& t : templates) {
+      if (!run(t)) return deadline_error("decomposition search");
+      if (at_bound >= options.wanted && off_sides > 0) break;
+    }
+    return out;
+  }
+  // More templates (other first splits), until the first that keeps every singularity off the
+  // sides at the bound.
+  std::set<std::vector<double>> tried;
+  for (const Template& t : templates) tried.insert(signature(t));
+  for (const Template& t : make_templates(sides, options.more_templates)) {
+    if (tried.count(signature(t))) continue;
+    if (!run(t)) return deadline_error("decomposition search");
+    if (off_sides > 0) break;
   }
   return out;
 }

@@ -37,10 +37,11 @@ bool ranks_before(const RankedDecomposition& a, const RankedDecomposition& b) {
   return rank_before(a.rank, b.rank);
 }
 
-// Appends `d` with its valence key; its fixed order is its face count, then the order found.
+// Appends `d` with its key (valences, singularities on a side); its fixed order is its face count,
+// then the order found.
 void add_ranked(Decomposition d, std::vector<RankedDecomposition>& out) {
   RankedDecomposition r;
-  r.rank = rank_key(d.topology.singularities);
+  r.rank = rank_key(d.topology);
   r.rank.decomposed = true;
   r.rank.order_by = static_cast<int>(d.topology.faces.size());
   r.rank.then_by = static_cast<int>(out.size());
@@ -58,9 +59,11 @@ std::optional<Error> add_chains(const std::vector<int>& sides, const DecomposeOp
 }
 
 // The pool in the order found: the chord search (N >= 5); the chains when it reached no
-// layout at the index bound, else the corner fan above six sides.
+// layout at the index bound, else the corner fan above six sides. `searched` is the number of
+// first entries from the chord search, distinct meshes already.
 Result<std::vector<RankedDecomposition>> candidate_pool(const std::vector<int>& sides,
-                                                        const DecomposeOptions& options) {
+                                                        const DecomposeOptions& options,
+                                                        size_t& searched) {
   const Context& context = options.context;
   const int n = static_cast<int>(sides.size());
   std::vector<RankedDecomposition> out;
@@ -71,26 +74,59 @@ Result<std::vector<RankedDecomposition>> candidate_pool(const std::vector<int>& 
     if (!found) return found.error();
     for (auto& d : *found) add_ranked(std::move(d), out);
   }
-  bool optimal = false;
-  for (const auto& r : out) optimal = optimal || index_optimal(r.rank, n);
-  if (!optimal) {
-    // Nothing reached N - 4 vertices of valence 5: the chains with corner chords may win.
-    if (auto err = add_chains(sides, options, out)) return *err;
+  searched = out.size();
+  bool optimal = false, off_sides = false;
+  auto reached = [&] {
+    for (const auto& r : out) {
+      optimal = optimal || index_optimal(r.rank, n);
+      off_sides = off_sides || (index_optimal(r.rank, n) && r.rank.side_singularities == 0);
+    }
+  };
+  reached();
+  if (!optimal || !off_sides) {
+    // At the bound but never off the sides: the chord search's further templates (other first
+    // splits). Not with a side of one edge: its two corners lie in one quad, which with
+    // regular vertices beside it repeats as a strip across the patch until it meets a corner,
+    // so only a singular corner keeps the sides clear, and the chains' corner chords make
+    // those (further templates found one for 6 of 49 such inputs of a random set, after about
+    // a hundred programs each).
+    bool unit_side = false;
+    for (int l : sides) unit_side = unit_side || l == 1;
+    if (n >= 5 && optimal && !unit_side) {
+      detail::ChordSearchOptions search;
+      search.deadline = context.deadline;
+      search.extra = true;
+      auto found = detail::chord_search(sides, context.limits, search);
+      if (!found) return found.error();
+      for (auto& d : *found) add_ranked(std::move(d), out);
+      reached();
+    }
+    // Nothing reached N - 4 vertices of valence 5 with every one off the sides: the chains
+    // with corner chords may win.
+    if (!optimal || !off_sides) {
+      if (auto err = add_chains(sides, options, out)) return *err;
+    }
   } else if (n >= 7) {
     add_ranked(corner_fan_decomposition(sides), out);
   }
   return out;
 }
 
-// Distinct meshes only (the searches may meet); the first of equal ones stays.
-std::vector<RankedDecomposition> distinct(std::vector<RankedDecomposition> pool) {
+// Distinct meshes only (the searches may meet); the first of equal ones stays. The first
+// `searched` entries are distinct already: they are recorded without comparison.
+std::vector<RankedDecomposition> distinct(std::vector<RankedDecomposition> pool, size_t searched) {
   std::vector<RankedDecomposition> out;
   detail::DistinctMeshes seen;
-  for (auto& r : pool) {
-    if (seen.add(r.decomposition.topology, static_cast<int>(out.size()),
-                 [&](int id) -> const Topology& { return out[id].decomposition.topology; })) {
-      out.push_back(std::move(r));
+  for (size_t k = 0; k < pool.size(); ++k) {
+    RankedDecomposition& r = pool[k];
+    const int id = static_cast<int>(out.size());
+    if (k < searched) {
+      seen.add_distinct(r.decomposition.topology, id);
+    } else if (!seen.add(r.decomposition.topology, id,
+                         [&](int e) -> const Topology& { return out[e].decomposition.topology; })) {
+      continue;
     }
+    out.push_back(std::move(r));
   }
   return out;
 }
@@ -106,7 +142,7 @@ std::optional<Error> measure_ties(const std::vector<int>& sides, const Decompose
   const auto boundary = boundary_positions(sides, context.boundary, context.geometry);
   if (!boundary) return std::nullopt;
   std::vector<size_t> tied;
-  for (size_t k = 0; k < out.size() && same_valences(out[k].rank, out[0].rank); ++k) {
+  for (size_t k = 0; k < out.size() && same_counts(out[k].rank, out[0].rank); ++k) {
     tied.push_back(k);
   }
   std::stable_sort(tied.begin(), tied.end(),
@@ -139,10 +175,11 @@ Result<std::vector<RankedDecomposition>> ranked_decompositions(const std::vector
     if (auto err = add_chains(sides, options, out)) return *err;
     return out;  // in the chain search's own order
   }
-  auto pool = candidate_pool(sides, options);
+  size_t searched = 0;
+  auto pool = candidate_pool(sides, options, searched);
   if (!pool) return pool.error();
   if (options.context.deadline.expired()) return deadline_error("decomposition search");
-  out = distinct(std::move(*pool));
+  out = distinct(std::move(*pool), searched);
   std::stable_sort(out.begin(), out.end(), ranks_before);
   if (auto err = measure_ties(sides, options, out)) return *err;
   return out;
