@@ -1,8 +1,6 @@
 // POST /v1/network: a patch network's JSON in, one welded mesh (JSON or OBJ) out. Decoding
 // builds a NetworkRequest field by field (a typed error names the first bad field); the
 // answer is written straight into one string (the mesh of a large network is megabytes).
-#include "qp/core/network/network.h"
-
 #include <algorithm>
 #include <atomic>
 #include <charconv>
@@ -15,6 +13,7 @@
 #include "qp/api/formats.h"
 #include "qp/api/handlers.h"
 #include "qp/core/catalogue/catalogue.h"
+#include "qp/core/network/network.h"
 #include "request_params.h"
 
 namespace qp::api {
