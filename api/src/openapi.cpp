@@ -178,9 +178,9 @@ Fields common_fields(const ApiConfig& config) {
   return f;
 }
 
-// Layouts (requests and answers), the pattern choice and the boundary of a request.
-void add_layout_schemas(ojson& s, const Fields& f) {
-  s["ChordEnd"] = object(
+// A chord's end in a layout.
+ojson chord_end_schema() {
+  return object(
       {{"boundary", {{"type", "integer"}, {"minimum", 0}}},
        {"chord", {{"type", "integer"}, {"minimum", 0}}},
        {"at", {{"type", "integer"}, {"minimum", 1}}},
@@ -189,6 +189,10 @@ void add_layout_schemas(ojson& s, const Fields& f) {
       "a boundary vertex {boundary: p} (p-th from corner 0, CCW), or vertex `at` (1..edges-1, "
       "from its from end) of another chord {chord, at, side}, this chord lying left or right of "
       "it");
+}
+
+// A layout: a catalogue pattern or a decomposition, enough to rebuild a mesh exactly.
+ojson layout_schema(const Fields& f) {
   const ojson part_choice = object({{"id", {{"type", "integer"}, {"minimum", 0}}},
                                     {"permutation", {{"type", "integer"}, {"minimum", 0}}},
                                     {"variables", f.variables}},
@@ -198,7 +202,7 @@ void add_layout_schemas(ojson& s, const Fields& f) {
                                   {"edges", {{"type", "integer"}, {"minimum", 1}}}},
                                  {"from", "to", "edges"}));
   chords["maxItems"] = 256;
-  s["Layout"] = object(
+  return object(
       {{"kind", {{"type", "string"}, {"enum", {"pattern", "decomposition"}}}},
        {"id", {{"type", "integer"}, {"minimum", 0}}},
        {"permutation", {{"type", "integer"}, {"minimum", 0}}},
@@ -209,20 +213,25 @@ void add_layout_schemas(ojson& s, const Fields& f) {
       "everything that rebuilds a mesh exactly: a catalogue pattern {kind: pattern, id, "
       "permutation, variables}, or a decomposition {kind: decomposition, chords, parts} whose "
       "parts are the faces of the chord arrangement in canonical order (docs/layouts.md)");
+}
 
-  // Requests.
-  s["PatternChoice"] =
-      object({{"id", {{"type", "integer"}, {"minimum", 0}, {"nullable", true}}},
-              {"key", kString},
-              {"permutation", {{"type", "integer"}, {"minimum", 0}, {"nullable", true}}},
-              {"variables", f.variables},
-              {"irregular_vertices", kInteger},
-              {"layout", schema_ref("Layout")}},
-             {"id", "permutation", "variables"},
-             "a catalogue pattern, its permutation (0..2N-1) and every variable (the pattern of a "
-             "result can be sent back as it is; a decomposed result's pattern, id and permutation "
-             "null, rebuilds its decomposition from its layout)");
-  // Exactly one of corners, points or loop, and ring optionally.
+// The pattern a request asks for.
+ojson pattern_choice_schema(const Fields& f) {
+  return object(
+      {{"id", {{"type", "integer"}, {"minimum", 0}, {"nullable", true}}},
+       {"key", kString},
+       {"permutation", {{"type", "integer"}, {"minimum", 0}, {"nullable", true}}},
+       {"variables", f.variables},
+       {"irregular_vertices", kInteger},
+       {"layout", schema_ref("Layout")}},
+      {"id", "permutation", "variables"},
+      "a catalogue pattern, its permutation (0..2N-1) and every variable (the pattern of a "
+      "result can be sent back as it is; a decomposed result's pattern, id and permutation "
+      "null, rebuilds its decomposition from its layout)");
+}
+
+// The boundary of a request: exactly one of corners, points or loop, and ring optionally.
+ojson boundary_schema(const Fields& f) {
   ojson boundary = object(
       {{"corners", array_of(f.point)},
        {"points", array_of(f.point)},
@@ -241,11 +250,20 @@ void add_layout_schemas(ojson& s, const Fields& f) {
         {"not", {{"anyOf", {{{"required", {"corners"}}}, {{"required", {"loop"}}}}}}}},
        {{"required", {"loop"}},
         {"not", {{"anyOf", {{{"required", {"corners"}}}, {{"required", {"points"}}}}}}}}});
-  s["Boundary"] = boundary;
+  return boundary;
 }
 
-// The request bodies of the result routes, the alternatives and the batch.
-void add_request_schemas(ojson& s, const Fields& f, const ApiConfig& config) {
+// Layouts (requests and answers), the pattern choice and the boundary of a request.
+void add_layout_schemas(ojson& s, const Fields& f) {
+  s["ChordEnd"] = chord_end_schema();
+  s["Layout"] = layout_schema(f);
+  s["PatternChoice"] = pattern_choice_schema(f);
+  s["Boundary"] = boundary_schema(f);
+}
+
+// The properties of a result route's request: the route's own (`own`, in front), then the
+// fields every result route takes (ResultParams).
+ojson result_request(ojson own, const Fields& f) {
   const ojson loop_corners = {
       {"type", "array"},
       {"items", {{"type", "integer"}, {"minimum", 0}}},
@@ -260,43 +278,45 @@ void add_request_schemas(ojson& s, const Fields& f, const ApiConfig& config) {
       {"description",
        "with boundary.loop: the allowed numbers of sides (default: any, or with corners their "
        "count)"}};
-  // The fields every result route takes (ResultParams), with the route's own in front.
-  const auto result_request = [&](ojson own) {
-    for (auto& [name, schema] : std::initializer_list<std::pair<const char*, ojson>>{
-             {"pattern", schema_ref("PatternChoice")},
-             {"layout", schema_ref("Layout")},
-             {"boundary", schema_ref("Boundary")},
-             {"geometry", f.geometry},
-             {"alternatives", kBoolean},
-             {"controls", kBoolean},
-             {"odd", f.odd},
-             {"corners", loop_corners},
-             {"num_sides", num_sides},
-             {"deadline_ms", f.deadline_ms}}) {
-      own[name] = schema;
-    }
-    return own;
-  };
+  for (auto& [name, schema] : std::initializer_list<std::pair<const char*, ojson>>{
+           {"pattern", schema_ref("PatternChoice")},
+           {"layout", schema_ref("Layout")},
+           {"boundary", schema_ref("Boundary")},
+           {"geometry", f.geometry},
+           {"alternatives", kBoolean},
+           {"controls", kBoolean},
+           {"odd", f.odd},
+           {"corners", loop_corners},
+           {"num_sides", num_sides},
+           {"deadline_ms", f.deadline_ms}}) {
+    own[name] = schema;
+  }
+  return own;
+}
+
+// The request bodies of the result routes, the alternatives and the batch.
+void add_request_schemas(ojson& s, const Fields& f, const ApiConfig& config) {
   // sides, or boundary.loop (whose corners the server chooses) instead.
   const ojson sides_or_loop =
       ojson::array({{{"required", {"sides"}}},
                     {{"required", {"boundary"}},
                      {"properties", {{"boundary", {{"required", {"loop"}}}}}},
                      {"not", {{"required", {"sides"}}}}}});
-  s["QuadrangulateRequest"] = object(result_request({{"sides", f.sides}, {"prefer", f.prefer}}), {},
-                                     "sides, or boundary.loop without sides");
+  s["QuadrangulateRequest"] = object(result_request({{"sides", f.sides}, {"prefer", f.prefer}}, f),
+                                     {}, "sides, or boundary.loop without sides");
   s["QuadrangulateRequest"]["oneOf"] = sides_or_loop;
   s["AlternativesRequest"] =
       object({{"sides", f.sides}, {"deadline_ms", f.deadline_ms}}, {"sides"});
   s["AdjustRequest"] = object(
       result_request({{"sides", f.sides},
                       {"variable", kString},
-                      {"direction", {{"type", "string"}, {"enum", {"increase", "decrease"}}}}}),
+                      {"direction", {{"type", "string"}, {"enum", {"increase", "decrease"}}}}},
+                     f),
       {"variable", "direction"},
       "pattern or layout is required; sides, or boundary.loop with its corners fixed");
   s["AdjustRequest"]["oneOf"] = sides_or_loop;
   s["TransferRequest"] = object(
-      result_request({{"sides", f.sides}, {"from", kString}, {"to", kString}}), {"from", "to"},
+      result_request({{"sides", f.sides}, {"from", kString}, {"to", kString}}, f), {"from", "to"},
       "pattern or layout is required; sides, or boundary.loop with its corners fixed");
   s["TransferRequest"]["oneOf"] = sides_or_loop;
   ojson requests = array_of(schema_ref("QuadrangulateRequest"));
@@ -305,11 +325,13 @@ void add_request_schemas(ojson& s, const Fields& f, const ApiConfig& config) {
       object({{"requests", requests}, {"deadline_ms", f.deadline_ms}}, {"requests"});
 }
 
+// A non-negative count and what it counts.
+ojson count_field(const char* what) {
+  return ojson{{"type", "integer"}, {"minimum", 0}, {"description", what}};
+}
+
 // How good the positions are.
 ojson quality_schema(const Fields& f) {
-  const auto count = [](const char* what) {
-    return ojson{{"type", "integer"}, {"minimum", 0}, {"description", what}};
-  };
   ojson min_sj = f.nullable_number;
   min_sj["description"] = "smallest corner value over all quads (1: squares)";
   ojson mean_sj = f.nullable_number;
@@ -323,26 +345,30 @@ ojson quality_schema(const Fields& f) {
   return object(
       {{"min_scaled_jacobian", min_sj},
        {"mean_scaled_jacobian", mean_sj},
-       {"poor_quads", count("quads with quality below 0.2")},
+       {"poor_quads", count_field("quads with quality below 0.2")},
        {"free_poor_quads",
-        count("poor quads with a corner below 0.2 that the positions control, i.e. not a corner "
-              "whose three vertices are all on the boundary (a straight corner, or a patch "
-              "corner held by one quad), whose angle the boundary alone sets")},
+        count_field(
+            "poor quads with a corner below 0.2 that the positions control, i.e. not a corner "
+            "whose three vertices are all on the boundary (a straight corner, or a patch "
+            "corner held by one quad), whose angle the boundary alone sets")},
        {"inverted_quads",
-        count("folds: quads with non-positive area against the patch normal, or with a negative "
-              "corner the boundary does not force")},
+        count_field(
+            "folds: quads with non-positive area against the patch normal, or with a negative "
+            "corner the boundary does not force")},
        {"forced_nonconvex_quads",
-        count("quads that are non-convex only because they alone hold a boundary vertex whose "
-              "interior angle exceeds 180 degrees (seen along the quad's normal); unavoidable "
-              "with this topology, not a fold")},
+        count_field(
+            "quads that are non-convex only because they alone hold a boundary vertex whose "
+            "interior angle exceeds 180 degrees (seen along the quad's normal); unavoidable "
+            "with this topology, not a fold")},
        {"straight_corners",
-        count("boundary vertices inside a side that lie in one quad only: that quad has a 180 "
-              "degree corner (a valence-3 vertex on the side)")},
+        count_field(
+            "boundary vertices inside a side that lie in one quad only: that quad has a 180 "
+            "degree corner (a valence-3 vertex on the side)")},
        {"max_valence",
         {{"type", "integer"},
          {"description",
           "largest vertex valence, paper convention (+1 on a side, +2 at a corner)"}}},
-       {"triangles", count("triangles (the one of an odd fill; not measured)")},
+       {"triangles", count_field("triangles (the one of an odd fill; not measured)")},
        {"poor_faces", poor_faces},
        {"inverted_faces", inverted_faces},
        {"forced_nonconvex_faces", forced_faces}},
@@ -355,11 +381,8 @@ ojson quality_schema(const Fields& f) {
       "quad's quality is its smallest corner value");
 }
 
-// A result and its parts.
-void add_result_schemas(ojson& s, const Fields& f) {
-  const auto count = [](const char* what) {
-    return ojson{{"type", "integer"}, {"minimum", 0}, {"description", what}};
-  };
+// The pattern of a result, and the parts and chords of a decomposition.
+void add_pattern_schemas(ojson& s, const Fields& f) {
   s["ChosenPattern"] = object({{"id", kInteger},
                                {"key", kString},
                                {"permutation", kInteger},
@@ -381,6 +404,10 @@ void add_result_schemas(ojson& s, const Fields& f) {
       {"sides", "corners", "pattern"});
   s["Chord"] =
       object({{"from", kInteger}, {"to", kInteger}, {"edges", kInteger}}, {"from", "to", "edges"});
+}
+
+// The mesh, its singularities and how good its positions are.
+void add_mesh_schemas(ojson& s, const Fields& f) {
   s["Mesh"] = object(
       {{"vertices", array_of(f.point3)},
        {"faces",
@@ -392,36 +419,45 @@ void add_result_schemas(ojson& s, const Fields& f) {
       {"vertices", "faces", "corners", "sides"});
   s["Singularity"] = object({{"vertex", kInteger}, {"valence", kInteger}}, {"vertex", "valence"});
   s["Quality"] = quality_schema(f);
-  s["Alternative"] =
-      object({{"id", f.nullable_integer},
-              {"key", kString},
-              {"permutation", f.nullable_integer},
-              {"variables", f.variables},
-              {"irregular_vertices", kInteger},
-              {"faces", kInteger},
-              {"vertices", kInteger},
-              {"relaxed", kBoolean},
-              {"plain", kBoolean},
-              {"decomposition", array_of(schema_ref("SubPatch"))},
-              {"chords", array_of(schema_ref("Chord"))},
-              {"max_valence", kInteger},
-              {"valence_excess", kInteger},
-              {"quality", schema_ref("Quality")},
-              {"layout", schema_ref("Layout")}},
-             {"id", "key", "permutation", "variables", "irregular_vertices", "faces", "vertices",
-              "relaxed", "max_valence", "valence_excess", "layout"},
-             "one layout, best first by the ranking (largest valence, sum of |valence - 4|, "
-             "irregular count, quality, fixed order): a pattern layout, or (key decomposition, "
-             "id null) a decomposition with its parts and chords; quality where positions were "
-             "placed to rank it");
+}
+
+// One layout of the ranking.
+ojson alternative_schema(const Fields& f) {
+  return object({{"id", f.nullable_integer},
+                 {"key", kString},
+                 {"permutation", f.nullable_integer},
+                 {"variables", f.variables},
+                 {"irregular_vertices", kInteger},
+                 {"faces", kInteger},
+                 {"vertices", kInteger},
+                 {"relaxed", kBoolean},
+                 {"plain", kBoolean},
+                 {"decomposition", array_of(schema_ref("SubPatch"))},
+                 {"chords", array_of(schema_ref("Chord"))},
+                 {"max_valence", kInteger},
+                 {"valence_excess", kInteger},
+                 {"quality", schema_ref("Quality")},
+                 {"layout", schema_ref("Layout")}},
+                {"id", "key", "permutation", "variables", "irregular_vertices", "faces", "vertices",
+                 "relaxed", "max_valence", "valence_excess", "layout"},
+                "one layout, best first by the ranking (largest valence, sum of |valence - 4|, "
+                "irregular count, quality, fixed order): a pattern layout, or (key decomposition, "
+                "id null) a decomposition with its parts and chords; quality where positions were "
+                "placed to rank it");
+}
+
+// The corner sets compared for a loop, and the one chosen.
+void add_corner_schemas(ojson& s, const Fields& f) {
   ojson score_number = f.nullable_number;
   score_number["description"] = "null when the candidate was ranked by its topology only";
   s["CornerScore"] = object(
-      {{"irregular", count("interior_irregular + loop_irregular: irregular as the hole sees them")},
-       {"interior_irregular", count("new interior vertices of valence other than 4")},
+      {{"irregular",
+        count_field("interior_irregular + loop_irregular: irregular as the hole sees them")},
+       {"interior_irregular", count_field("new interior vertices of valence other than 4")},
        {"loop_irregular",
-        count("loop vertices whose new faces split the hole's angle badly (no face, or |angle / "
-              "faces - 90 degrees| > 45, in the loop's best-fit plane)")},
+        count_field(
+            "loop vertices whose new faces split the hole's angle badly (no face, or |angle / "
+            "faces - 90 degrees| > 45, in the loop's best-fit plane)")},
        {"min_scaled_jacobian", score_number},
        {"mean_scaled_jacobian", score_number}},
       {"irregular", "interior_irregular", "loop_irregular", "min_scaled_jacobian",
@@ -442,7 +478,11 @@ void add_result_schemas(ojson& s, const Fields& f) {
   loop_answer["properties"]["vertices"] = f.int_array;
   loop_answer["properties"]["alternatives"] = array_of(schema_ref("CornerSet"));
   s["LoopCorners"] = loop_answer;
-  s["Controls"] = object(
+}
+
+// What may change in a result, for adjust and transfer.
+ojson controls_schema() {
+  return object(
       {{"variables",
         {{"type", "object"},
          {"additionalProperties",
@@ -452,38 +492,52 @@ void add_result_schemas(ojson& s, const Fields& f) {
       {"variables", "transfers"},
       "what may change: for a pattern its variables, for a decomposition the names part<i>.<v>, "
       "chord<c>, chord<c>.from, chord<c>.to, each with its value");
-  s["Result"] = object({{"sides", f.int_array},
-                        {"pattern", schema_ref("ResultPattern")},
-                        {"decomposition", array_of(schema_ref("SubPatch"))},
-                        {"chords", array_of(schema_ref("Chord"))},
-                        {"layout", schema_ref("Layout")},
-                        {"mesh", schema_ref("Mesh")},
-                        {"singularities", array_of(schema_ref("Singularity"))},
-                        {"triangles",
-                         {{"type", "array"},
-                          {"description", "face ids of triangles (only with odd: triangle)"},
-                          {"items", kInteger}}},
-                        {"extended_sides",
-                         {{"type", "array"},
-                          {"description", "with odd: triangle, the even sides the layout is for"},
-                          {"items", kInteger}}},
-                        {"quality", schema_ref("Quality")},
-                        {"side_singularities",
-                         object({{"count", count("singular vertices inside a side (not corners)")},
-                                 {"forced",
-                                  {{"type", "boolean"},
-                                   {"description",
-                                    "when the ranking chose the layout (above six sides, prefer "
-                                    "fewest_singularities): true when no layout it compared with "
-                                    "no worse valences has fewer, i.e. the counts leave no other "
-                                    "way the search found"}}}},
-                                {"count"},
-                                "present when a singularity lies on a side of the patch (a "
-                                "boundary vertex that is no corner, with other than two quads)")},
-                        {"loop", schema_ref("LoopCorners")},
-                        {"alternatives", array_of(schema_ref("Alternative"))},
-                        {"controls", schema_ref("Controls")}},
-                       {"sides", "pattern", "mesh", "singularities"});
+}
+
+// The answer of a result route.
+ojson result_schema(const Fields& f) {
+  return object({{"sides", f.int_array},
+                 {"pattern", schema_ref("ResultPattern")},
+                 {"decomposition", array_of(schema_ref("SubPatch"))},
+                 {"chords", array_of(schema_ref("Chord"))},
+                 {"layout", schema_ref("Layout")},
+                 {"mesh", schema_ref("Mesh")},
+                 {"singularities", array_of(schema_ref("Singularity"))},
+                 {"triangles",
+                  {{"type", "array"},
+                   {"description", "face ids of triangles (only with odd: triangle)"},
+                   {"items", kInteger}}},
+                 {"extended_sides",
+                  {{"type", "array"},
+                   {"description", "with odd: triangle, the even sides the layout is for"},
+                   {"items", kInteger}}},
+                 {"quality", schema_ref("Quality")},
+                 {"side_singularities",
+                  object({{"count", count_field("singular vertices inside a side (not corners)")},
+                          {"forced",
+                           {{"type", "boolean"},
+                            {"description",
+                             "when the ranking chose the layout (above six sides, prefer "
+                             "fewest_singularities): true when no layout it compared with "
+                             "no worse valences has fewer, i.e. the counts leave no other "
+                             "way the search found"}}}},
+                         {"count"},
+                         "present when a singularity lies on a side of the patch (a "
+                         "boundary vertex that is no corner, with other than two quads)")},
+                 {"loop", schema_ref("LoopCorners")},
+                 {"alternatives", array_of(schema_ref("Alternative"))},
+                 {"controls", schema_ref("Controls")}},
+                {"sides", "pattern", "mesh", "singularities"});
+}
+
+// A result and its parts.
+void add_result_schemas(ojson& s, const Fields& f) {
+  add_pattern_schemas(s, f);
+  add_mesh_schemas(s, f);
+  s["Alternative"] = alternative_schema(f);
+  add_corner_schemas(s, f);
+  s["Controls"] = controls_schema();
+  s["Result"] = result_schema(f);
 }
 
 // A network's request.
@@ -541,8 +595,45 @@ void add_network_request_schemas(ojson& s, const Fields& f, const ApiConfig& con
       {"vertices", "patches", "edge_length"});
 }
 
-// A network's answer.
-void add_network_response_schemas(ojson& s, const Fields& f) {
+// One curve's count in a network's answer.
+ojson network_count_schema(const Fields& f) {
+  return object({{"ends", f.ends},
+                 {"count", kInteger},
+                 {"target", kNumber},
+                 {"patches", f.int_array},
+                 {"first_vertex", kInteger}},
+                {"ends", "count", "target", "patches", "first_vertex"},
+                "one per curve: explicit curves first, then by first use; its interior "
+                "mesh vertices are first_vertex .. first_vertex + count - 2, from "
+                "ends[0]");
+}
+
+// How the counts' regularity term was solved.
+ojson network_regularity_schema() {
+  return object({{"weight", kNumber},
+                 {"irregularity", kNumber},
+                 {"start_irregularity", kNumber},
+                 {"lower_bound", kNumber},
+                 {"gap", kNumber},
+                 {"time_limit_ms", kInteger},
+                 {"stopped", kBoolean}},
+                {"weight", "irregularity", "start_irregularity", "lower_bound", "gap",
+                 "time_limit_ms", "stopped"});
+}
+
+// The one welded mesh of a network.
+ojson network_mesh_schema(const Fields& f) {
+  return object(
+      {{"vertices", array_of(f.point3)},
+       {"faces",
+        array_of({{"type", "array"}, {"items", kInteger}, {"minItems", 4}, {"maxItems", 4}})}},
+      {"vertices", "faces"},
+      "one welded mesh: vertex i < len(request vertices) is network vertex i, then "
+      "each curve's interior vertices, then each patch's own");
+}
+
+// One patch of a network's answer: its layout, its faces in the mesh and their quality.
+ojson network_patch_schema(const Fields& f) {
   ojson patch_quality = object({{"min_scaled_jacobian", f.nullable_number},
                                 {"mean_scaled_jacobian", f.nullable_number},
                                 {"poor_quads", kInteger},
@@ -550,64 +641,47 @@ void add_network_response_schemas(ojson& s, const Fields& f) {
                                 {"max_valence", kInteger}},
                                {"min_scaled_jacobian", "mean_scaled_jacobian", "poor_quads",
                                 "inverted_quads", "max_valence"});
-  s["NetworkResponse"] = object(
-      {{"counts",
-        array_of(object({{"ends", f.ends},
-                         {"count", kInteger},
-                         {"target", kNumber},
-                         {"patches", f.int_array},
-                         {"first_vertex", kInteger}},
-                        {"ends", "count", "target", "patches", "first_vertex"},
-                        "one per curve: explicit curves first, then by first use; its interior "
-                        "mesh vertices are first_vertex .. first_vertex + count - 2, from "
-                        "ends[0]"))},
-       {"deviation", kNumber},
-       {"optimal", kBoolean},
-       {"changed",
-        {{"type", "integer"},
-         {"description",
-          "curves whose count differs from "
-          "previous"}}},
-       {"regularity", object({{"weight", kNumber},
-                              {"irregularity", kNumber},
-                              {"start_irregularity", kNumber},
-                              {"lower_bound", kNumber},
-                              {"gap", kNumber},
-                              {"time_limit_ms", kInteger},
-                              {"stopped", kBoolean}},
-                             {"weight", "irregularity", "start_irregularity", "lower_bound", "gap",
-                              "time_limit_ms", "stopped"})},
-       {"mesh",
-        object({{"vertices", array_of(f.point3)},
-                {"faces",
-                 array_of(
-                     {{"type", "array"}, {"items", kInteger}, {"minItems", 4}, {"maxItems", 4}})}},
-               {"vertices", "faces"},
-               "one welded mesh: vertex i < len(request vertices) is network vertex i, then "
-               "each curve's interior vertices, then each patch's own")},
-       {"patches", array_of(object({{"sides", f.int_array},
-                                    {"layout", schema_ref("Layout")},
-                                    {"irregular_vertices", kInteger},
-                                    {"faces",
-                                     {{"type", "array"},
-                                      {"items", kInteger},
-                                      {"minItems", 2},
-                                      {"maxItems", 2},
-                                      {"description", "[first face, number of faces]"}}},
-                                    {"quality", patch_quality}},
-                                   {"sides", "layout", "irregular_vertices", "faces"}))},
-       {"quality", object({{"min_scaled_jacobian", f.nullable_number},
-                           {"mean_scaled_jacobian", f.nullable_number},
-                           {"poor_quads", kInteger},
-                           {"inverted_quads", kInteger},
-                           {"irregular_vertices", kInteger},
-                           {"max_valence", kInteger},
-                           {"valences", f.int_array}},
-                          {"min_scaled_jacobian", "mean_scaled_jacobian", "poor_quads",
-                           "inverted_quads", "irregular_vertices", "max_valence", "valences"},
-                          "the whole mesh; valences count vertices other than network vertices by "
-                          "valence (on a border curve: edges + 1), so 4 is regular everywhere")}},
-      {"counts", "deviation", "optimal"});
+  return object({{"sides", f.int_array},
+                 {"layout", schema_ref("Layout")},
+                 {"irregular_vertices", kInteger},
+                 {"faces",
+                  {{"type", "array"},
+                   {"items", kInteger},
+                   {"minItems", 2},
+                   {"maxItems", 2},
+                   {"description", "[first face, number of faces]"}}},
+                 {"quality", patch_quality}},
+                {"sides", "layout", "irregular_vertices", "faces"});
+}
+
+// The quality of a network's whole mesh.
+ojson network_quality_schema(const Fields& f) {
+  return object({{"min_scaled_jacobian", f.nullable_number},
+                 {"mean_scaled_jacobian", f.nullable_number},
+                 {"poor_quads", kInteger},
+                 {"inverted_quads", kInteger},
+                 {"irregular_vertices", kInteger},
+                 {"max_valence", kInteger},
+                 {"valences", f.int_array}},
+                {"min_scaled_jacobian", "mean_scaled_jacobian", "poor_quads", "inverted_quads",
+                 "irregular_vertices", "max_valence", "valences"},
+                "the whole mesh; valences count vertices other than network vertices by "
+                "valence (on a border curve: edges + 1), so 4 is regular everywhere");
+}
+
+// A network's answer.
+void add_network_response_schemas(ojson& s, const Fields& f) {
+  s["NetworkResponse"] =
+      object({{"counts", array_of(network_count_schema(f))},
+              {"deviation", kNumber},
+              {"optimal", kBoolean},
+              {"changed",
+               {{"type", "integer"}, {"description", "curves whose count differs from previous"}}},
+              {"regularity", network_regularity_schema()},
+              {"mesh", network_mesh_schema(f)},
+              {"patches", array_of(network_patch_schema(f))},
+              {"quality", network_quality_schema(f)}},
+             {"counts", "deviation", "optimal"});
 }
 
 // The other answers: alternatives, batch, patterns, limits, health.
@@ -669,8 +743,8 @@ ojson schemas(const ApiConfig& config, const RouteLimits& limits) {
   return s;
 }
 
-std::string build(const ApiConfig& config, const RouteLimits& limits) {
-  ojson paths = ojson::object();
+// The compute routes (POST /v1/*).
+void add_compute_paths(ojson& paths) {
   paths["/v1/quadrangulate"]["post"] =
       post_op("Fill a patch with quads", "QuadrangulateRequest", result_responses(), true);
   ojson alt_responses = {{"200",
@@ -702,6 +776,10 @@ std::string build(const ApiConfig& config, const RouteLimits& limits) {
                              network_responses, false);
   network_op["parameters"][0]["schema"]["enum"] = {"json", "obj"};
   paths["/v1/network"]["post"] = network_op;
+}
+
+// The read routes (GET): catalogue, limits, health, metrics, this document, the web editor.
+void add_read_paths(ojson& paths) {
   paths["/v1/patterns"]["get"] =
       get_op("The pattern catalogue", json_content(schema_ref("Patterns")), true);
   paths["/v1/limits"]["get"] =
@@ -712,6 +790,12 @@ std::string build(const ApiConfig& config, const RouteLimits& limits) {
   paths["/openapi.json"]["get"] = get_op("This document", json_content({{"type", "object"}}));
   paths["/"]["get"] =
       get_op("The web editor (static files)", {{"text/html", {{"schema", kString}}}});
+}
+
+std::string build(const ApiConfig& config, const RouteLimits& limits) {
+  ojson paths = ojson::object();
+  add_compute_paths(paths);
+  add_read_paths(paths);
   ojson doc = {{"openapi", "3.0.3"},
                {"info",
                 {{"title", "quadpatch"},
