@@ -142,15 +142,8 @@ struct NetworkParams {
   std::optional<long long> deadline_ms;
 };
 
-Result<NetworkParams> parse_network(const json& body, const ApiConfig& config) {
-  NetworkParams out;
-  NetworkRequest& r = out.request;
-  if (auto err = only_fields(body,
-                             {"vertices", "patches", "curves", "edge_length", "fixed", "previous",
-                              "regularity", "geometry", "prefer", "deadline_ms", "fill"},
-                             "")) {
-    return *err;
-  }
+// vertices: required, [x, y(, z)] points.
+std::optional<Error> read_vertices(const json& body, NetworkRequest& r) {
   const json* vertices = find(body, "vertices");
   if (!vertices || !vertices->is_array()) {
     return field_error("vertices", "is required: an array of [x, y, z] points");
@@ -161,87 +154,122 @@ Result<NetworkParams> parse_network(const json& body, const ApiConfig& config) {
     if (!p) return p.error();
     r.vertices.push_back(*p);
   }
+  return std::nullopt;
+}
+
+// One patch: its corner list, or {"corners": [...], "curves": [...]} naming the curves of its
+// sides (parallel curves). `named` tells whether the patch names its curves, `curves` holds
+// the names.
+std::optional<Error> read_patch(const json& p, const std::string& field, NetworkRequest& r,
+                                bool& named, std::vector<int>& curves) {
+  if (!p.is_object()) {
+    auto list = read_indices(p, field);
+    if (!list) return list.error();
+    r.patches.push_back(std::move(*list));
+    return std::nullopt;
+  }
+  if (auto err = only_fields(p, {"corners", "curves"}, field)) return *err;
+  const json* corners = find(p, "corners");
+  if (!corners) return field_error(field + ".corners", "is required");
+  auto list = read_indices(*corners, field + ".corners");
+  if (!list) return list.error();
+  r.patches.push_back(std::move(*list));
+  if (const json* c = find(p, "curves")) {
+    auto n = read_indices(*c, field + ".curves");
+    if (!n) return n.error();
+    curves = std::move(*n);
+    named = true;
+  }
+  return std::nullopt;
+}
+
+// patches: required, at most `max_patches`; the patches' named curves when any patch names
+// them (-1 for a side by its ends).
+std::optional<Error> read_patches(const json& body, int max_patches, NetworkRequest& r) {
   const json* patches = find(body, "patches");
   if (!patches || !patches->is_array()) {
     return field_error("patches", "is required: an array of patches (corner index lists)");
   }
-  if (patches->size() > static_cast<std::size_t>(config.max_patches)) {
+  if (patches->size() > static_cast<std::size_t>(max_patches)) {
     return make_error(ErrorCode::kTooLarge,
                       "the network has " + std::to_string(patches->size()) +
-                          " patches; the limit is " + std::to_string(config.max_patches),
+                          " patches; the limit is " + std::to_string(max_patches),
                       "patches");
   }
   r.patches.reserve(patches->size());
   bool named_curves = false;
   std::vector<std::vector<int>> patch_curves;
   for (std::size_t i = 0; i < patches->size(); ++i) {
-    const json& p = (*patches)[i];
-    const std::string field = indexed("patches", i);
-    if (p.is_object()) {
-      // {"corners": [...], "curves": [...]}: the curves of its sides named (parallel curves).
-      if (auto err = only_fields(p, {"corners", "curves"}, field)) return *err;
-      const json* corners = find(p, "corners");
-      if (!corners) return field_error(field + ".corners", "is required");
-      auto list = read_indices(*corners, field + ".corners");
-      if (!list) return list.error();
-      r.patches.push_back(std::move(*list));
-      std::vector<int> names;
-      if (const json* c = find(p, "curves")) {
-        auto n = read_indices(*c, field + ".curves");
-        if (!n) return n.error();
-        names = std::move(*n);
-        named_curves = true;
-      }
-      patch_curves.push_back(std::move(names));
-    } else {
-      auto list = read_indices(p, field);
-      if (!list) return list.error();
-      r.patches.push_back(std::move(*list));
-      patch_curves.emplace_back();
+    std::vector<int> names;
+    if (auto err = read_patch((*patches)[i], indexed("patches", i), r, named_curves, names)) {
+      return err;
     }
-    if (patch_curves.back().empty()) patch_curves.back().assign(r.patches.back().size(), -1);
+    if (names.empty()) names.assign(r.patches.back().size(), -1);
+    patch_curves.push_back(std::move(names));
   }
   if (named_curves) r.patch_curves = std::move(patch_curves);
-  if (const json* curves = find(body, "curves")) {
-    if (!curves->is_array()) return field_error("curves", "must be an array of {ends, points}");
-    for (std::size_t i = 0; i < curves->size(); ++i) {
-      const json& c = (*curves)[i];
-      const std::string field = indexed("curves", i);
-      if (!c.is_object())
-        return field_error(field, "must be {\"ends\": [a, b], \"points\": [...]}");
-      if (auto err = only_fields(c, {"ends", "points"}, field)) return *err;
-      const json* ends = find(c, "ends");
-      if (!ends) return field_error(field + ".ends", "is required");
-      auto list = read_indices(*ends, field + ".ends");
-      if (!list) return list.error();
-      if (list->size() != 2) return field_error(field + ".ends", "must be two vertex indices");
-      NetworkCurve curve;
-      curve.ends = {(*list)[0], (*list)[1]};
-      if (const json* pts = find(c, "points")) {
-        if (!pts->is_array()) return field_error(field + ".points", "must be an array of points");
-        for (std::size_t k = 0; k < pts->size(); ++k) {
-          auto q = read_point((*pts)[k], indexed(field + ".points", k));
-          if (!q) return q.error();
-          curve.points.push_back(*q);
-        }
-      }
-      r.curves.push_back(std::move(curve));
+  return std::nullopt;
+}
+
+// One curve that is not straight: {"ends": [a, b], "points": [...]}.
+Result<NetworkCurve> read_curve(const json& c, const std::string& field) {
+  if (!c.is_object()) return field_error(field, "must be {\"ends\": [a, b], \"points\": [...]}");
+  if (auto err = only_fields(c, {"ends", "points"}, field)) return *err;
+  const json* ends = find(c, "ends");
+  if (!ends) return field_error(field + ".ends", "is required");
+  auto list = read_indices(*ends, field + ".ends");
+  if (!list) return list.error();
+  if (list->size() != 2) return field_error(field + ".ends", "must be two vertex indices");
+  NetworkCurve curve;
+  curve.ends = {(*list)[0], (*list)[1]};
+  if (const json* pts = find(c, "points")) {
+    if (!pts->is_array()) return field_error(field + ".points", "must be an array of points");
+    for (std::size_t k = 0; k < pts->size(); ++k) {
+      auto q = read_point((*pts)[k], indexed(field + ".points", k));
+      if (!q) return q.error();
+      curve.points.push_back(*q);
     }
   }
+  return curve;
+}
+
+// curves: optional, the polylines of the curves that are not straight.
+std::optional<Error> read_curves(const json& body, NetworkRequest& r) {
+  const json* curves = find(body, "curves");
+  if (!curves) return std::nullopt;
+  if (!curves->is_array()) return field_error("curves", "must be an array of {ends, points}");
+  for (std::size_t i = 0; i < curves->size(); ++i) {
+    auto curve = read_curve((*curves)[i], indexed("curves", i));
+    if (!curve) return curve.error();
+    r.curves.push_back(std::move(*curve));
+  }
+  return std::nullopt;
+}
+
+// edge_length: required, > 0.
+std::optional<Error> read_edge_length(const json& body, NetworkRequest& r) {
   const json* edge_length = find(body, "edge_length");
   if (!edge_length) return field_error("edge_length", "is required: the target length of an edge");
   auto el = read_number(*edge_length, "edge_length");
   if (!el) return el.error();
   if (*el <= 0) return field_error("edge_length", "must be positive");
   r.edge_length = *el;
-  if (auto err = read_counts(body, "fixed", r.fixed)) return *err;
-  if (auto err = read_counts(body, "previous", r.previous)) return *err;
-  if (const json* reg = find(body, "regularity")) {
-    auto w = read_number(*reg, "regularity");
-    if (!w) return w.error();
-    if (*w < 0 || *w > 1000) return field_error("regularity", "must be between 0 and 1000");
-    r.regularity = *w;
-  }
+  return std::nullopt;
+}
+
+// regularity: optional, the weight of the counts' regularity term, 0 to 1000.
+std::optional<Error> read_regularity(const json& body, NetworkRequest& r) {
+  const json* reg = find(body, "regularity");
+  if (!reg) return std::nullopt;
+  auto w = read_number(*reg, "regularity");
+  if (!w) return w.error();
+  if (*w < 0 || *w > 1000) return field_error("regularity", "must be between 0 and 1000");
+  r.regularity = *w;
+  return std::nullopt;
+}
+
+// geometry and prefer: optional, how every patch is filled.
+std::optional<Error> read_patch_options(const json& body, NetworkRequest& r) {
   if (const json* g = find(body, "geometry")) {
     if (!g->is_string() || (*g != "smooth" && *g != "laplacian"))
       return field_error("geometry", "must be \"smooth\" or \"laplacian\"");
@@ -255,6 +283,11 @@ Result<NetworkParams> parse_network(const json& body, const ApiConfig& config) {
                : *pr == "fewest_singularities" ? Prefer::kFewestSingularities
                                                : Prefer::kQuality;
   }
+  return std::nullopt;
+}
+
+// deadline_ms and fill: optional, when the answer is due and whether it holds the mesh.
+std::optional<Error> read_answer_options(const json& body, NetworkParams& out) {
   if (const json* d = find(body, "deadline_ms")) {
     auto ms = read_integer(*d, "deadline_ms");
     if (!ms) return ms.error();
@@ -263,8 +296,30 @@ Result<NetworkParams> parse_network(const json& body, const ApiConfig& config) {
   }
   if (const json* f = find(body, "fill")) {
     if (!f->is_boolean()) return field_error("fill", "must be true or false");
-    r.fill = f->get<bool>();
+    out.request.fill = f->get<bool>();
   }
+  return std::nullopt;
+}
+
+// The request's fields in a fixed order, so the first bad one is the one named.
+Result<NetworkParams> parse_network(const json& body, const ApiConfig& config) {
+  NetworkParams out;
+  NetworkRequest& r = out.request;
+  if (auto err = only_fields(body,
+                             {"vertices", "patches", "curves", "edge_length", "fixed", "previous",
+                              "regularity", "geometry", "prefer", "deadline_ms", "fill"},
+                             "")) {
+    return *err;
+  }
+  if (auto err = read_vertices(body, r)) return *err;
+  if (auto err = read_patches(body, config.max_patches, r)) return *err;
+  if (auto err = read_curves(body, r)) return *err;
+  if (auto err = read_edge_length(body, r)) return *err;
+  if (auto err = read_counts(body, "fixed", r.fixed)) return *err;
+  if (auto err = read_counts(body, "previous", r.previous)) return *err;
+  if (auto err = read_regularity(body, r)) return *err;
+  if (auto err = read_patch_options(body, r)) return *err;
+  if (auto err = read_answer_options(body, out)) return *err;
   return out;
 }
 
@@ -315,14 +370,11 @@ void put_layout(std::string& out, const PatchFill& p) {
   out += "}}";
 }
 
-std::string network_json(const NetworkSolution& s, const NetworkRequest& request) {
-  const QuadMesh& mesh = s.mesh;
-  std::string out;
-  out.reserve(256 + s.curves.size() * 80 + mesh.vertices.size() * 60 + mesh.faces.size() * 28 +
-              s.patches.size() * 200);
-  out += "{\"counts\":[";
-  for (std::size_t c = 0; c < s.curves.size(); ++c) {
-    const NetworkCurveInfo& k = s.curves[c];
+// "counts": one entry per curve.
+void put_counts(std::string& out, const std::vector<NetworkCurveInfo>& curves) {
+  out += "\"counts\":[";
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const NetworkCurveInfo& k = curves[c];
     if (c) out += ',';
     out += "{\"ends\":";
     put_ints(out, k.ends.data(), 2);
@@ -336,35 +388,43 @@ std::string network_json(const NetworkSolution& s, const NetworkRequest& request
     put_int(out, k.first_vertex);
     out += '}';
   }
-  out += "],\"deviation\":";
-  put_double(out, s.counts.deviation);
+  out += ']';
+}
+
+// How good the counts are: deviation, optimal, and with previous counts how many changed.
+void put_count_summary(std::string& out, const CountsResult& counts,
+                       const NetworkRequest& request) {
+  out += ",\"deviation\":";
+  put_double(out, counts.deviation);
   out += ",\"optimal\":";
-  out += s.counts.optimal ? "true" : "false";
+  out += counts.optimal ? "true" : "false";
   if (!request.previous.empty()) {
     out += ",\"changed\":";
-    put_int(out, s.counts.changed);
+    put_int(out, counts.changed);
   }
-  if (request.regularity > 0) {
-    out += ",\"regularity\":{\"weight\":";
-    put_double(out, request.regularity);
-    out += ",\"irregularity\":";
-    put_double(out, s.counts.irregularity);
-    out += ",\"start_irregularity\":";
-    put_double(out, s.counts.irregularity_start);
-    out += ",\"lower_bound\":";
-    put_double(out, s.counts.lower_bound);
-    out += ",\"gap\":";
-    put_double(out, s.counts.gap);
-    out += ",\"time_limit_ms\":";
-    put_int(out, request.count_options.time_limit_ms);
-    out += ",\"stopped\":";
-    out += s.counts.stopped ? "true" : "false";
-    out += '}';
-  }
-  if (!request.fill) {
-    out += '}';
-    return out;
-  }
+}
+
+// "regularity": how the counts' regularity term was solved.
+void put_regularity(std::string& out, const CountsResult& counts, const NetworkRequest& request) {
+  out += ",\"regularity\":{\"weight\":";
+  put_double(out, request.regularity);
+  out += ",\"irregularity\":";
+  put_double(out, counts.irregularity);
+  out += ",\"start_irregularity\":";
+  put_double(out, counts.irregularity_start);
+  out += ",\"lower_bound\":";
+  put_double(out, counts.lower_bound);
+  out += ",\"gap\":";
+  put_double(out, counts.gap);
+  out += ",\"time_limit_ms\":";
+  put_int(out, request.count_options.time_limit_ms);
+  out += ",\"stopped\":";
+  out += counts.stopped ? "true" : "false";
+  out += '}';
+}
+
+// "mesh": the welded mesh's vertices and faces.
+void put_mesh(std::string& out, const QuadMesh& mesh) {
   out += ",\"mesh\":{\"vertices\":[";
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     if (i) out += ',';
@@ -382,9 +442,29 @@ std::string network_json(const NetworkSolution& s, const NetworkRequest& request
     if (i) out += ',';
     put_ints(out, mesh.faces[i].data(), static_cast<std::size_t>(face_size(mesh.faces[i])));
   }
-  out += "]},\"patches\":[";
-  for (std::size_t p = 0; p < s.patches.size(); ++p) {
-    const PatchFill& f = s.patches[p];
+  out += "]}";
+}
+
+// One patch's quality.
+void put_patch_quality(std::string& out, const QualityReport& q) {
+  out += ",\"quality\":{\"min_scaled_jacobian\":";
+  put_double(out, q.min_scaled_jacobian);
+  out += ",\"mean_scaled_jacobian\":";
+  put_double(out, q.mean_scaled_jacobian);
+  out += ",\"poor_quads\":";
+  put_int(out, q.poor_quads);
+  out += ",\"inverted_quads\":";
+  put_int(out, q.inverted_quads);
+  out += ",\"max_valence\":";
+  put_int(out, q.max_valence);
+  out += '}';
+}
+
+// "patches": per patch its sides, layout, irregular count, faces and quality.
+void put_patches(std::string& out, const std::vector<PatchFill>& patches) {
+  out += ",\"patches\":[";
+  for (std::size_t p = 0; p < patches.size(); ++p) {
+    const PatchFill& f = patches[p];
     if (p) out += ',';
     out += "{\"sides\":";
     put_ints(out, f.sides.data(), f.sides.size());
@@ -397,40 +477,44 @@ std::string network_json(const NetworkSolution& s, const NetworkRequest& request
     out += ',';
     put_int(out, f.face_count);
     out += ']';
-    if (f.quality) {
-      const QualityReport& q = *f.quality;
-      out += ",\"quality\":{\"min_scaled_jacobian\":";
-      put_double(out, q.min_scaled_jacobian);
-      out += ",\"mean_scaled_jacobian\":";
-      put_double(out, q.mean_scaled_jacobian);
-      out += ",\"poor_quads\":";
-      put_int(out, q.poor_quads);
-      out += ",\"inverted_quads\":";
-      put_int(out, q.inverted_quads);
-      out += ",\"max_valence\":";
-      put_int(out, q.max_valence);
-      out += '}';
-    }
+    if (f.quality) put_patch_quality(out, *f.quality);
     out += '}';
   }
   out += ']';
-  if (s.quality) {
-    const NetworkQuality& q = *s.quality;
-    out += ",\"quality\":{\"min_scaled_jacobian\":";
-    put_double(out, q.min_scaled_jacobian);
-    out += ",\"mean_scaled_jacobian\":";
-    put_double(out, q.mean_scaled_jacobian);
-    out += ",\"poor_quads\":";
-    put_int(out, q.poor_quads);
-    out += ",\"inverted_quads\":";
-    put_int(out, q.inverted_quads);
-    out += ",\"irregular_vertices\":";
-    put_int(out, q.irregular_vertices);
-    out += ",\"max_valence\":";
-    put_int(out, q.max_valence);
-    out += ",\"valences\":";
-    put_ints(out, q.valences.data(), q.valences.size());
-    out += '}';
+}
+
+// "quality": the whole mesh's.
+void put_network_quality(std::string& out, const NetworkQuality& q) {
+  out += ",\"quality\":{\"min_scaled_jacobian\":";
+  put_double(out, q.min_scaled_jacobian);
+  out += ",\"mean_scaled_jacobian\":";
+  put_double(out, q.mean_scaled_jacobian);
+  out += ",\"poor_quads\":";
+  put_int(out, q.poor_quads);
+  out += ",\"inverted_quads\":";
+  put_int(out, q.inverted_quads);
+  out += ",\"irregular_vertices\":";
+  put_int(out, q.irregular_vertices);
+  out += ",\"max_valence\":";
+  put_int(out, q.max_valence);
+  out += ",\"valences\":";
+  put_ints(out, q.valences.data(), q.valences.size());
+  out += '}';
+}
+
+// The answer: the counts, then (with fill) the mesh, the patches and the quality.
+std::string network_json(const NetworkSolution& s, const NetworkRequest& request) {
+  std::string out;
+  out.reserve(256 + s.curves.size() * 80 + s.mesh.vertices.size() * 60 + s.mesh.faces.size() * 28 +
+              s.patches.size() * 200);
+  out += '{';
+  put_counts(out, s.curves);
+  put_count_summary(out, s.counts, request);
+  if (request.regularity > 0) put_regularity(out, s.counts, request);
+  if (request.fill) {
+    put_mesh(out, s.mesh);
+    put_patches(out, s.patches);
+    if (s.quality) put_network_quality(out, *s.quality);
   }
   out += '}';
   return out;
