@@ -448,51 +448,58 @@ void load_inverse(const Structure& s, const BasisData* d, Workspace& w) {
   for (int k = 0; k < m * m; ++k) w.binv[k] = static_cast<double>(d->adj[k]) * inv;
 }
 
-LpResult solve_lp(Structure& s, const Bounds& b, const i64* rhs, const BasisData* warm,
-                  const BasisData* hint, Workspace& w) {
-  const int m = s.m, n = s.n;
-  LpResult res;
-  LpState st;
-  std::uint64_t mask = 0;
+// The starting basis: the warm one, else the auxiliary columns.
+void start_basis(const Structure& s, const BasisData* warm, LpState& st, std::uint64_t& mask) {
+  mask = 0;
   if (warm) {
     st.basic = warm->basic;
     mask = warm->mask;
-  } else {
-    for (int i = 0; i < m; ++i) {
-      st.basic[i] = static_cast<signed char>(s.num_vars + i);
-      mask |= std::uint64_t{1} << (s.num_vars + i);
-    }
+    return;
   }
-  // A proven basis is dual feasible for every right-hand side and bounds: when it is also
-  // primal feasible for these, it is optimal without a pivot. The warm one first, then the
-  // structure's others.
-  // A basic column outside its bounds may also show, by its row alone, that the node has
-  // no point at all (asked of the remembered and the parent's basis only).
-  auto try_basis = [&](const BasisData* d, bool infeasibility_too) {
-    res.data = d;
-    for (int j = 0; j < n; ++j) res.state.pos[j] = Pos::kLower;
-    int violated = -1;
-    if (exact_optimal(s, b, rhs, res, &violated)) {
-      res.status = LpResult::kOptimal;
-      return true;
-    }
-    if (infeasibility_too && violated >= 0 && exact_infeasible_row(s, b, rhs, *d, violated)) {
-      res.status = LpResult::kInfeasible;
-      return true;
-    }
-    return false;
-  };
-  if (hint && try_basis(hint, true)) return res;
-  if (warm && warm != hint && try_basis(warm, true)) return res;
+  for (int i = 0; i < s.m; ++i) {
+    st.basic[i] = static_cast<signed char>(s.num_vars + i);
+    mask |= std::uint64_t{1} << (s.num_vars + i);
+  }
+}
+
+// Whether proven basis `d` settles the node exactly: optimal for these bounds, or (with
+// `infeasibility_too`) a basic column outside its bounds whose row alone shows the node has
+// no point at all.
+bool try_basis(const Structure& s, const Bounds& b, const i64* rhs, const BasisData* d,
+               bool infeasibility_too, LpResult& res) {
+  res.data = d;
+  for (int j = 0; j < s.n; ++j) res.state.pos[j] = Pos::kLower;
+  int violated = -1;
+  if (exact_optimal(s, b, rhs, res, &violated)) {
+    res.status = LpResult::kOptimal;
+    return true;
+  }
+  if (infeasibility_too && violated >= 0 && exact_infeasible_row(s, b, rhs, *d, violated)) {
+    res.status = LpResult::kInfeasible;
+    return true;
+  }
+  return false;
+}
+
+// A proven basis is dual feasible for every right-hand side and bounds: when it is also
+// primal feasible for these, it is optimal without a pivot. The remembered one first, then
+// the warm one, then the structure's others (infeasibility is asked of the first two only).
+bool try_proven_bases(const Structure& s, const Bounds& b, const i64* rhs, const BasisData* warm,
+                      const BasisData* hint, LpResult& res) {
+  if (hint && try_basis(s, b, rhs, hint, true, res)) return true;
+  if (warm && warm != hint && try_basis(s, b, rhs, warm, true, res)) return true;
   const int used = s.used.load(std::memory_order_acquire);
   for (int k = 0; k < used; ++k) {
     const BasisData* d = s.slots[k].load(std::memory_order_acquire);
-    if (d != warm && d != hint && try_basis(d, false)) return res;
+    if (d != warm && d != hint && try_basis(s, b, rhs, d, false, res)) return true;
   }
-  res = LpResult{};
-  load_inverse(s, warm, w);
-  // Nonbasic positions from the reduced-cost signs (exact ones for a warm start).
-  for (int j = 0; j < n; ++j) {
+  return false;
+}
+
+// Nonbasic positions from the reduced-cost signs (exact ones for a warm start).
+void start_positions(const Structure& s, const Bounds& b, const BasisData* warm, std::uint64_t mask,
+                     LpState& st) {
+  for (int j = 0; j < s.n; ++j) {
     if (mask >> j & 1) continue;
     const i64 sign = warm ? warm->dD[j] : s.c[j];
     if (sign > 0) {
@@ -501,98 +508,142 @@ LpResult solve_lp(Structure& s, const Bounds& b, const i64* rhs, const BasisData
       st.pos[j] = Pos::kLower;
     }
   }
-  const int max_iter = 50 + 4 * (m + n);
+}
+
+// The row that leaves the basis: the basic column furthest outside its bounds, and whether it
+// goes to its lower bound. Row -1: the basis is primal feasible.
+struct Leaving {
+  int row = -1;
+  bool to_lower = true;
+};
+
+// x_B = B^-1 (rhs - A_N x_N), from scratch, and the row that leaves.
+Leaving choose_leaving(const Structure& s, const Bounds& b, const i64* rhs, std::uint64_t mask,
+                       const LpState& st, Workspace& w) {
+  const int m = s.m, n = s.n;
+  for (int i = 0; i < m; ++i) w.r[i] = static_cast<double>(rhs[i]);
+  for (int j = 0; j < n; ++j) {
+    if (mask >> j & 1) continue;
+    const double v = bound_value(b, j, st.pos[j]);
+    if (v == 0) continue;
+    for (int i = 0; i < m; ++i) w.r[i] -= s.at(i, j) * v;
+  }
+  Leaving leave;
+  double worst = 0;
+  for (int k = 0; k < m; ++k) {
+    double x = 0;
+    for (int i = 0; i < m; ++i) x += w.binv[k * m + i] * w.r[i];
+    w.xb[k] = x;
+    const int j = st.basic[k];
+    const double lo = static_cast<double>(b.lo[j]);
+    const double tol = kTol * (1 + std::abs(lo));
+    if (x < lo - tol && lo - x > worst) {
+      worst = lo - x;
+      leave.row = k;
+      leave.to_lower = true;
+    }
+    if (!b.hi_inf[j]) {
+      const double hi = static_cast<double>(b.hi[j]);
+      if (x > hi + kTol * (1 + std::abs(hi)) && x - hi > worst) {
+        worst = x - hi;
+        leave.row = k;
+        leave.to_lower = false;
+      }
+    }
+  }
+  return leave;
+}
+
+// The dual ratio test: the nonbasic column that enters for leaving row `leave`, or -1 when
+// none can (the leaving row then shows the node infeasible). Reduced costs d_j = c_j - y^T a_j
+// with y = B^-T c_B.
+int choose_entering(const Structure& s, const Bounds& b, std::uint64_t mask, const LpState& st,
+                    const Leaving& leave, Workspace& w) {
+  const int m = s.m, n = s.n;
+  for (int i = 0; i < m; ++i) {
+    double v = 0;
+    for (int k = 0; k < m; ++k) v += static_cast<double>(s.c[st.basic[k]]) * w.binv[k * m + i];
+    w.y[i] = v;
+  }
+  const bool to_lower = leave.to_lower;
+  int enter = -1;
+  double best_ratio = std::numeric_limits<double>::infinity(), best_alpha = 0;
+  for (int j = 0; j < n; ++j) {
+    if (mask >> j & 1) continue;
+    if (!b.hi_inf[j] && b.hi[j] == b.lo[j]) continue;  // fixed: cannot move
+    double alpha = 0;
+    for (int i = 0; i < m; ++i) alpha += w.binv[leave.row * m + i] * s.at(i, j);
+    if (std::abs(alpha) < kTol) continue;
+    const bool at_lower = st.pos[j] == Pos::kLower;
+    // x_leave moves by -alpha * (change of x_j); it must rise (to_lower) or fall.
+    const bool eligible =
+        to_lower ? (at_lower ? alpha < 0 : alpha > 0) : (at_lower ? alpha > 0 : alpha < 0);
+    if (!eligible) continue;
+    double d = static_cast<double>(s.c[j]);
+    for (int i = 0; i < m; ++i) d -= w.y[i] * s.at(i, j);
+    const double ratio = std::max(0.0, std::abs(d) < kTol ? 0.0 : d / alpha * (to_lower ? 1 : -1));
+    if (ratio < best_ratio - kTol ||
+        (ratio < best_ratio + kTol && std::abs(alpha) > std::abs(best_alpha))) {
+      best_ratio = ratio;
+      best_alpha = alpha;
+      enter = j;
+    }
+  }
+  return enter;
+}
+
+// Column `enter` replaces the basic column of the leaving row, which goes to the bound it left
+// through; B^-1 is updated by the pivot on column w = B^-1 a_enter.
+void pivot(const Structure& s, int enter, const Leaving& leave, std::uint64_t& mask, LpState& st,
+           Workspace& w) {
+  const int m = s.m, row = leave.row;
+  for (int k = 0; k < m; ++k) {
+    double v = 0;
+    for (int i = 0; i < m; ++i) v += w.binv[k * m + i] * s.at(i, enter);
+    w.col[k] = v;
+  }
+  const double piv = w.col[row];
+  for (int i = 0; i < m; ++i) w.binv[row * m + i] /= piv;
+  for (int k = 0; k < m; ++k) {
+    if (k == row || w.col[k] == 0) continue;
+    const double f = w.col[k];
+    for (int i = 0; i < m; ++i) w.binv[k * m + i] -= f * w.binv[row * m + i];
+  }
+  const int out = st.basic[row];
+  mask &= ~(std::uint64_t{1} << out);
+  mask |= std::uint64_t{1} << enter;
+  st.basic[row] = static_cast<signed char>(enter);
+  st.pos[out] = leave.to_lower ? Pos::kLower : Pos::kUpper;
+}
+
+// Float dual simplex from a dual feasible start (after the proven bases), then the exact
+// checks of the basis it ends at: optimal, or infeasible by the row no column could enter.
+LpResult solve_lp(Structure& s, const Bounds& b, const i64* rhs, const BasisData* warm,
+                  const BasisData* hint, Workspace& w) {
+  const int n = s.n;
+  LpResult res;
+  LpState st;
+  std::uint64_t mask = 0;
+  start_basis(s, warm, st, mask);
+  if (try_proven_bases(s, b, rhs, warm, hint, res)) return res;
+  res = LpResult{};
+  load_inverse(s, warm, w);
+  start_positions(s, b, warm, mask, st);
+  const int max_iter = 50 + 4 * (s.m + n);
   bool optimal = false;
   int infeasible_col = -1;
   for (int iter = 0; iter < max_iter; ++iter) {
-    // x_B = B^-1 (rhs - A_N x_N), from scratch every iteration.
-    for (int i = 0; i < m; ++i) w.r[i] = static_cast<double>(rhs[i]);
-    for (int j = 0; j < n; ++j) {
-      if (mask >> j & 1) continue;
-      const double v = bound_value(b, j, st.pos[j]);
-      if (v == 0) continue;
-      for (int i = 0; i < m; ++i) w.r[i] -= s.at(i, j) * v;
-    }
-    int leave = -1;
-    double worst = 0;
-    bool to_lower = true;
-    for (int k = 0; k < m; ++k) {
-      double x = 0;
-      for (int i = 0; i < m; ++i) x += w.binv[k * m + i] * w.r[i];
-      w.xb[k] = x;
-      const int j = st.basic[k];
-      const double lo = static_cast<double>(b.lo[j]);
-      const double tol = kTol * (1 + std::abs(lo));
-      if (x < lo - tol && lo - x > worst) {
-        worst = lo - x;
-        leave = k;
-        to_lower = true;
-      }
-      if (!b.hi_inf[j]) {
-        const double hi = static_cast<double>(b.hi[j]);
-        if (x > hi + kTol * (1 + std::abs(hi)) && x - hi > worst) {
-          worst = x - hi;
-          leave = k;
-          to_lower = false;
-        }
-      }
-    }
-    if (leave < 0) {
+    const Leaving leave = choose_leaving(s, b, rhs, mask, st, w);
+    if (leave.row < 0) {
       optimal = true;
       break;
     }
-    // Reduced costs d_j = c_j - y^T a_j, y = B^-T c_B.
-    for (int i = 0; i < m; ++i) {
-      double v = 0;
-      for (int k = 0; k < m; ++k) v += static_cast<double>(s.c[st.basic[k]]) * w.binv[k * m + i];
-      w.y[i] = v;
-    }
-    int enter = -1;
-    double best_ratio = std::numeric_limits<double>::infinity(), best_alpha = 0;
-    for (int j = 0; j < n; ++j) {
-      if (mask >> j & 1) continue;
-      if (!b.hi_inf[j] && b.hi[j] == b.lo[j]) continue;  // fixed: cannot move
-      double alpha = 0;
-      for (int i = 0; i < m; ++i) alpha += w.binv[leave * m + i] * s.at(i, j);
-      if (std::abs(alpha) < kTol) continue;
-      const bool at_lower = st.pos[j] == Pos::kLower;
-      // x_leave moves by -alpha * (change of x_j); it must rise (to_lower) or fall.
-      const bool eligible =
-          to_lower ? (at_lower ? alpha < 0 : alpha > 0) : (at_lower ? alpha > 0 : alpha < 0);
-      if (!eligible) continue;
-      double d = static_cast<double>(s.c[j]);
-      for (int i = 0; i < m; ++i) d -= w.y[i] * s.at(i, j);
-      const double ratio =
-          std::max(0.0, std::abs(d) < kTol ? 0.0 : d / alpha * (to_lower ? 1 : -1));
-      if (ratio < best_ratio - kTol ||
-          (ratio < best_ratio + kTol && std::abs(alpha) > std::abs(best_alpha))) {
-        best_ratio = ratio;
-        best_alpha = alpha;
-        enter = j;
-      }
-    }
+    const int enter = choose_entering(s, b, mask, st, leave, w);
     if (enter < 0) {
-      infeasible_col = st.basic[leave];
+      infeasible_col = st.basic[leave.row];
       break;
     }
-    // Pivot: column w = B^-1 a_enter, row `leave`.
-    for (int k = 0; k < m; ++k) {
-      double v = 0;
-      for (int i = 0; i < m; ++i) v += w.binv[k * m + i] * s.at(i, enter);
-      w.col[k] = v;
-    }
-    const double piv = w.col[leave];
-    for (int i = 0; i < m; ++i) w.binv[leave * m + i] /= piv;
-    for (int k = 0; k < m; ++k) {
-      if (k == leave || w.col[k] == 0) continue;
-      const double f = w.col[k];
-      for (int i = 0; i < m; ++i) w.binv[k * m + i] -= f * w.binv[leave * m + i];
-    }
-    const int out = st.basic[leave];
-    mask &= ~(std::uint64_t{1} << out);
-    mask |= std::uint64_t{1} << enter;
-    st.basic[leave] = static_cast<signed char>(enter);
-    st.pos[out] = to_lower ? Pos::kLower : Pos::kUpper;
+    pivot(s, enter, leave, mask, st, w);
   }
   if (!optimal && infeasible_col < 0) return res;  // iteration limit
   for (int j = 0; j < n; ++j) {
