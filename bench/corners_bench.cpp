@@ -24,8 +24,8 @@ std::vector<qp::Vec3> blob_loop() {
   std::vector<qp::Vec3> out;
   for (int i = 0; i < 64; ++i) {
     const double t = 2 * std::numbers::pi * i / 64;
-    const double r = 1 + a2 * std::cos(2 * t + p2) + a3 * std::cos(3 * t + p3) +
-                     a5 * std::cos(5 * t + p5);
+    const double r =
+        1 + a2 * std::cos(2 * t + p2) + a3 * std::cos(3 * t + p3) + a5 * std::cos(5 * t + p5);
     out.push_back({r * std::cos(t), r * std::sin(t), 0});
   }
   return out;
@@ -47,9 +47,7 @@ void run(benchmark::State& state, const std::vector<qp::Vec3>& loop) {
 
 void BM_corner_search_circle(benchmark::State& s) { run(s, qp::testing::circle_loop(64)); }
 void BM_corner_search_octagon(benchmark::State& s) { run(s, qp::testing::regular_loop(8, 8)); }
-void BM_corner_search_hexadecagon(benchmark::State& s) {
-  run(s, qp::testing::regular_loop(16, 4));
-}
+void BM_corner_search_hexadecagon(benchmark::State& s) { run(s, qp::testing::regular_loop(16, 4)); }
 void BM_corner_search_rounded_triangle(benchmark::State& s) {
   run(s, qp::testing::rounded_loop(3, 0.2, 64));
 }
