@@ -223,7 +223,9 @@ TEST(Ilp, a_second_start_with_the_other_branching_keeps_the_optimum) {
         a += ip.objective[j] * static_cast<double>((*optimum)[j]);
         b += ip.objective[j] * static_cast<double>((*within)[j]);
         ASSERT_GE((*within)[j], ip.lower[j]);
-        if (ip.upper[j] != Program::kUnbounded) ASSERT_LE((*within)[j], ip.upper[j]);
+        if (ip.upper[j] != Program::kUnbounded) {
+          ASSERT_LE((*within)[j], ip.upper[j]);
+        }
       }
       for (const auto& row : ip.rows) {
         long long t = 0;
