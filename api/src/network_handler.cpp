@@ -445,8 +445,10 @@ void put_mesh(std::string& out, const QuadMesh& mesh) {
   out += "]}";
 }
 
-// One patch's quality.
-void put_patch_quality(std::string& out, const QualityReport& q) {
+// The opening of a quality block: `,"quality":{` and the fields a patch's and the whole
+// mesh's share (scaled Jacobians, poor and inverted quads).
+template <class Quality>
+void put_quality_head(std::string& out, const Quality& q) {
   out += ",\"quality\":{\"min_scaled_jacobian\":";
   put_double(out, q.min_scaled_jacobian);
   out += ",\"mean_scaled_jacobian\":";
@@ -455,6 +457,11 @@ void put_patch_quality(std::string& out, const QualityReport& q) {
   put_int(out, q.poor_quads);
   out += ",\"inverted_quads\":";
   put_int(out, q.inverted_quads);
+}
+
+// One patch's quality.
+void put_patch_quality(std::string& out, const QualityReport& q) {
+  put_quality_head(out, q);
   out += ",\"max_valence\":";
   put_int(out, q.max_valence);
   out += '}';
@@ -485,14 +492,7 @@ void put_patches(std::string& out, const std::vector<PatchFill>& patches) {
 
 // "quality": the whole mesh's.
 void put_network_quality(std::string& out, const NetworkQuality& q) {
-  out += ",\"quality\":{\"min_scaled_jacobian\":";
-  put_double(out, q.min_scaled_jacobian);
-  out += ",\"mean_scaled_jacobian\":";
-  put_double(out, q.mean_scaled_jacobian);
-  out += ",\"poor_quads\":";
-  put_int(out, q.poor_quads);
-  out += ",\"inverted_quads\":";
-  put_int(out, q.inverted_quads);
+  put_quality_head(out, q);
   out += ",\"irregular_vertices\":";
   put_int(out, q.irregular_vertices);
   out += ",\"max_valence\":";
