@@ -44,6 +44,9 @@ std::vector<Vec3> regular_polygon(int n) {
 std::vector<Vec3> straight_sides(const std::vector<int>& sides, const std::vector<Vec3>& corners) {
   const int n = static_cast<int>(sides.size());
   std::vector<Vec3> out;
+  size_t total = 0;
+  for (int l : sides) total += static_cast<size_t>(std::max(l, 0));
+  out.reserve(total);
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < sides[i]; ++j)
       out.push_back(lerp(corners[i], corners[(i + 1) % n], double(j) / sides[i]));

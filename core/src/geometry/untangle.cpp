@@ -123,14 +123,25 @@ struct Verdict {
 bool needs_work(const std::vector<Quad>& faces, const std::vector<char>& fixed,
                 const std::vector<Vec3>& p) {
   constexpr double kTrigger2 = kSmoothTrigger * kSmoothTrigger;
+  // Corner k's edges are edge k (from vertex k to k + 1) and the reverse of edge k - 1. Negation
+  // is exact, so with each edge and squared length computed once per quad the cross product
+  // and the lengths are edges()' bit for bit.
+  double ex[4], ey[4], len2[4];
+  bool held[4];
   for (const Quad& q : faces) {
     for (int k = 0; k < 4; ++k) {
-      const int a = q[k], n = q[(k + 1) % 4], b = q[(k + 3) % 4];
-      if (fixed[a] && fixed[n] && fixed[b]) continue;
-      const Edges e = edges(p[a], p[n], p[b]);
-      const double c = e.a * e.d - e.c * e.b;
-      if (!(c > 0.0) || c * c < kTrigger2 * (e.a * e.a + e.c * e.c) * (e.b * e.b + e.d * e.d))
-        return true;
+      const Vec3& from = p[q[k]];
+      const Vec3& to = p[q[(k + 1) & 3]];
+      ex[k] = to[0] - from[0];
+      ey[k] = to[1] - from[1];
+      len2[k] = ex[k] * ex[k] + ey[k] * ey[k];
+      held[k] = fixed[q[k]] != 0;
+    }
+    for (int k = 0; k < 4; ++k) {
+      const int before = (k + 3) & 3;
+      if (held[k] && held[(k + 1) & 3] && held[before]) continue;
+      const double c = ey[k] * ex[before] - ex[k] * ey[before];
+      if (!(c > 0.0) || c * c < kTrigger2 * len2[k] * len2[before]) return true;
     }
   }
   return false;

@@ -213,6 +213,8 @@ std::vector<Singularity> find_singularities(int num_vertices, const std::vector<
   }
   for (int c : corners) valence[c] += 3;
   std::vector<Singularity> out;
+  out.reserve(static_cast<size_t>(
+      std::count_if(valence.begin(), valence.end(), [](int d) { return d != 4; })));
   for (int v = 0; v < num_vertices; ++v) {
     if (valence[v] != 4) out.push_back({v, valence[v]});
   }
