@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 namespace {
 
@@ -161,6 +165,59 @@ TEST(Quality, a_side_bent_against_the_quad_makes_a_forced_corner_not_a_fold) {
   EXPECT_EQ(r.forced_nonconvex_quads, 1);
   EXPECT_EQ(r.straight_corners, 1);
   EXPECT_LT(r.min_scaled_jacobian, 0);
+}
+
+// The report's figures bit for bit as quad_quality (the 3D arithmetic) gives them quad by quad:
+// min and mean over the quads, and the poor quads.
+void expect_quad_by_quad(const qp::QuadMesh& m) {
+  const auto r = qp::measure_quality(m);
+  const qp::Vec3 normal = qp::patch_normal(m);
+  double lowest = 1.0, sum = 0;
+  std::vector<int> poor;
+  for (size_t f = 0; f < m.faces.size(); ++f) {
+    const auto& q = m.faces[f];
+    const double v = qp::quad_quality(m.vertices[q[0]], m.vertices[q[1]], m.vertices[q[2]],
+                                      m.vertices[q[3]], normal);
+    lowest = std::min(lowest, v);
+    sum += v;
+    if (v < qp::kPoorQuality) poor.push_back(static_cast<int>(f));
+  }
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(r.min_scaled_jacobian),
+            std::bit_cast<std::uint64_t>(lowest));
+  const double mean = sum / static_cast<double>(m.faces.size());
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(r.mean_scaled_jacobian),
+            std::bit_cast<std::uint64_t>(mean));
+  EXPECT_EQ(r.poor_faces, poor);
+}
+
+TEST(Quality, a_mesh_in_the_plane_reads_as_quad_quality_does_including_zeros_and_degenerate_edges) {
+  // Plane meshes take a 2D path; these centres give ordinary quads, a straight (exactly zero)
+  // corner, zero-length edges, folds and a negative zero z, where it must agree with the 3D one.
+  const std::vector<qp::Vec3> centres = {{1, 1, 0},    {0.3, 1.7, 0}, {1.45, 1.45, 0},
+                                         {2, 0, 0},    {1, 0, 0},     {2.5, 1, 0},
+                                         {1, 1, -0.0}, {0, 0, 0},     {1e-300, 1e-300, 0}};
+  for (const auto& c : centres) {
+    SCOPED_TRACE(testing::Message() << "centre " << c[0] << ", " << c[1]);
+    expect_quad_by_quad(grid2(c));
+    auto mirrored = grid2(c);  // clockwise: the patch normal points down
+    for (auto& p : mirrored.vertices) p[1] = -p[1];
+    expect_quad_by_quad(mirrored);
+  }
+  // One quad whose smallest corner is exactly straight, either way round.
+  for (double y : {1.0, -1.0}) {
+    expect_quad_by_quad(one_quad({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, y, 0}}, {0, 2, 3},
+                                 {{0, 1, 2}, {2, 3}, {3, 0}}));
+  }
+  // Scaled far down (products underflow to zero) and far up, and lifted out of z = 0.
+  for (double scale : {1e-160, 1e-3, 1e40, 1e60}) {
+    auto m = grid2({0.7, 1.2, 0});
+    for (auto& p : m.vertices) p = {p[0] * scale, p[1] * scale, 0.0};
+    SCOPED_TRACE(testing::Message() << "scale " << scale);
+    expect_quad_by_quad(m);
+  }
+  auto lifted = grid2({0.7, 1.2, 0});
+  for (auto& p : lifted.vertices) p[2] = 1.0;
+  expect_quad_by_quad(lifted);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "geometry/vec3_ops.h"
 
@@ -23,13 +24,15 @@ Vec3 unit_or(const Vec3& v, const Vec3& fallback) {
   return {v[0] / l, v[1] / l, v[2] / l};
 }
 
-// Boundary vertex ids in order from corner 0 (each once).
-std::vector<int> boundary_loop(const QuadMesh& mesh) {
-  std::vector<int> loop;
+// Boundary vertex ids in order from corner 0 (each once), into `loop`.
+void boundary_loop(const QuadMesh& mesh, std::vector<int>& loop) {
+  size_t size = 0;
+  for (const auto& side : mesh.sides) size += side.empty() ? 0 : side.size() - 1;
+  loop.clear();
+  loop.reserve(size);
   for (const auto& side : mesh.sides) {
     for (size_t k = 0; k + 1 < side.size(); ++k) loop.push_back(side[k]);
   }
-  return loop;
 }
 
 // Scaled Jacobian of corner `at` with edges to `next` and `prev`, against unit normal n.
@@ -74,37 +77,171 @@ Vec3 patch_normal_of(const QuadMesh& mesh, const std::vector<int>& loop,
   return unit_or(n, Vec3{0, 0, 1});
 }
 
-std::vector<Vec3> face_newells(const QuadMesh& mesh) {
-  std::vector<Vec3> out;
-  out.reserve(mesh.faces.size());
+// Each face's Newell vector, parallel to mesh.faces, into `out`.
+void face_newells(const QuadMesh& mesh, std::vector<Vec3>& out) {
+  out.resize(mesh.faces.size());
+  Vec3* to = out.data();
   for (const auto& q : mesh.faces) {
     // The vertex count as a constant, so that the cyclic successor needs no division.
     const auto at = [&](int i) -> const Vec3& { return mesh.vertices[q[i]]; };
-    out.push_back(face_size(q) == 4 ? newell(at, 4) : newell(at, 3));
+    *to++ = face_size(q) == 4 ? newell(at, 4) : newell(at, 3);
+  }
+}
+
+// measure_quality's arrays, kept per thread so that a small patch's report allocates only the
+// face lists it returns; a thread drops them after a large mesh instead of keeping its memory.
+struct Scratch {
+  std::vector<int> loop, faces_at;
+  std::vector<char> kind;
+  std::vector<Vec3> face_newell;
+  std::vector<double> face_newell_z;
+
+  static constexpr size_t kKeep = 1 << 14;  // vertices or faces
+  void trim() {
+    if (faces_at.size() > kKeep || face_newell.size() > kKeep || face_newell_z.size() > kKeep)
+      *this = Scratch{};
+  }
+};
+
+// A quad's four corner scaled Jacobians and whether its area along the patch normal is
+// positive.
+struct QuadCorners {
+  double value[4];
+  bool positive_area;
+};
+
+// The corners of quad `q` with Newell vector `nq_raw`, oriented by the unit patch normal.
+// Edge i runs from corner i to corner i + 1; corner i's edges are edge i and the reverse of
+// edge i - 1. Negation is exact, so cross(edge i, -edge (i - 1)) is cross(edge (i - 1), edge i)
+// bit for bit: corner_value's arithmetic with each edge and length computed once.
+QuadCorners quad_corners(const Vec3* x, const Quad& q, const Vec3& nq_raw, const Vec3& normal) {
+  QuadCorners out;
+  out.positive_area = 0.5 * dot(nq_raw, normal) > 0;
+  Vec3 n = unit_or(nq_raw, normal);
+  if (dot(n, normal) < 0) n = {-n[0], -n[1], -n[2]};
+  Vec3 edge[4];
+  double length[4];
+  for (int i = 0; i < 4; ++i) {
+    edge[i] = sub(x[q[(i + 1) & 3]], x[q[i]]);
+    length[i] = norm(edge[i]);
+  }
+  for (int i = 0; i < 4; ++i) {
+    const int before = (i + 3) & 3;
+    const double l = length[i] * length[before];
+    out.value[i] = !(l > 0) ? -1.0 : dot(cross(edge[before], edge[i]), n) / l;
   }
   return out;
+}
+
+// quad_corners for a mesh in the plane z = 0 (in_plane_z0),
+// from the z component `nz_raw` of the quad's Newell vector and that of the patch normal (whose
+// x and y are then zeros). Each x and y term of quad_corners' dot products and norms is then a
+// signed zero, and adding a zero to a nonzero number leaves it exactly as it is, so wherever a
+// corner's product is nonzero and finite this is quad_corners' value bit for bit; false where
+// it may not be (a zero, whose sign the dropped terms decide, or a degenerate edge or normal):
+// the caller then asks quad_corners.
+bool planar_quad_corners(const Vec3* x, const Quad& q, double nz_raw, double normal_z,
+                         QuadCorners& out) {
+  const double area = std::sqrt(nz_raw * nz_raw);  // norm() of the Newell vector
+  if (!(area > 1e-300)) return false;
+  double nz = nz_raw / area;
+  if (nz * normal_z < 0) nz = -nz;
+  out.positive_area = 0.5 * (nz_raw * normal_z) > 0;
+  double ex[4], ey[4], length[4];
+  for (int i = 0; i < 4; ++i) {
+    const Vec3& from = x[q[i]];
+    const Vec3& to = x[q[(i + 1) & 3]];
+    ex[i] = to[0] - from[0];
+    ey[i] = to[1] - from[1];
+    length[i] = std::sqrt(ex[i] * ex[i] + ey[i] * ey[i]);
+  }
+  for (int i = 0; i < 4; ++i) {
+    const int before = (i + 3) & 3;
+    const double l = length[i] * length[before];
+    const double along = (ex[before] * ey[i] - ey[before] * ex[i]) * nz;
+    if (!(l > 0) || !(along != 0)) return false;
+    out.value[i] = along / l;
+  }
+  return true;
+}
+
+// Whether every vertex lies in the plane z = 0, with coordinates small enough that nothing
+// planar_quad_corners computes overflows (so that a zero times any of it is a zero).
+bool in_plane_z0(const QuadMesh& mesh) {
+  constexpr double kBound = 1e50;
+  for (const Vec3& p : mesh.vertices) {
+    if (p[2] != 0.0 || !(std::abs(p[0]) < kBound) || !(std::abs(p[1]) < kBound)) return false;
+  }
+  return true;
+}
+
+// The z component of newell(at, count), the same terms in the same order.
+template <int kCount, class At>
+double newell_z(const At& at) {
+  double z = 0;
+  for (int i = 0; i < kCount; ++i) {
+    const Vec3& a = at(i);
+    const Vec3& b = at((i + 1) % kCount);
+    z += (a[0] - b[0]) * (a[1] + b[1]);
+  }
+  return z;
 }
 
 }  // namespace
 
 Vec3 patch_normal(const QuadMesh& mesh) {
-  return patch_normal_of(mesh, boundary_loop(mesh), face_newells(mesh));
+  std::vector<int> loop;
+  std::vector<Vec3> face_newell;
+  boundary_loop(mesh, loop);
+  face_newells(mesh, face_newell);
+  return patch_normal_of(mesh, loop, face_newell);
 }
 
 QualityReport measure_quality(const QuadMesh& mesh) {
+  thread_local Scratch scratch;
   QualityReport r;
   const int nv = static_cast<int>(mesh.vertices.size());
-  const std::vector<int> loop = boundary_loop(mesh);
-  const std::vector<Vec3> face_newell = face_newells(mesh);
-  const Vec3 normal = patch_normal_of(mesh, loop, face_newell);
+  const int nf = static_cast<int>(mesh.faces.size());
+  const Vec3* x = mesh.vertices.data();
+  std::vector<int>& loop = scratch.loop;
+  boundary_loop(mesh, loop);
+
+  // The patch normal. A mesh in the plane z = 0 needs only the z components of the faces'
+  // Newell vectors (their norms are those of the whole vectors), as long as the loop orients
+  // the patch; otherwise, and for any other mesh, every face's whole Newell vector.
+  bool planar = in_plane_z0(mesh);
+  Vec3 normal{0, 0, 1};
+  std::vector<double>& face_newell_z = scratch.face_newell_z;
+  std::vector<Vec3>& face_newell = scratch.face_newell;
+  if (planar) {
+    face_newell_z.resize(nf);
+    double face_area = 0;
+    for (int f = 0; f < nf; ++f) {
+      const Quad& q = mesh.faces[f];
+      const auto at = [&](int i) -> const Vec3& { return x[q[i]]; };
+      const double z = face_size(q) == 4 ? newell_z<4>(at) : newell_z<3>(at);
+      face_newell_z[f] = z;
+      face_area += std::sqrt(z * z);
+    }
+    const Vec3 n =
+        newell([&](int i) -> const Vec3& { return x[loop[i]]; }, static_cast<int>(loop.size()));
+    planar = norm(n) > 1e-3 * face_area;
+    if (planar) normal = unit_or(n, Vec3{0, 0, 1});
+  }
+  if (!planar) {
+    face_newells(mesh, face_newell);
+    normal = patch_normal_of(mesh, loop, face_newell);
+  }
 
   // Valence (paper convention) and, per boundary vertex, how many quads hold it; `kind` is 2
   // on a corner, 1 elsewhere on the boundary, 0 inside.
-  std::vector<int> faces_at(nv, 0);
+  std::vector<int>& faces_at = scratch.faces_at;
+  faces_at.assign(nv, 0);
   for (const auto& q : mesh.faces) {
     for (int k = 0; k < face_size(q); ++k) ++faces_at[q[k]];
   }
-  std::vector<char> kind(nv, 0);
+  std::vector<char>& kind = scratch.kind;
+  kind.assign(nv, 0);
   for (int v : loop) kind[v] = 1;
   for (int c : mesh.corners) kind[c] = 2;
   for (int v = 0; v < nv; ++v) {
@@ -116,43 +253,36 @@ QualityReport measure_quality(const QuadMesh& mesh) {
 
   double sum = 0;
   int quads = 0;
-  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+  for (int f = 0; f < nf; ++f) {
     const Quad& q = mesh.faces[f];
     if (face_size(q) == 3) {  // an odd loop's triangle: counted, not measured as a quad
       ++r.triangles;
       continue;
     }
     ++quads;
-    const Vec3& nq_raw = face_newell[f];
-    const double signed_area = 0.5 * dot(nq_raw, normal);
-    Vec3 n = unit_or(nq_raw, normal);
-    if (dot(n, normal) < 0) n = {-n[0], -n[1], -n[2]};
-    // Edge i runs from corner i to corner i + 1; corner i's edges are edge i and the reverse
-    // of edge i - 1 (negation is exact, so this is corner_value's arithmetic with each edge
-    // length computed once).
-    Vec3 edge[4];
-    double length[4];
-    for (int i = 0; i < 4; ++i) {
-      edge[i] = sub(mesh.vertices[q[(i + 1) % 4]], mesh.vertices[q[i]]);
-      length[i] = norm(edge[i]);
+    QuadCorners corners;
+    if (!planar) {
+      corners = quad_corners(x, q, face_newell[f], normal);
+    } else if (!planar_quad_corners(x, q, face_newell_z[f], normal[2], corners)) {
+      corners =
+          quad_corners(x, q, newell([&](int i) -> const Vec3& { return x[q[i]]; }, 4), normal);
     }
+    const bool on_boundary[4] = {kind[q[0]] != 0, kind[q[1]] != 0, kind[q[2]] != 0,
+                                 kind[q[3]] != 0};
     double quality = 1.0;
     bool unforced_negative = false, forced_negative = false, free_poor = false;
     for (int i = 0; i < 4; ++i) {
-      const int before = (i + 3) % 4;
-      const Vec3& e1 = edge[i];
-      const Vec3 e2{-edge[before][0], -edge[before][1], -edge[before][2]};
-      const double l = length[i] * length[before];
-      const double v = !(l > 0) ? -1.0 : dot(cross(e1, e2), n) / l;
+      const int before = (i + 3) & 3;
+      const double v = corners.value[i];
       quality = std::min(quality, v);
-      if (v < kPoorQuality && !(kind[q[i]] && kind[q[(i + 1) % 4]] && kind[q[before]]))
+      if (v < kPoorQuality && !(on_boundary[i] && on_boundary[(i + 1) & 3] && on_boundary[before]))
         free_poor = true;
       if (v < -kStraightTolerance) {
         // Forced: the quad is the only one at this boundary vertex, so its corner there is the
         // boundary's own angle, negative only where the boundary turns clockwise (a reflex
         // vertex; in 3D seen along this quad's normal, since a side bent out of the surface is
         // straight to within its bending there).
-        if (kind[q[i]] && faces_at[q[i]] == 1) {
+        if (on_boundary[i] && faces_at[q[i]] == 1) {
           forced_negative = true;
         } else {
           unforced_negative = true;
@@ -160,7 +290,7 @@ QualityReport measure_quality(const QuadMesh& mesh) {
       }
     }
     sum += quality;
-    if (!(signed_area > 0) || unforced_negative) {
+    if (!corners.positive_area || unforced_negative) {
       ++r.inverted_quads;
       r.inverted_faces.push_back(f);
     } else if (forced_negative) {
@@ -175,6 +305,7 @@ QualityReport measure_quality(const QuadMesh& mesh) {
     r.min_scaled_jacobian = std::min(r.min_scaled_jacobian, quality);
   }
   if (quads > 0) r.mean_scaled_jacobian = sum / static_cast<double>(quads);
+  scratch.trim();
   return r;
 }
 
