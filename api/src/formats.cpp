@@ -1,8 +1,13 @@
 #include "qp/api/formats.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -216,76 +221,115 @@ nlohmann::ordered_json quality_json(const QualityReport& r) {
           {"forced_nonconvex_faces", r.forced_nonconvex_faces}};
 }
 
-void append_json_number(std::string& out, double v) {
-  if (!std::isfinite(v)) {
-    out += "null";
-    return;
+namespace {
+
+// "00" "01" ... "99": two digits at a time.
+constexpr auto kDigitPairs = [] {
+  std::array<char, 200> pairs{};
+  for (int i = 0; i < 100; ++i) {
+    pairs[2 * i] = static_cast<char>('0' + i / 10);
+    pairs[2 * i + 1] = static_cast<char>('0' + i % 10);
   }
-  char text[40];
-  char* p = text;
+  return pairs;
+}();
+
+// The number of decimal digits of v > 0.
+int digit_count(std::uint64_t v) {
+  static constexpr std::uint64_t kPowers[] = {1ull,
+                                              10ull,
+                                              100ull,
+                                              1000ull,
+                                              10000ull,
+                                              100000ull,
+                                              1000000ull,
+                                              10000000ull,
+                                              100000000ull,
+                                              1000000000ull,
+                                              10000000000ull,
+                                              100000000000ull,
+                                              1000000000000ull,
+                                              10000000000000ull,
+                                              100000000000000ull,
+                                              1000000000000000ull,
+                                              10000000000000000ull,
+                                              100000000000000000ull,
+                                              1000000000000000000ull,
+                                              10000000000000000000ull};
+  // bits * log10(2), rounded down or one too high; the table settles which.
+  const int t = (64 - std::countl_zero(v)) * 1233 >> 12;
+  return t + 1 - (v < kPowers[t]);
+}
+
+// Writes the decimal digits of v so that they end just before `end`.
+void write_digits_before(char* end, std::uint64_t v) {
+  while (v >= 100) {
+    const auto pair = static_cast<unsigned>(v % 100);
+    v /= 100;
+    end -= 2;
+    std::memcpy(end, kDigitPairs.data() + 2 * pair, 2);
+  }
+  if (v >= 10) {
+    std::memcpy(end - 2, kDigitPairs.data() + 2 * v, 2);
+  } else {
+    end[-1] = static_cast<char>('0' + v);
+  }
+}
+
+}  // namespace
+
+char* write_json_number(char* p, double v) {
+  if (!std::isfinite(v)) {
+    std::memcpy(p, "null", 4);
+    return p + 4;
+  }
   if (std::signbit(v)) {
     *p++ = '-';
     v = -v;
   }
   if (v == 0) {
     std::memcpy(p, "0.0", 3);
-    out.append(text, p + 3);
-    return;
+    return p + 3;
   }
-  // The shortest text that reads back as v. Where std::to_chars writes it in fixed notation
-  // with a fraction and at most 15 digits before the point (most coordinates), that is the
-  // layout below as well.
-  char* fixed_end = std::to_chars(p, text + sizeof text, v).ptr;
-  const char* dot = static_cast<const char*>(std::memchr(p, '.', fixed_end - p));
-  if (dot && dot - p <= 15 && !std::memchr(dot, 'e', fixed_end - dot)) {
-    out.append(text, fixed_end);
-    return;
+  // The shortest digits that read back as v, the closest to v of those (fmt's Dragonbox; the
+  // digits std::to_chars gives too): v = significand * 10^exponent.
+  const auto shortest = fmt::detail::dragonbox::to_decimal(v);
+  std::uint64_t significand = shortest.significand;
+  int exponent = shortest.exponent;
+  while (significand % 10 == 0) {
+    significand /= 10;
+    ++exponent;
   }
-  // Otherwise from the digits and exponent of "d.ddde+XX".
-  char sci[32];
-  const char* end = std::to_chars(sci, sci + sizeof sci, v, std::chars_format::scientific).ptr;
-  char digits[20];
-  int len = 0;
-  const char* c = sci;
-  digits[len++] = *c++;
-  if (*c == '.') {
-    for (++c; *c != 'e'; ++c) digits[len++] = *c;
-  }
-  ++c;  // 'e'
-  const bool negative_exponent = *c == '-';
-  int exponent = 0;
-  for (++c; c < end; ++c) exponent = exponent * 10 + (*c - '0');
-  if (negative_exponent) exponent = -exponent;
+  const int len = digit_count(significand);
   // Laid out as nlohmann's dump lays out numbers: fixed notation from 1e-4 to below 1e15 (a
   // ".0" on whole numbers), otherwise d.ddd, 'e', a sign and at least two exponent digits.
-  const int point = exponent + 1;  // where the decimal point falls, counted from the first digit
+  // Some branches write a few bytes past the text's end (within kMaxJsonNumber).
+  const int point = len + exponent;  // where the decimal point falls, counted from the first digit
   constexpr int kMaxPoint = 15, kMinPoint = -3;
-  if (len <= point && point <= kMaxPoint) {
-    std::memcpy(p, digits, len);
+  if (len <= point && point <= kMaxPoint) {  // a whole number: ddd000.0
+    write_digits_before(p + len, significand);
     p += len;
     std::memset(p, '0', point - len);
     p += point - len;
     *p++ = '.';
     *p++ = '0';
-  } else if (0 < point && point <= kMaxPoint) {
-    std::memcpy(p, digits, point);
-    p += point;
-    *p++ = '.';
-    std::memcpy(p, digits + point, len - point);
-    p += len - point;
-  } else if (kMinPoint <= point && point <= 0) {
-    *p++ = '0';
-    *p++ = '.';
-    std::memset(p, '0', -point);
-    p += -point;
-    std::memcpy(p, digits, len);
+  } else if (0 < point && point <= kMaxPoint) {     // ddd.ddd: the digits, then the integer part
+    write_digits_before(p + len + 1, significand);  // moved one place to the left
+    for (int i = 0; i < point; ++i) p[i] = p[i + 1];
+    p[point] = '.';
+    p += len + 1;
+  } else if (kMinPoint <= point && point <= 0) {  // 0.000ddd
+    std::memcpy(p, "0.000", 5);
+    p += 2 - point;
+    write_digits_before(p + len, significand);
     p += len;
-  } else {
-    *p++ = digits[0];
+  } else {  // d.ddde+XX
+    write_digits_before(p + len + 1, significand);
+    p[0] = p[1];
     if (len > 1) {
-      *p++ = '.';
-      std::memcpy(p, digits + 1, len - 1);
-      p += len - 1;
+      p[1] = '.';
+      p += len + 1;
+    } else {
+      p += 1;
     }
     *p++ = 'e';
     int e = point - 1;
@@ -295,17 +339,36 @@ void append_json_number(std::string& out, double v) {
     *p++ = static_cast<char>('0' + e / 10 % 10);
     *p++ = static_cast<char>('0' + e % 10);
   }
-  out.append(text, p);
+  return p;
+}
+
+void append_json_number(std::string& out, double v) {
+  char text[kMaxJsonNumber];
+  out.append(text, write_json_number(text, v));
 }
 
 namespace {
 
 // The writers below append the result body as the tree dump of result_json would write it:
 // the same fields in the same order, numbers through append_json_number.
+// The decimal text of v at p (at most 20 characters); returns its end. Most integers of an
+// answer (vertex ids, counts) are small and non-negative.
+char* write_int(char* p, long long v) {
+  if (v >= 0 && v < 10) {
+    *p = static_cast<char>('0' + v);
+    return p + 1;
+  }
+  if (v >= 10 && v < 100) {
+    p[0] = static_cast<char>('0' + v / 10);
+    p[1] = static_cast<char>('0' + v % 10);
+    return p + 2;
+  }
+  return std::to_chars(p, p + 20, v).ptr;
+}
+
 void put_int(std::string& out, long long v) {
-  char buf[24];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  out.append(buf, end);
+  char buf[20];
+  out.append(buf, write_int(buf, v));
 }
 
 // A JSON string; every name written here is the catalogue's or ours (ASCII), but quotes,
@@ -328,16 +391,24 @@ void put_string(std::string& out, std::string_view text) {
   out += '"';
 }
 
+// [a,b,...]: written in pieces of up to kChunk values through a local buffer.
 template <class Ints>
 void put_int_array(std::string& out, const Ints& values) {
-  out += '[';
-  bool first = true;
+  constexpr size_t kChunk = 16;
+  char buf[kChunk * 21 + 2];
+  char* p = buf;
+  *p++ = '[';
+  size_t k = 0;
   for (auto v : values) {
-    if (!first) out += ',';
-    first = false;
-    put_int(out, v);
+    if (k) *p++ = ',';
+    p = write_int(p, v);
+    if (++k % kChunk == 0) {
+      out.append(buf, p);
+      p = buf;
+    }
   }
-  out += ']';
+  *p++ = ']';
+  out.append(buf, p);
 }
 
 // {"name": value, ...} of a choice's variables.
@@ -504,13 +575,16 @@ std::string result_json_text(const Quadrangulation& q, const nlohmann::ordered_j
   for (size_t i = 0; i < q.mesh.vertices.size(); ++i) {
     if (i) out += ',';
     const auto& v = q.mesh.vertices[i];
-    out += '[';
-    append_json_number(out, v[0]);
-    out += ',';
-    append_json_number(out, v[1]);
-    out += ',';
-    append_json_number(out, v[2]);
-    out += ']';
+    char text[3 * kMaxJsonNumber + 4];
+    char* p = text;
+    *p++ = '[';
+    p = write_json_number(p, v[0]);
+    *p++ = ',';
+    p = write_json_number(p, v[1]);
+    *p++ = ',';
+    p = write_json_number(p, v[2]);
+    *p++ = ']';
+    out.append(text, p);
   }
   out += "],\"faces\":[";
   for (size_t i = 0; i < q.mesh.faces.size(); ++i) {

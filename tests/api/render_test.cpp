@@ -4,9 +4,12 @@
 // lays them out.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <random>
@@ -133,6 +136,51 @@ TEST(ResultText, numbers_read_back_exactly_in_the_tree_dumps_layout) {
     const double any = std::bit_cast<double>(rng());
     if (std::isfinite(any)) {
       ASSERT_NO_FATAL_FAILURE(expect_number(any));
+    }
+  }
+}
+
+// The text of v from std::to_chars's shortest scientific digits, laid out as the tree dump
+// lays numbers out: fixed from 1e-4 to below 1e15 (".0" on whole numbers), else d.ddde+XX.
+std::string to_chars_layout(double v) {
+  std::string out = std::signbit(v) ? "-" : "";
+  v = std::fabs(v);
+  if (v == 0) return out + "0.0";
+  char sci[40];
+  char* end = std::to_chars(sci, sci + sizeof sci - 1, v, std::chars_format::scientific).ptr;
+  *end = '\0';
+  const char* e = std::find(sci, end, 'e');
+  std::string digits(1, sci[0]);
+  if (sci[1] == '.') digits.append(sci + 2, static_cast<size_t>(e - sci - 2));
+  const int point = std::atoi(e + 1) + 1;
+  const int len = static_cast<int>(digits.size());
+  if (len <= point && point <= 15) return out + digits + std::string(point - len, '0') + ".0";
+  if (0 < point && point <= 15) return out + digits.substr(0, point) + "." + digits.substr(point);
+  if (-3 <= point && point <= 0) return out + "0." + std::string(-point, '0') + digits;
+  const int x = point - 1;
+  char exponent[16];
+  std::snprintf(exponent, sizeof exponent, "e%c%02d", x < 0 ? '-' : '+', std::abs(x));
+  return out + digits.substr(0, 1) + (len > 1 ? "." + digits.substr(1) : "") + exponent;
+}
+
+TEST(ResultText, numbers_have_the_shortest_digits_of_to_chars) {
+  for (double v : {0.5, 1.0, 10.0, 123.0, 0.0001, 0.001, 1e-5, 1e14, 1e15, 1e16, 12.5, 1e21, 1e-300,
+                   5e-324, 1.7976931348623157e308, 9007199254740993.0, 0.1 + 0.2}) {
+    EXPECT_EQ(number_text(v), to_chars_layout(v));
+    EXPECT_EQ(number_text(-v), to_chars_layout(-v));
+  }
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1.5, 1.5);
+  for (int k = 0; k < 200000; ++k) {
+    const double u = unit(rng);
+    ASSERT_EQ(number_text(u), to_chars_layout(u));
+    const double scaled = u * std::pow(10.0, static_cast<int>(rng() % 40) - 20);
+    ASSERT_EQ(number_text(scaled), to_chars_layout(scaled));
+    const double decimal = static_cast<double>(rng() % 100000) / std::pow(10.0, rng() % 8);
+    ASSERT_EQ(number_text(decimal), to_chars_layout(decimal));
+    const double any = std::bit_cast<double>(rng());
+    if (std::isfinite(any)) {
+      ASSERT_EQ(number_text(any), to_chars_layout(any));
     }
   }
 }

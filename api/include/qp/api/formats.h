@@ -73,10 +73,15 @@ std::string to_obj(const QuadMesh& mesh);
 /// irregular vertices coloured by valence (3 blue, 5 yellow, others distinct).
 std::string to_svg(const Quadrangulation& q);
 
-/// Appends `v` as a JSON number: the shortest digits that read back as exactly `v`
-/// (std::to_chars), laid out as nlohmann's dump lays out numbers (fixed notation from 1e-4 to
-/// below 1e15, a ".0" on whole numbers, d.ddde+XX otherwise); non-finite values as null.
+/// Appends `v` as a JSON number: the shortest digits that read back as exactly `v`, the
+/// closest to `v` of those (the digits of std::to_chars), laid out as nlohmann's dump lays out
+/// numbers (fixed notation from 1e-4 to below 1e15, a ".0" on whole numbers, d.ddde+XX
+/// otherwise); non-finite values as null.
 void append_json_number(std::string& out, double v);
+/// The most characters write_json_number writes (a sign, 17 digits and the layout's extras).
+inline constexpr int kMaxJsonNumber = 32;
+/// Writes `v` at `p` as append_json_number appends it; returns the end of the text.
+char* write_json_number(char* p, double v);
 
 /// Serialises with invalid UTF-8 replaced (never throws on user-supplied strings).
 std::string dump(const nlohmann::ordered_json& j);
