@@ -18,8 +18,10 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "qp/api/errors.h"
@@ -222,23 +224,69 @@ int run_network(const std::vector<std::string>& positional, const qp::api::ApiCo
       qp::api::solve_network_request(std::move(request), config, qp::api::Format::kJson, {}));
 }
 
+// The characters split_line separates tokens by.
+bool is_separator(char c) {
+  return c == ' ' || c == ',' || c == '\t' || c == '[' || c == ']' || c == '(' || c == ')' ||
+         c == '\n' || c == '\r' || c == '\v' || c == '\f';
+}
+
+// Whether a line holds any token (split_line(line) is not empty).
+bool has_token(std::string_view line) {
+  return std::any_of(line.begin(), line.end(), [](char c) { return !is_separator(c); });
+}
+
+// The tokens of a batch line joined by commas ("3,5,2,4": the JSON text of its sides array)
+// when each is a plain decimal integer of at most nine digits (no leading zero, no plus sign),
+// as side lists are; nullopt for any other line, which goes through parse_side_tokens.
+std::optional<std::string> plain_side_list(std::string_view line) {
+  std::string out;
+  size_t i = 0;
+  while (i < line.size()) {
+    if (is_separator(line[i])) {
+      ++i;
+      continue;
+    }
+    size_t end = i;
+    while (end < line.size() && !is_separator(line[end])) ++end;
+    std::string_view token = line.substr(i, end - i);
+    const std::string_view digits = token[0] == '-' ? token.substr(1) : token;
+    if (digits.empty() || digits.size() > 9 || (digits[0] == '0' && token.size() > 1) ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      return std::nullopt;
+    }
+    if (!out.empty()) out += ',';
+    out += token;
+    i = end;
+  }
+  return out;
+}
+
 // One JSON line per input line, in input order. Lines are read in blocks (what stdin has ready,
 // at least one line, at most kBlock), each block filled on `threads` threads (this one and
-// helpers of a WorkerPool) and then written out: a line typed at a terminal is answered at once.
+// helpers of a WorkerPool) and then written out in one piece: a line typed at a terminal is
+// answered at once.
 int run_batch(const qp::api::ApiConfig& config, const std::string& odd, const std::string& prefer,
               const std::string& geometry, unsigned threads) {
   constexpr size_t kBlock = 512;
   std::ios::sync_with_stdio(false);  // buffered stdin: in_avail() tells what is ready
   qp::api::WorkerPool pool(threads > 1 ? threads - 1 : 0);
+  // The fields after "sides" of every line's request body (the same for each line).
+  std::string options;
+  for (const auto& [name, value] :
+       {std::pair{"odd", &odd}, std::pair{"prefer", &prefer}, std::pair{"geometry", &geometry}}) {
+    if (!value->empty())
+      options += std::string(",\"") + name + "\":" + nlohmann::json(*value).dump();
+  }
   std::vector<std::string> lines, bodies;
   std::vector<char> failed;
+  std::string block;
   int status = 0;
   bool more = true;
   while (more) {
     lines.clear();
     std::string line;
     while (lines.size() < kBlock && (more = static_cast<bool>(std::getline(std::cin, line)))) {
-      if (!split_line(line).empty()) lines.push_back(std::move(line));
+      if (has_token(line)) lines.push_back(std::move(line));
       if (!lines.empty() && std::cin.rdbuf()->in_avail() <= 0) break;
     }
     bodies.assign(lines.size(), {});
@@ -247,21 +295,32 @@ int run_batch(const qp::api::ApiConfig& config, const std::string& odd, const st
     pool.run(
         [&] {
           for (size_t i; (i = next.fetch_add(1)) < lines.size();) {
-            auto sides = parse_side_tokens(split_line(lines[i]));
-            Response r = sides ? qp::api::handle_quadrangulate(
-                                     request_body(*sides, odd, prefer, geometry), config)
-                               : qp::api::error_response(
-                                     qp::ErrorCode::kInvalidField,
-                                     "a line must hold integers (the side counts)", "sides");
+            std::string body;
+            if (auto plain = plain_side_list(lines[i])) {
+              body = "{\"sides\":[" + *plain + "]" + options + "}";
+            } else if (auto sides = parse_side_tokens(split_line(lines[i]))) {
+              body = request_body(*sides, odd, prefer, geometry);
+            }
+            Response r = !body.empty()
+                             ? qp::api::handle_quadrangulate(body, config)
+                             : qp::api::error_response(
+                                   qp::ErrorCode::kInvalidField,
+                                   "a line must hold integers (the side counts)", "sides");
             failed[i] = r.status >= 400;
             bodies[i] = std::move(r.body);
           }
         },
         pool.capacity());
+    size_t size = 0;
+    for (const auto& b : bodies) size += b.size() + 1;
+    block.clear();
+    block.reserve(size);
     for (size_t i = 0; i < lines.size(); ++i) {
       if (failed[i]) status = 2;
-      std::cout << bodies[i] << '\n';
+      block += bodies[i];
+      block += '\n';
     }
+    std::cout.write(block.data(), static_cast<std::streamsize>(block.size()));
   }
   std::cout.flush();
   return status;

@@ -260,18 +260,33 @@ int digit_count(std::uint64_t v) {
   return t + 1 - (v < kPowers[t]);
 }
 
-// Writes the decimal digits of v so that they end just before `end`.
+// Writes the eight decimal digits of v < 10^8 (leading zeros included) at p.
+void write_eight_digits(char* p, std::uint32_t v) {
+  const std::uint32_t high = v / 10000, low = v % 10000;
+  std::memcpy(p, kDigitPairs.data() + 2 * (high / 100), 2);
+  std::memcpy(p + 2, kDigitPairs.data() + 2 * (high % 100), 2);
+  std::memcpy(p + 4, kDigitPairs.data() + 2 * (low / 100), 2);
+  std::memcpy(p + 6, kDigitPairs.data() + 2 * (low % 100), 2);
+}
+
+// Writes the decimal digits of v so that they end just before `end`: eight at a time in 32-bit
+// arithmetic, then two at a time.
 void write_digits_before(char* end, std::uint64_t v) {
-  while (v >= 100) {
-    const auto pair = static_cast<unsigned>(v % 100);
-    v /= 100;
-    end -= 2;
-    std::memcpy(end, kDigitPairs.data() + 2 * pair, 2);
+  while (v >= 100000000) {
+    end -= 8;
+    write_eight_digits(end, static_cast<std::uint32_t>(v % 100000000));
+    v /= 100000000;
   }
-  if (v >= 10) {
-    std::memcpy(end - 2, kDigitPairs.data() + 2 * v, 2);
+  auto w = static_cast<std::uint32_t>(v);
+  while (w >= 100) {
+    end -= 2;
+    std::memcpy(end, kDigitPairs.data() + 2 * (w % 100), 2);
+    w /= 100;
+  }
+  if (w >= 10) {
+    std::memcpy(end - 2, kDigitPairs.data() + 2 * w, 2);
   } else {
-    end[-1] = static_cast<char>('0' + v);
+    end[-1] = static_cast<char>('0' + w);
   }
 }
 
