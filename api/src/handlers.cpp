@@ -114,7 +114,7 @@ Response respond(const PatchSolution& s, Format format) {
   if (s.alternatives) extra["alternatives"] = alternatives_json(n, *s.alternatives);
   if (s.layout_controls) extra["controls"] = layout_controls_json(*s.layout_controls);
   if (s.pattern_controls) extra["controls"] = controls_json(n, q.choice, *s.pattern_controls);
-  return render(q, format, &extra);
+  return render(q, format, extra.empty() ? nullptr : &extra);
 }
 
 // Solves the request of `p` and renders the answer; a choice sent as `pattern` has its

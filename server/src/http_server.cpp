@@ -37,8 +37,9 @@ struct RequestContext {
   std::string id;
   bool counted = false;  // metrics recorded (before the answer is written)
   double seconds = 0;
-  std::string content_type;  // the request's, as sent (see keep_headers_from_library)
+  std::string content_type;  // the request's, as sent (see take_headers_from_library)
   bool accepts_gzip = false;
+  std::string origin;  // the request's Origin header, empty when it has none
 };
 thread_local RequestContext t_request;
 
@@ -95,6 +96,24 @@ api::Response transport_error(int status, bool headers_read, const std::string& 
 // overflows (the kernel caps this at net.core.somaxconn).
 constexpr int kListenBacklog = 1024;
 
+// Whether `name` is `lower` (lower case ASCII) but for case.
+bool is_header(const std::string& name, std::string_view lower) {
+  if (name.size() != lower.size()) return false;
+  for (size_t i = 0; i < lower.size(); ++i) {
+    char c = name[i];
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+    if (c != lower[i]) return false;
+  }
+  return true;
+}
+
+// What the server reads of a request's headers, found in one pass over them (the first value
+// of each, as get_header_value gives; every Accept-Encoding value).
+struct RequestHeaders {
+  std::string client_id, content_type, accept_encoding, origin;
+  bool content_length = false, transfer_encoding = false;
+};
+
 // cpp-httplib acts on two request headers by itself, both against this service: it parses a
 // multipart/form-data body with its own parser (a body that is no valid multipart then reads
 // as a framing error, 400 malformed_json, where the route answers 415), and it compresses
@@ -102,19 +121,43 @@ constexpr int kListenBacklog = 1024;
 // The server keeps both headers (RequestContext) and takes them from the library's view: the
 // body is read as bytes, the router refuses the type, and compression is ours (set_body).
 // The Request is a non-const local of the library's connection loop, handed to the hooks as
-// const; nothing but these hooks reads the two headers.
-void keep_headers_from_library(const httplib::Request& req) {
+// const; nothing but these hooks reads the two headers. Equal names (case aside) sit next to
+// each other in the library's map, so each name's entries are one range.
+RequestHeaders take_headers_from_library(const httplib::Request& req) {
   auto& headers = const_cast<httplib::Headers&>(req.headers);
-  if (req.is_multipart_form_data()) headers.erase("Content-Type");
-  headers.erase("Accept-Encoding");  // the multimap compares keys case-insensitively
-}
-
-std::string all_values(const httplib::Request& req, const char* name) {
-  std::string out;
-  auto range = req.headers.equal_range(name);
-  for (auto it = range.first; it != range.second; ++it) {
-    out += (out.empty() ? "" : ",") + it->second;
+  RequestHeaders out;
+  bool has_content_type = false, has_client_id = false, has_origin = false;
+  auto type_begin = headers.end(), type_end = headers.end();
+  auto encoding_begin = headers.end(), encoding_end = headers.end();
+  for (auto it = headers.begin(); it != headers.end(); ++it) {
+    const std::string& name = it->first;
+    if (is_header(name, "content-type")) {
+      if (!has_content_type) {
+        out.content_type = it->second;
+        has_content_type = true;
+        type_begin = it;
+      }
+      type_end = std::next(it);
+    } else if (is_header(name, "accept-encoding")) {
+      if (encoding_begin == headers.end()) encoding_begin = it;
+      encoding_end = std::next(it);
+      out.accept_encoding += (out.accept_encoding.empty() ? "" : ",") + it->second;
+    } else if (is_header(name, "x-request-id")) {
+      if (!has_client_id) out.client_id = it->second;
+      has_client_id = true;
+    } else if (is_header(name, "origin")) {
+      if (!has_origin) out.origin = it->second;
+      has_origin = true;
+    } else if (is_header(name, "content-length")) {
+      out.content_length = true;
+    } else if (is_header(name, "transfer-encoding")) {
+      out.transfer_encoding = true;
+    }
   }
+  const bool multipart = out.content_type.rfind("multipart/form-data", 0) == 0;
+  // Erased last, encoding first: the ranges are apart, and erasing one leaves the other valid.
+  if (encoding_begin != headers.end()) headers.erase(encoding_begin, encoding_end);
+  if (multipart) headers.erase(type_begin, type_end);
   return out;
 }
 
@@ -270,7 +313,7 @@ struct HttpServer::Impl {
     if (out.status == 405 || req.method == "OPTIONS") {
       res.set_header("Allow", join(router.allowed_methods(req.path)));
     }
-    const std::string origin = req.get_header_value("Origin");
+    const std::string& origin = t_request.origin;
     if (req.method == "OPTIONS" && out.status == 204 && !origin.empty() && origin_allowed(origin)) {
       auto methods = router.allowed_methods(req.path);
       res.set_header("Access-Control-Allow-Methods", join(methods));
@@ -302,7 +345,7 @@ struct HttpServer::Impl {
 
   // The body and its Content-Type, gzip-compressed (zlib's fastest level) when it is text of
   // at least kCompressMinBytes and the client accepts gzip. cpp-httplib's own compression
-  // never runs (keep_headers_from_library hides Accept-Encoding from it).
+  // never runs (take_headers_from_library hides Accept-Encoding from it).
   // JSON and SVG carry their (standard) charset parameter.
   // The body is moved, not copied (this cpp-httplib has no set_content for an rvalue): a
   // batch answer is about a megabyte.
@@ -352,17 +395,17 @@ struct HttpServer::Impl {
     svr.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       t_request.started = true;
       t_request.start = Clock::now();
-      const std::string client_id = req.get_header_value("X-Request-Id");
-      t_request.id =
-          valid_client_id(client_id) ? client_id : id_prefix + "-" + std::to_string(++next_id);
+      RequestHeaders headers = take_headers_from_library(req);
+      t_request.id = valid_client_id(headers.client_id)
+                         ? std::move(headers.client_id)
+                         : id_prefix + "-" + std::to_string(++next_id);
       metrics.request_started();
-      t_request.content_type = req.get_header_value("Content-Type");
-      t_request.accepts_gzip = accepts_gzip(all_values(req, "Accept-Encoding"));
-      keep_headers_from_library(req);
+      t_request.content_type = std::move(headers.content_type);
+      t_request.accepts_gzip = accepts_gzip(headers.accept_encoding);
+      t_request.origin = std::move(headers.origin);
       // Without Content-Length or chunked framing a request has no body (RFC 9112 6.3), but
       // cpp-httplib would wait for one until the read timeout: answer it now, bodiless.
-      if (method_takes_body(req.method) && !req.has_header("Content-Length") &&
-          !req.has_header("Transfer-Encoding")) {
+      if (method_takes_body(req.method) && !headers.content_length && !headers.transfer_encoding) {
         handle(req, res, {});
         return httplib::Server::HandlerResponse::Handled;
       }
@@ -443,7 +486,9 @@ struct HttpServer::Impl {
     svr.set_post_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       if (t_request.id.empty()) t_request.id = id_prefix + "-" + std::to_string(++next_id);
       res.set_header("X-Request-Id", t_request.id);
-      const std::string origin = req.get_header_value("Origin");
+      // The pre-routing hook has read Origin, unless the library answered before it ran.
+      const std::string origin =
+          t_request.started ? t_request.origin : req.get_header_value("Origin");
       if (!origin.empty() && origin_allowed(origin)) {
         res.set_header("Access-Control-Allow-Origin", any_origin() ? "*" : origin);
         if (!any_origin()) res.set_header("Vary", "Origin");
