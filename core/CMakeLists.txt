@@ -20,6 +20,7 @@ add_library(qp_core
   src/topology/build_topology.cpp
   src/geometry/place_vertices.cpp
   src/geometry/untangle.cpp
+  src/geometry/envelope_cholesky.cpp
   src/geometry/frontal_cholesky.cpp
   src/fill/fill_patch.cpp
   src/explore/explore.cpp

@@ -1,7 +1,8 @@
-// The multifrontal Cholesky behind the positions stage, on graphs the quad meshes do not all
-// reach: several components, fronts on both sides of the small/blocked switch, random
-// diagonals, several right-hand sides, one and two threads; and a clear failure on a matrix
-// that is not positive definite.
+// The Cholesky solvers behind the positions stage (the multifrontal one, and the envelope one
+// it hands small graphs to), on graphs the quad meshes do not all reach: several components,
+// fronts on both sides of the small/blocked switch, random diagonals and weights, several
+// right-hand sides, one and two threads; and a clear failure on a matrix that is not positive
+// definite.
 #include "geometry/frontal_cholesky.h"
 
 #include <gtest/gtest.h>
@@ -12,6 +13,8 @@
 #include <set>
 #include <stdexcept>
 #include <vector>
+
+#include "geometry/envelope_cholesky.h"
 
 namespace {
 
@@ -57,7 +60,8 @@ double residual(const LaplacianGraph& g, const std::vector<double>& x, const std
   for (int d = 0; d < k; ++d) {
     for (int u = 0; u < n; ++u) {
       double ax = g.diagonal[u] * x[d * n + u];
-      for (int t = g.start[u]; t < g.start[u + 1]; ++t) ax -= x[d * n + g.adj[t]];
+      for (int t = g.start[u]; t < g.start[u + 1]; ++t)
+        ax += (g.weight.empty() ? -1.0 : g.weight[t]) * x[d * n + g.adj[t]];
       worst = std::max(worst, std::abs(ax - b[d * n + u]));
     }
   }
@@ -117,6 +121,55 @@ TEST(FrontalCholesky, solves_random_sparse_graphs) {
       edges.insert({std::min(a, b), std::max(a, b)});
     }
     expect_solves(from_edges(n, edges), 3, n);
+  }
+}
+
+// Random weights, the same in both directions, and a diagonal that dominates them.
+LaplacianGraph weighted(LaplacianGraph g, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> w(-2.0, -0.1), extra(0.01, 0.5);
+  const int n = g.size();
+  g.weight.assign(g.adj.size(), 0.0);
+  for (int u = 0; u < n; ++u) {
+    for (int t = g.start[u]; t < g.start[u + 1]; ++t) {
+      const int v = g.adj[t];
+      if (v < u) continue;
+      const double value = w(rng);
+      g.weight[t] = value;
+      for (int r = g.start[v]; r < g.start[v + 1]; ++r) {
+        if (g.adj[r] == u) g.weight[r] = value;
+      }
+    }
+  }
+  for (int u = 0; u < n; ++u) {
+    g.diagonal[u] = extra(rng);
+    for (int t = g.start[u]; t < g.start[u + 1]; ++t) g.diagonal[u] -= g.weight[t];
+  }
+  return g;
+}
+
+TEST(EnvelopeCholesky, solves_weighted_graphs_and_orders_them_into_a_narrow_envelope) {
+  for (int side : {1, 3, 9, 20, 45}) {
+    const LaplacianGraph g = weighted(grid(side, side + 2, side > 3 ? 5 : 0), side);
+    qp::detail::EnvelopeCholesky chol;
+    const long long work = chol.order(g);
+    // Reverse Cuthill-McKee keeps each row within about one grid row of the diagonal: far
+    // below the dense n^3 / 6.
+    const long long n = g.size();
+    EXPECT_LE(work, n * (side + 3) * (side + 3)) << side;
+    chol.factorize(g);
+    std::mt19937 rng(side);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    std::vector<double> b(static_cast<size_t>(n) * 2);
+    for (double& v : b) v = value(rng);
+    std::vector<double> x = b;
+    chol.solve(x.data(), 2);
+    EXPECT_LT(residual(g, x, b, 2), 1e-9) << side;
+    // Through FrontalCholesky (which takes the envelope for the small ones) the same solution.
+    FrontalCholesky front;
+    std::vector<double> y = b;
+    front.factorize_and_solve(g, y.data(), 2);
+    EXPECT_LT(residual(g, y, b, 2), 1e-9) << side;
   }
 }
 

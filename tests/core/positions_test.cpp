@@ -108,26 +108,28 @@ qp::Topology topology_of(const std::vector<int>& sides) {
 
 TEST(LaplacianGeometry, is_the_paper_bit_for_bit) {
   // Fingerprints of the paper's positions (uniform Laplacian on the regular N-gon) on this
-  // platform (x86-64, SSE2; another compiler's floating-point contraction may differ).
+  // platform (x86-64, SSE2; another compiler's floating-point contraction may differ). They pin
+  // the solver's rounding too: the small systems come from the envelope factorisation, the
+  // 6-sided patch of sides 44 to 117 from the multifrontal one.
   struct Case {
     std::vector<int> sides;
     std::vector<qp::Vec3> corners;
     unsigned long long fnv;
   };
   const std::vector<Case> cases = {
-      {{8, 6, 4, 10}, {}, 0xbd10010b9ca610faull},
-      {{1, 10, 3}, {}, 0xfbfb4d63016f4f07ull},
-      {{3, 3, 3, 1, 10}, {}, 0x767f50fe7f88e126ull},
-      {{2, 4, 10, 2, 4}, {}, 0x483c080cfc15eda0ull},
-      {{20, 1, 1}, {}, 0x34876bbaa1eecda0ull},
-      {{9, 3}, {}, 0x3286f3a9aa0a76d1ull},
+      {{8, 6, 4, 10}, {}, 0x5ab9e1593ed3f3e6ull},
+      {{1, 10, 3}, {}, 0x49a12e91121e46a6ull},
+      {{3, 3, 3, 1, 10}, {}, 0x8e68ab38e0835143ull},
+      {{2, 4, 10, 2, 4}, {}, 0x51e12d1a92e1958cull},
+      {{20, 1, 1}, {}, 0xd6fb7405f8c7df95ull},
+      {{9, 3}, {}, 0xd0b972137b2f7690ull},
       {{68, 44, 83, 68, 112, 117}, {}, 0x97789dd39f6a475cull},
-      {{5, 4, 3, 6, 2, 7, 1, 8, 4, 2}, {}, 0xe326b8c922a07a6aull},
-      {{3, 5, 2, 4, 6, 1, 3}, {}, 0xb9f0858f195b1d8dull},
+      {{5, 4, 3, 6, 2, 7, 1, 8, 4, 2}, {}, 0x6ec6cb34a130168dull},
+      {{3, 5, 2, 4, 6, 1, 3}, {}, 0x9c3bd5dec3c2459full},
       {{4, 4, 4, 4, 4},
        {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {1, 0.6, 0}, {0, 2, 0}},
-       0xff561471954393deull},
-      {{8, 6, 4, 10}, {{0, 0, 1}, {2, 0, 1}, {2, 2, 3}, {0, 2, 3}}, 0xb46e3f7ea07e9206ull},
+       0x639ef859474710fdull},
+      {{8, 6, 4, 10}, {{0, 0, 1}, {2, 0, 1}, {2, 2, 3}, {0, 2, 3}}, 0x958c064efddf9e51ull},
   };
   for (const auto& c : cases) {
     Shape s{"", c.sides, {}};

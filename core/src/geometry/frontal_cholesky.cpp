@@ -72,6 +72,11 @@ void partial_factor_small(double* lcols, double* upd, int s, int nb) {
   }
 }
 
+// Graphs up to this many unknowns whose envelope factorisation takes at most this many
+// multiply-adds go to EnvelopeCholesky.
+constexpr int kEnvelopeMaxUnknowns = 4096;
+constexpr long long kEnvelopeMaxWork = 50000;
+
 // Graphs from this many unknowns up are eliminated on two threads when allowed (below it,
 // starting a thread costs more than it saves).
 constexpr int kParallelUnknowns = 2048;
@@ -234,9 +239,24 @@ int FrontalCholesky::dissect(int lo, int hi, int depth, int hint) {
   return add_node(begin, next_, a, b);
 }
 
-void FrontalCholesky::factorize(const LaplacianGraph& g) { factorize_impl(g, nullptr, 0); }
+// Small graphs: the envelope factorisation when its work stays below a bound (measured on grids
+// and patch Laplacians, it is then faster than the fronts, ordering included).
+bool FrontalCholesky::use_envelope(const LaplacianGraph& g) {
+  enveloped_ = g.size() <= kEnvelopeMaxUnknowns && envelope_.order(g) <= kEnvelopeMaxWork;
+  return enveloped_;
+}
+
+void FrontalCholesky::factorize(const LaplacianGraph& g) {
+  if (use_envelope(g)) return envelope_.factorize(g);
+  factorize_impl(g, nullptr, 0);
+}
 
 void FrontalCholesky::factorize_and_solve(const LaplacianGraph& g, double* b, int k) {
+  if (use_envelope(g)) {
+    envelope_.factorize(g);
+    envelope_.solve(b, k);
+    return;
+  }
   factorize_impl(g, b, k);
   backward(k);
   unpermute(b, k);
@@ -432,6 +452,7 @@ void FrontalCholesky::eliminate(int t, Lane& lane, int k) {
 }
 
 void FrontalCholesky::solve(double* b, int k) {
+  if (enveloped_) return envelope_.solve(b, k);
   permute(b, k);
   for (const Node& nd : nodes_) sweep_node(nd, true, k, rhs_.data(), lanes_[0].scratch);
   backward(k);

@@ -3,25 +3,17 @@
 // unknowns are ordered by nested dissection; each node of the dissection tree (a separator, or a
 // leaf part of at most 24 vertices) is eliminated in one dense front: fronts up to 48 rows by
 // plain loops (two columns per pass, zeros skipped), larger ones by Eigen's blocked LLT, TRSM
-// and SYRK kernels.
+// and SYRK kernels. A small graph whose envelope under a reverse Cuthill-McKee numbering is cheap
+// goes to the envelope factorisation of envelope_cholesky.h instead.
 #pragma once
 
 #include <cstddef>
 #include <vector>
 
-namespace qp::detail {
+#include "geometry/envelope_cholesky.h"
+#include "geometry/laplacian_graph.h"
 
-/// A symmetric matrix given by its graph: the off-diagonal entries couple u with the neighbours
-/// adj[start[u] .. start[u+1]) (each neighbour once, symmetric) and are -1, or weight[k] for
-/// adj[k] when `weight` is not empty (then the same value in both directions); the diagonal is
-/// diagonal[u]. The matrix must be positive definite.
-struct LaplacianGraph {
-  std::vector<int> start;
-  std::vector<int> adj;
-  std::vector<double> diagonal;
-  std::vector<double> weight;  ///< empty (every off-diagonal -1) or parallel to adj
-  int size() const { return static_cast<int>(diagonal.size()); }
-};
+namespace qp::detail {
 
 class FrontalCholesky {
  public:
@@ -35,7 +27,7 @@ class FrontalCholesky {
   /// factorize(g) then solve(b, k), with the forward sweep run inside the factorisation.
   void factorize_and_solve(const LaplacianGraph& g, double* b, int k);
 
-  int size() const { return static_cast<int>(order_.size()); }
+  int size() const { return enveloped_ ? envelope_.size() : static_cast<int>(order_.size()); }
 
   /// Threads a factorisation or solve may use (default 1). With 2 or more, a large graph's
   /// two top subtrees are eliminated, and swept back, on two threads; results are identical.
@@ -62,6 +54,7 @@ class FrontalCholesky {
     void reserve(std::size_t size);
   };
 
+  bool use_envelope(const LaplacianGraph& g);
   void order(const LaplacianGraph& g);
   void factorize_impl(const LaplacianGraph& g, const double* b, int k);
   void eliminate(int t, Lane& lane, int k);
@@ -89,6 +82,8 @@ class FrontalCholesky {
   std::vector<double> rhs_;
   Lane lanes_[2];
   int threads_ = 1;
+  EnvelopeCholesky envelope_;  ///< small graphs: the last factorisation when enveloped_
+  bool enveloped_ = false;
 };
 
 }  // namespace qp::detail
