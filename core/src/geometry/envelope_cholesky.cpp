@@ -112,25 +112,55 @@ void EnvelopeCholesky::factorize(const LaplacianGraph& g) {
   }
 }
 
+// K right-hand sides at once, interleaved in x (row i's K values together), so that each pass
+// over a row of the factor serves all of them.
+template <int K>
+void EnvelopeCholesky::sweeps(double* x) const {
+  const int n = size();
+  // L y = b, then L^T x = y (row i of L is column i of L^T).
+  for (int i = 0; i < n; ++i) {
+    const int fi = first_[i];
+    const double* li = l_.data() + row_[i];
+    double s[K];
+    for (int d = 0; d < K; ++d) s[d] = x[i * K + d];
+    for (int j = fi; j < i; ++j) {
+      const double l = li[j - fi];
+      for (int d = 0; d < K; ++d) s[d] -= l * x[j * K + d];
+    }
+    for (int d = 0; d < K; ++d) x[i * K + d] = s[d] * inv_diag_[i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const int fi = first_[i];
+    const double* li = l_.data() + row_[i];
+    double xi[K];
+    for (int d = 0; d < K; ++d) xi[d] = x[i * K + d] *= inv_diag_[i];
+    for (int j = fi; j < i; ++j) {
+      const double l = li[j - fi];
+      for (int d = 0; d < K; ++d) x[j * K + d] -= l * xi[d];
+    }
+  }
+}
+
 void EnvelopeCholesky::solve(double* b, int k) {
   const int n = size();
-  x_.resize(static_cast<size_t>(n) * k);
-  for (int d = 0; d < k; ++d) {
-    const size_t col = static_cast<size_t>(d) * n;
-    double* x = x_.data() + col;
-    for (int u = 0; u < n; ++u) x[order_[u]] = b[col + u];
-    // L y = b, then L^T x = y (row i of L is column i of L^T).
-    for (int i = 0; i < n; ++i) {
-      const int fi = first_[i];
-      x[i] = (x[i] - dot(l_.data() + row_[i], x + fi, i - fi)) * inv_diag_[i];
+  for (int d0 = 0; d0 < k; d0 += 3) {
+    const int take = std::min(3, k - d0);
+    x_.resize(static_cast<size_t>(n) * take);
+    for (int d = 0; d < take; ++d) {
+      const double* col = b + static_cast<size_t>(d0 + d) * n;
+      for (int u = 0; u < n; ++u) x_[order_[u] * take + d] = col[u];
     }
-    for (int i = n - 1; i >= 0; --i) {
-      const int fi = first_[i];
-      const double xi = x[i] *= inv_diag_[i];
-      const double* li = l_.data() + row_[i];
-      for (int j = fi; j < i; ++j) x[j] -= li[j - fi] * xi;
+    if (take == 3) {
+      sweeps<3>(x_.data());
+    } else if (take == 2) {
+      sweeps<2>(x_.data());
+    } else {
+      sweeps<1>(x_.data());
     }
-    for (int u = 0; u < n; ++u) b[col + u] = x[order_[u]];
+    for (int d = 0; d < take; ++d) {
+      double* col = b + static_cast<size_t>(d0 + d) * n;
+      for (int u = 0; u < n; ++u) col[u] = x_[order_[u] * take + d];
+    }
   }
 }
 

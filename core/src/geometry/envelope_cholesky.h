@@ -28,6 +28,9 @@ class EnvelopeCholesky {
   int size() const { return static_cast<int>(order_.size()); }
 
  private:
+  template <int K>
+  void sweeps(double* x) const;
+
   std::vector<int> order_;      ///< new index of every unknown
   std::vector<int> inverse_;    ///< unknown at every new index
   std::vector<int> first_;      ///< first column of row i's envelope (i itself if none)
