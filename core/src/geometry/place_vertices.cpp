@@ -312,7 +312,7 @@ Frame plane_frame(const std::vector<Vec3>& loop) {
   Vec3 nw{0, 0, 0};
   for (int i = 0; i < nb; ++i) {
     const Vec3& a = loop[i];
-    const Vec3& b = loop[(i + 1) % nb];
+    const Vec3& b = loop[i + 1 == nb ? 0 : i + 1];
     nw[0] += (a[1] - b[1]) * (a[2] + b[2]);
     nw[1] += (a[2] - b[2]) * (a[0] + b[0]);
     nw[2] += (a[0] - b[0]) * (a[1] + b[1]);
@@ -642,7 +642,7 @@ std::vector<Vec3> laplacian_positions(const Topology& topology, const std::vecto
       const int ia = unknown[q[e]];
       if (ia < 0) continue;
       g.diagonal[ia] += 1.0;
-      if (unknown[q[(e + 1) % 4]] >= 0) ++g.start[ia + 1];
+      if (unknown[q[(e + 1) & 3]] >= 0) ++g.start[ia + 1];
     }
   }
   for (int u = 0; u < m; ++u) g.start[u + 1] += g.start[u];
@@ -653,7 +653,7 @@ std::vector<Vec3> laplacian_positions(const Topology& topology, const std::vecto
     for (int e = 0; e < 4; ++e) {
       const int ia = unknown[q[e]];
       if (ia < 0) continue;
-      const int c = q[(e + 1) % 4];
+      const int c = q[(e + 1) & 3];
       const int ic = unknown[c];
       if (ic >= 0) {
         g.adj[ws.fill[ia]++] = ic;

@@ -21,7 +21,7 @@ Vec3 newell(const At& at, int count) {
   Vec3 n{0, 0, 0};
   for (int i = 0; i < count; ++i) {
     const Vec3& a = at(i);
-    const Vec3& b = at((i + 1) % count);
+    const Vec3& b = at(i + 1 == count ? 0 : i + 1);
     n[0] += (a[1] - b[1]) * (a[2] + b[2]);
     n[1] += (a[2] - b[2]) * (a[0] + b[0]);
     n[2] += (a[0] - b[0]) * (a[1] + b[1]);

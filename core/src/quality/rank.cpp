@@ -25,12 +25,17 @@ RankKey rank_key(const Topology& topology) {
 }
 
 int side_singularities(const Topology& topology) {
-  std::vector<char> inside_side(topology.num_vertices, 0);
-  for (const auto& side : topology.sides) {
+  return side_singularities(topology.num_vertices, topology.sides, topology.singularities);
+}
+
+int side_singularities(int num_vertices, const std::vector<std::vector<int>>& sides,
+                       const std::vector<Singularity>& singularities) {
+  std::vector<char> inside_side(num_vertices, 0);
+  for (const auto& side : sides) {
     for (size_t k = 1; k + 1 < side.size(); ++k) inside_side[side[k]] = 1;
   }
   int count = 0;
-  for (const auto& s : topology.singularities) count += inside_side[s.vertex];
+  for (const auto& s : singularities) count += inside_side[s.vertex];
   return count;
 }
 

@@ -155,13 +155,9 @@ Result<Quadrangulation> decide_and_fill(const std::vector<int>& sides, const Pat
 // for this answer, says whether one it compared (no worse by valences) has fewer.
 std::optional<SideSingularities> side_singularities_of(
     const Quadrangulation& q, const std::optional<std::vector<RankedLayout>>* ranked) {
-  Topology t;
-  t.num_vertices = static_cast<int>(q.mesh.vertices.size());
-  t.corners = q.mesh.corners;
-  t.sides = q.mesh.sides;
-  t.singularities = q.singularities;
   SideSingularities s;
-  s.count = side_singularities(t);
+  s.count =
+      side_singularities(static_cast<int>(q.mesh.vertices.size()), q.mesh.sides, q.singularities);
   if (s.count == 0) return std::nullopt;
   if (ranked && *ranked) {
     const RankKey mine = rank_key(q.singularities);

@@ -49,6 +49,10 @@ RankKey rank_key(const Topology& topology);
 /// valence is not 4, e.g. three quads on a straight side.
 int side_singularities(const Topology& topology);
 
+/// The same from a topology's parts (a filled mesh's vertex count, sides and singularities).
+int side_singularities(int num_vertices, const std::vector<std::vector<int>>& sides,
+                       const std::vector<Singularity>& singularities);
+
 /// Strict weak order: true when `a` ranks before (is better than) `b`.
 bool rank_before(const RankKey& a, const RankKey& b);
 
