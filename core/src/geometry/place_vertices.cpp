@@ -735,8 +735,24 @@ Result<std::vector<Vec3>> place_vertices(const Topology& topology,
     return place_vertices(topology, boundary, context.threads);
   const int nv = topology.num_vertices;
   const int nb = static_cast<int>(boundary.size());
-  std::vector<char> fixed(nv, 0);
-  std::vector<int> loop;
+  // The boundary's marks, order and plane layout, kept per thread (a small patch then allocates
+  // only its positions); dropped after a large patch.
+  struct Scratch {
+    std::vector<char> fixed;
+    std::vector<int> loop;
+    std::vector<Vec3> layout_boundary;
+  };
+  thread_local Scratch scratch;
+  struct Trim {
+    Scratch& s;
+    ~Trim() {
+      if (s.fixed.capacity() > (1 << 16) || s.layout_boundary.capacity() > (1 << 14)) s = Scratch{};
+    }
+  } trim{scratch};
+  std::vector<char>& fixed = scratch.fixed;
+  fixed.assign(nv, 0);
+  std::vector<int>& loop = scratch.loop;
+  loop.clear();
   loop.reserve(nb);
   for (const auto& side : topology.sides) {
     for (size_t k = 0; k + 1 < side.size(); ++k) {
@@ -749,7 +765,8 @@ Result<std::vector<Vec3>> place_vertices(const Topology& topology,
   // (relative to the first vertex's, so a planar loop has exactly zero heights), or a convex
   // layout when the projection is not simple.
   const Frame frame = plane_frame(boundary);
-  std::vector<Vec3> layout_boundary(nb);
+  std::vector<Vec3>& layout_boundary = scratch.layout_boundary;
+  layout_boundary.assign(nb, Vec3{0, 0, 0});
   bool height_field = frame.valid;
   double h0 = 0;
   if (height_field) {

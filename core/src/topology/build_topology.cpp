@@ -21,10 +21,30 @@ std::vector<long long> pattern_side_counts(const Pattern& pattern,
 
 namespace {
 
+// The builder's working arrays, kept per thread so that a small patch's topology allocates
+// only what it returns; a thread drops them after a large patch instead of keeping its memory.
+struct BuilderScratch {
+  std::vector<int> edge_start, edge_points, grid, row;
+  std::vector<size_t> final_side;
+
+  static constexpr size_t kKeep = 1 << 16;  // ints
+  void trim() {
+    if (edge_points.capacity() > kKeep || grid.capacity() > kKeep || row.capacity() > kKeep)
+      *this = BuilderScratch{};
+  }
+  static BuilderScratch& of_thread() {
+    thread_local BuilderScratch s;
+    return s;
+  }
+};
+
 class TopologyBuilder {
  public:
   TopologyBuilder(const Pattern& pattern, const std::vector<long long>& values)
-      : pattern_(pattern), values_(values) {}
+      : pattern_(pattern), values_(values), scratch_(BuilderScratch::of_thread()) {}
+  ~TopologyBuilder() { scratch_.trim(); }
+  TopologyBuilder(const TopologyBuilder&) = delete;
+  TopologyBuilder& operator=(const TopologyBuilder&) = delete;
 
   Topology build(int permutation) {
     const int n = pattern_.num_sides;
@@ -145,8 +165,9 @@ class TopologyBuilder {
     const int prev = (side + n - 1) % n, next = (side + 1) % n;
     if (rows <= 0) return;
     // The new row; after each row it swaps with the side, so the replaced row's storage holds
-    // the next one (no allocation per row).
-    std::vector<int> t;
+    // the next one (no allocation per row), and the last one's stays for the next call.
+    std::vector<int>& t = scratch_.row;
+    t.clear();
     t.reserve(std::max(sides_[side].size(), final_side_[side]));
     for (long long r = 0; r < rows; ++r) {
       const auto& s = sides_[side];
@@ -183,11 +204,12 @@ class TopologyBuilder {
 
   const Pattern& pattern_;
   const std::vector<long long>& values_;
+  BuilderScratch& scratch_;
   int next_vertex_ = 0;
-  std::vector<int> edge_start_;
-  std::vector<int> edge_points_;
-  std::vector<size_t> final_side_;  // vertices of each pattern side once padded
-  std::vector<int> grid_;
+  std::vector<int>& edge_start_ = scratch_.edge_start;
+  std::vector<int>& edge_points_ = scratch_.edge_points;
+  std::vector<size_t>& final_side_ = scratch_.final_side;  // vertices of each pattern side padded
+  std::vector<int>& grid_ = scratch_.grid;
   std::vector<Quad> faces_;
   std::vector<std::vector<int>> sides_;
 };
