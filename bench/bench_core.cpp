@@ -83,16 +83,22 @@ Prepared prepare(const Sides& sides) {
 // A unit of work on one prepared patch; returns how many calls it made (times are per call).
 using Work = std::function<int(const Prepared&)>;
 
-void run_timed(benchmark::State& state, const std::vector<Prepared>& patches, const Work& work) {
+// `repeat` = 1: each iteration runs every patch once, in turn (a patch meets caches and branch
+// history its predecessor left). `repeat` = 5: each iteration runs every patch five times in a
+// row, every run a sample, as the reference harness times the paper's code.
+void run_timed(benchmark::State& state, const std::vector<Prepared>& patches, const Work& work,
+               int repeat) {
   using Clock = std::chrono::steady_clock;
   std::vector<std::vector<float>> samples(patches.size());
   for (auto _ : state) {
     for (size_t i = 0; i < patches.size(); ++i) {
-      const auto t0 = Clock::now();
-      const int calls = work(patches[i]);
-      const auto t1 = Clock::now();
-      samples[i].push_back(std::chrono::duration<float, std::micro>(t1 - t0).count() /
-                           static_cast<float>(calls));
+      for (int r = 0; r < repeat; ++r) {
+        const auto t0 = Clock::now();
+        const int calls = work(patches[i]);
+        const auto t1 = Clock::now();
+        samples[i].push_back(std::chrono::duration<float, std::micro>(t1 - t0).count() /
+                             static_cast<float>(calls));
+      }
     }
   }
   std::vector<double> medians;
@@ -110,7 +116,7 @@ void run_timed(benchmark::State& state, const std::vector<Prepared>& patches, co
   state.counters["patches"] = static_cast<double>(patches.size());
   // CPU time per patch (less disturbed by other processes than the wall-clock medians).
   state.counters["cpu_per_patch"] = benchmark::Counter(
-      static_cast<double>(patches.size()),
+      static_cast<double>(patches.size() * repeat),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
@@ -132,10 +138,10 @@ int fill_quads_baseline(const Prepared& p, std::vector<qp::Quad>& out) {
 void register_all(const std::string& set, const std::vector<Sides>& inputs) {
   auto patches = std::make_shared<std::vector<Prepared>>();
   for (const auto& s : inputs) patches->push_back(prepare(s));
-  auto add = [&](const std::string& name, Work work) {
-    benchmark::RegisterBenchmark(("BM_" + name + "/" + set).c_str(), [patches,
-                                                                      work](benchmark::State& st) {
-      run_timed(st, *patches, work);
+  auto add = [&](const std::string& name, Work work, int repeat = 1) {
+    benchmark::RegisterBenchmark(("BM_" + name + "/" + set).c_str(), [patches, work, repeat](
+                                                                         benchmark::State& st) {
+      run_timed(st, *patches, work, repeat);
     })->Unit(benchmark::kMicrosecond);
   };
   add("select_default", [](const Prepared& p) {
@@ -187,6 +193,23 @@ void register_all(const std::string& set, const std::vector<Sides>& inputs) {
     benchmark::DoNotOptimize(qp::testing::solve_patch(p.sides, opts));
     return 1;
   });
+  // Both again, each patch timed five times in a row (the reference harness's method).
+  add(
+      "quadrangulate_repeated",
+      [](const Prepared& p) {
+        benchmark::DoNotOptimize(qp::testing::solve_patch(p.sides));
+        return 1;
+      },
+      5);
+  add(
+      "quadrangulate_1thread_repeated",
+      [](const Prepared& p) {
+        qp::PatchRequest opts;
+        opts.context.threads = 1;
+        benchmark::DoNotOptimize(qp::testing::solve_patch(p.sides, opts));
+        return 1;
+      },
+      5);
   // The same with a warm selection cache (the API's default): the first pass fills it.
   static qp::SelectionCache cache(qp::SelectionCache::kDefaultCapacity);
   add("select_default_cached", [](const Prepared& p) {
