@@ -181,6 +181,11 @@ Response error_response(ErrorCode code, std::string message, std::string field) 
 
 Response handle_quadrangulate(std::string_view body, const ApiConfig& config, Format format,
                               const RequestContext& context) {
+  if (auto sides = plain_sides_body(body, config)) {  // the common body, read without a tree
+    ResultParams p;
+    p.sides = std::move(*sides);
+    return solve_and_respond(patch_request(p, config, context), p, format);
+  }
   auto j = parse_body(body, config);
   if (!j) return from_error(j.error());
   return quadrangulate_json(*j, config, format, context);

@@ -8,6 +8,7 @@
 #include <functional>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <string>
 
 namespace qp::api::detail {
@@ -514,6 +515,49 @@ class FieldReader {
 };
 
 }  // namespace
+
+std::optional<std::vector<int>> plain_sides_body(std::string_view body, const ApiConfig& config) {
+  if (config.max_depth < 2) return std::nullopt;
+  size_t i = 0;
+  const auto skip_space = [&] {
+    while (i < body.size() &&
+           (body[i] == ' ' || body[i] == '\t' || body[i] == '\n' || body[i] == '\r')) {
+      ++i;
+    }
+  };
+  const auto take = [&](std::string_view text) {
+    skip_space();
+    if (body.substr(i, text.size()) != text) return false;
+    i += text.size();
+    return true;
+  };
+  if (!take("{") || !take("\"sides\"") || !take(":") || !take("[")) return std::nullopt;
+  std::vector<int> sides;
+  for (;;) {
+    skip_space();
+    const bool negative = i < body.size() && body[i] == '-';
+    if (negative) ++i;
+    const size_t first = i;
+    long long value = 0;
+    while (i < body.size() && body[i] >= '0' && body[i] <= '9' && i - first < 10) {
+      value = value * 10 + (body[i] - '0');
+      ++i;
+    }
+    const size_t digits = i - first;
+    // At most nine digits (an int), no leading zero, no "-0"; anything else takes the JSON path.
+    if (digits == 0 || digits > 9 || (body[first] == '0' && (digits > 1 || negative))) {
+      return std::nullopt;
+    }
+    sides.push_back(static_cast<int>(negative ? -value : value));
+    skip_space();
+    if (i >= body.size() || body[i] != ',') break;
+    ++i;
+  }
+  if (!take("]") || !take("}")) return std::nullopt;
+  skip_space();
+  if (i != body.size()) return std::nullopt;
+  return sides;
+}
 
 Result<json> parse_body(std::string_view body, const ApiConfig& config) {
   if (body.find_first_not_of(" \t\r\n") == std::string_view::npos) {

@@ -74,6 +74,10 @@ struct BatchParams {
 /// than config.max_depth; 400 invalid_field when it is not an object.
 Result<nlohmann::json> parse_body(std::string_view body, const ApiConfig& config);
 
+/// The side counts of a body that is exactly `{"sides": [integers]}` (JSON whitespace allowed,
+/// at least one integer of at most nine digits): what parse_body and parse_quadrangulate would
+/// read from it, without a JSON tree. nullopt for any other body (decode that one as usual).
+std::optional<std::vector<int>> plain_sides_body(std::string_view body, const ApiConfig& config);
 /// Field decoders of each route: JSON types and shapes only. Errors: invalid_field (unknown,
 /// missing or mistyped fields, an integer that does not fit). The values (sides, the layout,
 /// variable names) are checked by the core when the request is solved.

@@ -85,6 +85,29 @@ TEST(Quadrangulate, answers_the_result_body) {
   EXPECT_FALSE(j.contains("controls"));
 }
 
+// A body that is only {"sides": [...]} is read without a JSON tree: its answer (result or
+// error) is the one the same request gets through the tree, here by a default field added.
+TEST(Quadrangulate, a_plain_sides_body_answers_as_through_the_tree) {
+  for (const std::string sides :
+       {"[8,6,4,10]", " [ 3 , 5 ,2, 4 ] ", "[1,1,1,1,1,1,2]", "[2,2,2]", "[3,5,2,5]", "[1]",
+        "[0,4,4,4]", "[-3,5,2,4]", "[999999999,1,1,1]", "[1000000000,1,1,1]", "[03,5,2,4]",
+        "[-0,4,4,4]", "[]", "[3.0,5,2,4]", "[1e1,2,3,4]", "[3,5,2,4,]", "[3 5]"}) {
+    for (const std::string& space : {std::string(), std::string("\r\n\t ")}) {
+      const std::string plain = space + "{ \"sides\" :" + sides + "}" + space;
+      const std::string tree = "{\"sides\":" + sides + ",\"prefer\":\"paper\"}";
+      const Response a = qp::api::handle_quadrangulate(plain, kConfig);
+      const Response b = qp::api::handle_quadrangulate(tree, kConfig);
+      EXPECT_EQ(a.status, b.status) << plain;
+      EXPECT_EQ(a.body, b.body) << plain;
+    }
+  }
+  // Not a plain body: trailing text, another field, another key.
+  EXPECT_EQ(qp::api::handle_quadrangulate(R"({"sides":[3,5,2,4]} x)", kConfig).status, 400);
+  EXPECT_EQ(qp::api::handle_quadrangulate(R"({"sides":[3,5,2,4]})", kConfig).body,
+            qp::api::handle_quadrangulate(R"({"sides":[3,5,2,4],"odd":"error"})", kConfig).body);
+  EXPECT_EQ(qp::api::handle_quadrangulate(R"({"side":[3,5,2,4]})", kConfig).status, 400);
+}
+
 TEST(Quadrangulate, adds_alternatives_and_controls_on_request) {
   Response r = qp::api::handle_quadrangulate(
       R"({"sides":[8,6,4,10],"alternatives":true,"controls":true})", kConfig);
