@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "qp/api/errors.h"
 #include "qp/api/formats.h"
+#include "request_params.h"
 
 namespace qp::api {
 namespace {
@@ -218,7 +220,18 @@ RequestCost request_cost(std::string_view path, std::string_view body, const Api
   RequestCost out;
   out.work_us = 30;
   RequestScan scan(config.limits.max_total, config.max_depth);
-  if (!nlohmann::json::sax_parse(body.begin(), body.end(), &scan)) return out;
+  const bool many = path == "/v1/batch" || path == "/v1/network";
+  // A body of only {"sides": [...]} scans as its side counts (each at least 0, at most the
+  // cap, the total capped too); any other is scanned.
+  if (auto sides = many ? std::nullopt : detail::plain_sides_body(body, config)) {
+    const long long cap = config.limits.max_total;
+    for (const int v : *sides) {
+      ++scan.top.sides;
+      scan.top.total = std::min(cap, scan.top.total + std::min<long long>(std::max(v, 0), cap));
+    }
+  } else if (!nlohmann::json::sax_parse(body.begin(), body.end(), &scan)) {
+    return out;
+  }
   out.deadline_ms = scan.deadline_ms;
   const int max_sides = config.limits.max_sides;
   if (path == "/v1/batch") {

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <set>
+#include <string>
 
 #include "qp/api/errors.h"
 
@@ -272,6 +273,23 @@ TEST(RequestCost, prices_patches_decompositions_alternatives_and_batches) {
   EXPECT_GT(loop_cost.work_us, small.work_us);
   EXPECT_GT(cost("/v1/quadrangulate", big.c_str()).work_us, 10 * loop_cost.work_us);
   EXPECT_EQ(cost("/v1/quadrangulate", big.c_str()).threads, 2u);
+}
+
+// A body of only {"sides": [...]} (read without the scan) costs what the scan gives it.
+TEST(RequestCost, a_plain_sides_body_costs_as_scanned) {
+  const qp::api::ApiConfig config;
+  for (const std::string sides :
+       {"[8,6,4,10]", "[100,100,100,100]", "[4,4,4,4,4,4,4]", "[999999999,1]", "[-5,3,3]",
+        "[2000,2000,1]", "[125,125,125,125,125,125,125,125,125,125,125,125,125,125,125,125]"}) {
+    for (const char* path : {"/v1/quadrangulate", "/v1/alternatives", "/v1/adjust"}) {
+      const auto plain = qp::api::request_cost(path, "{\"sides\":" + sides + "}", config);
+      const auto scanned =
+          qp::api::request_cost(path, "{\"sides\":" + sides + ",\"odd\":\"error\"}", config);
+      EXPECT_DOUBLE_EQ(plain.work_us, scanned.work_us) << sides << " " << path;
+      EXPECT_EQ(plain.threads, scanned.threads) << sides << " " << path;
+      EXPECT_EQ(plain.deadline_ms, scanned.deadline_ms) << sides << " " << path;
+    }
+  }
 }
 
 TEST(RequestCost, reads_a_positive_top_level_deadline_only) {
