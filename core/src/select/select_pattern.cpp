@@ -31,12 +31,6 @@ struct EqualityChecks {
   std::vector<int> moduli;
 };
 
-int column_dot(const Pattern& p, const std::vector<int>& y, int j) {
-  int t = 0;
-  for (int s = 0; s < p.num_sides; ++s) t += y[s] * p.columns[j][s];
-  return t;
-}
-
 // Calls fn(y) for every y in {lo..hi}^n except 0.
 template <class Fn>
 void for_each_vector(int n, int lo, int hi, Fn fn) {
@@ -53,34 +47,53 @@ void for_each_vector(int n, int lo, int hi, Fn fn) {
 EqualityChecks derive_checks(const Pattern& p) {
   EqualityChecks c;
   const int n = p.num_sides, m = p.num_params;
+  // The columns in one array, column j at cols[j * n].
+  std::vector<int> cols(static_cast<size_t>(m) * n);
+  for (int j = 0; j < m; ++j) {
+    for (int s = 0; s < n; ++s) cols[static_cast<size_t>(j) * n + s] = p.columns[j][s];
+  }
+  auto dot = [&](const std::vector<int>& y, int j) {
+    const int* col = cols.data() + static_cast<size_t>(j) * n;
+    int t = 0;
+    for (int s = 0; s < n; ++s) t += y[s] * col[s];
+    return t;
+  };
   for_each_vector(n, -2, 2, [&](const std::vector<int>& y) {
     if (std::all_of(y.begin(), y.end(), [](int v) { return v >= 0; })) return;
+    for (int j = 0; j < m; ++j) {
+      if (dot(y, j) < 0) return;
+    }
     int g = 0;
     for (int v : y) g = std::gcd(g, std::abs(v));
     if (g != 1) return;  // a multiple of a vector already listed
-    for (int j = 0; j < m; ++j) {
-      if (column_dot(p, y, j) < 0) return;
-    }
     c.farkas.push_back(y);
   });
-  // y is implied by any y1 <= y in the list (y^T b = y1^T b + (y - y1)^T b and b >= 0).
+  // y is implied by any other y1 <= y in the list (y^T b = y1^T b + (y - y1)^T b and b >= 0).
+  // The list holds each vector once, and such a y1 has a smaller entry sum than y: only those
+  // are compared.
+  const size_t count = c.farkas.size();
+  std::vector<int> sum(count, 0);
+  for (size_t i = 0; i < count; ++i) {
+    for (int v : c.farkas[i]) sum[i] += v;
+  }
   std::vector<std::vector<int>> kept;
-  for (const auto& y : c.farkas) {
-    const bool implied =
-        std::any_of(c.farkas.begin(), c.farkas.end(), [&](const std::vector<int>& y1) {
-          if (y1 == y) return false;
-          for (int s = 0; s < n; ++s) {
-            if (y1[s] > y[s]) return false;
-          }
-          return true;
-        });
+  for (size_t i = 0; i < count; ++i) {
+    const std::vector<int>& y = c.farkas[i];
+    bool implied = false;
+    for (size_t k = 0; k < count && !implied; ++k) {
+      if (sum[k] >= sum[i]) continue;
+      const std::vector<int>& y1 = c.farkas[k];
+      int s = 0;
+      while (s < n && y1[s] <= y[s]) ++s;
+      implied = s == n;
+    }
     if (!implied) kept.push_back(y);
   }
   c.farkas = std::move(kept);
   for (int d : {2, 3, 4}) {
     for_each_vector(n, 0, d - 1, [&](const std::vector<int>& y) {
       for (int j = 0; j < m; ++j) {
-        if (column_dot(p, y, j) % d != 0) return;
+        if (dot(y, j) % d != 0) return;
       }
       c.congruences.emplace_back(y, d);
     });
